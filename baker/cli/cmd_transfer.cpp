@@ -1,0 +1,12 @@
+// Scaffolding until the transfer subcommand lands: refuses clearly.
+#include "cli_common.h"
+
+namespace limner::cli {
+
+void register_transfer(CLI::App& app, ExitCode& exit_code) {
+  auto* cmd = app.add_subcommand("transfer", "(not built yet)");
+  cmd->allow_extras();
+  cmd->callback([&exit_code] { exit_code = fail(make_error(Errc::invalid_argument, "transfer: not built yet")); });
+}
+
+}  // namespace limner::cli

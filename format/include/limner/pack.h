@@ -1,0 +1,136 @@
+// Reading and writing Limner illustration packs. See format/SPEC.md.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "limner/pack_format.h"
+#include "limner/result.h"
+
+namespace limner {
+
+// Typed shape of a section's decoded payload.
+struct SectionShape {
+  uint8_t element_type = pack::kElemBytes;
+  uint8_t channels = 1;
+  uint8_t rank = 1;
+  uint32_t dims[4] = {0, 1, 1, 1};
+  float spacing[3] = {1, 1, 1};
+  float value_range[2] = {0, 0};
+  uint32_t params[6] = {0, 0, 0, 0, 0, 0};
+};
+
+// Decoded bytes of a section: either a view into the mapped file (codec none) or an owned buffer.
+class SectionData {
+ public:
+  SectionData() = default;
+  static SectionData view(std::span<const std::byte> bytes);
+  static SectionData owned(std::vector<std::byte> bytes);
+  std::span<const std::byte> bytes() const { return view_; }
+  const void* data() const { return view_.data(); }
+  size_t size() const { return view_.size(); }
+  bool is_view() const { return owned_.empty() && !view_.empty(); }
+
+  template <class T>
+  std::span<const T> as() const {  // caller checked element_type; data is 64-byte aligned
+    return {reinterpret_cast<const T*>(view_.data()), view_.size() / sizeof(T)};
+  }
+
+ private:
+  std::vector<std::byte> owned_;
+  std::span<const std::byte> view_;
+};
+
+struct ReaderOptions {
+  bool verify_checksums = false;  // verify every section's checksum at open (header and table always are)
+};
+
+// A validated, read-only pack. Opening checks the header and table only: bounds, overlaps,
+// alignment, counts, sizes, codecs, header/table checksums. It never parses payloads.
+class PackReader {
+ public:
+  static Result<PackReader> open(const std::string& path, ReaderOptions options = {});
+  // The caller keeps `bytes` alive and unchanged for the reader's lifetime.
+  static Result<PackReader> open_memory(std::span<const std::byte> bytes, ReaderOptions options = {});
+
+  PackReader(PackReader&&) noexcept;
+  PackReader& operator=(PackReader&&) noexcept;
+  ~PackReader();
+
+  uint16_t version_major() const;
+  uint16_t version_minor() const;
+  const pack::FileHeader& header() const;
+  std::span<const pack::SectionEntry> sections() const;  // known and unknown kinds, in table order
+  const std::string& path() const;                        // empty for open_memory
+
+  // First section of `kind` with `id`, or nullptr.
+  const pack::SectionEntry* find(uint32_t kind, uint32_t id = 0) const;
+  std::vector<const pack::SectionEntry*> find_all(uint32_t kind) const;
+
+  // Zero-copy view of a codec-none section's bytes (Errc::invalid_argument for zstd).
+  Result<std::span<const std::byte>> raw_view(const pack::SectionEntry& section) const;
+  // Decoded payload: a view for codec none, a fresh buffer for zstd (checks raw_size).
+  Result<SectionData> read(const pack::SectionEntry& section, bool verify_checksum = false) const;
+  Status verify(const pack::SectionEntry& section) const;  // xxHash64 of stored bytes
+  // Full check: everything open() checks, every checksum, every section decodes to raw_size,
+  // and the shape of known kinds is consistent with raw_size.
+  Status validate() const;
+
+ private:
+  struct Impl;
+  explicit PackReader(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+struct WriterOptions {
+  int zstd_level = 9;
+};
+
+// Builds a pack. Sections are appended in order; write_file is atomic (temp file, fsync, rename).
+class PackWriter {
+ public:
+  explicit PackWriter(WriterOptions options = {});
+  ~PackWriter();
+  PackWriter(PackWriter&&) noexcept;
+  PackWriter& operator=(PackWriter&&) noexcept;
+
+  // Adds a section; compresses at once when codec is zstd. The bytes are copied.
+  Status add(uint32_t kind, uint32_t id, const SectionShape& shape, std::span<const std::byte> bytes,
+             pack::Codec codec = pack::kCodecNone);
+  Status add_json(uint32_t kind, uint32_t id, std::string_view json, pack::Codec codec = pack::kCodecZstd);
+
+  std::vector<std::byte> finish_memory();          // the complete pack
+  Status write_file(const std::string& path);      // atomic
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Streaming writer: sections go straight to a temporary file beside `path`; commit() writes the
+// table and header, fsyncs and renames. Destroying it uncommitted removes the temporary file.
+class PackStreamWriter {
+ public:
+  static Result<PackStreamWriter> create(const std::string& path, WriterOptions options = {});
+  PackStreamWriter(PackStreamWriter&&) noexcept;
+  PackStreamWriter& operator=(PackStreamWriter&&) noexcept;
+  ~PackStreamWriter();
+  Status add(uint32_t kind, uint32_t id, const SectionShape& shape, std::span<const std::byte> bytes,
+             pack::Codec codec = pack::kCodecNone);
+  Status commit();
+
+ private:
+  struct Impl;
+  explicit PackStreamWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+std::string fourcc_string(uint32_t kind);  // "ATLS"; non-printable bytes as \xNN
+uint64_t xxhash64(const void* data, size_t size, uint64_t seed = 0);
+
+}  // namespace limner

@@ -1,0 +1,194 @@
+// On-disk layout of a Limner illustration pack, declared once. See format/SPEC.md.
+// All integers and floats are little-endian; every struct is plain, packed by natural
+// alignment, and its size and field offsets are static_asserted below.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace limner::pack {
+
+// ---- File identifier (like PNG / KTX2): non-ASCII byte, name, CR LF, Ctrl-Z, LF ----
+inline constexpr uint8_t kIdentifier[12] = {0xAB, 'L', 'I', 'M', 'N', 'E', 'R', 0xBB, '\r', '\n', 0x1A, '\n'};
+
+inline constexpr uint16_t kVersionMajor = 1;
+inline constexpr uint16_t kVersionMinor = 0;
+inline constexpr uint64_t kSectionAlignment = 64;
+
+// Required-feature bits. A reader refuses a pack that requires a bit it does not know.
+enum Feature : uint64_t {
+  kFeatureZstd = 1ull << 0,  // some section uses codec zstd
+};
+inline constexpr uint64_t kKnownFeatures = kFeatureZstd;
+
+constexpr uint32_t fourcc(char a, char b, char c, char d) {
+  return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
+}
+
+// ---- Section kinds ----
+enum SectionKind : uint32_t {
+  kKindMeta = fourcc('M', 'E', 'T', 'A'),     // UTF-8 JSON: provenance, recipe, input hashes, timings
+  kKindVolume = fourcc('S', 'V', 'O', 'L'),   // scalar volume: u8/u16/f32, dims x,y,z (x fastest), spacing
+  kKindMask = fourcc('M', 'A', 'S', 'K'),     // label mask: OpenVDB grid stream (.vdb bytes), Int32Grid "labels"
+  kKindTiling = fourcc('T', 'I', 'L', 'E'),   // cube tiling: u8 or u16 cube index per cell, dims tx,ty,tz
+  kKindAtlas = fourcc('A', 'T', 'L', 'S'),    // cube atlas: RGBA8, dims 4S x 4S x (M * L * S)
+  kKindObjects = fourcc('O', 'B', 'J', 'S'),  // array of ObjectParams, dims[0] = count
+  kKindOpacity = fourcc('O', 'T', 'F', 'N'),  // opacity transfer functions: f32, dims (entries, objects[, gradient bins])
+};
+
+enum Codec : uint8_t { kCodecNone = 0, kCodecZstd = 1 };
+
+enum ElementType : uint8_t {
+  kElemBytes = 0,  // opaque bytes (JSON, VDB stream)
+  kElemU8 = 1,
+  kElemU16 = 2,
+  kElemU32 = 3,
+  kElemI16 = 4,
+  kElemI32 = 5,
+  kElemF32 = 6,
+  kElemStruct = 7,  // fixed-size records; size per record = raw_size / dims[0]
+};
+
+// Size in bytes of one element of a type (0 for bytes/struct).
+constexpr uint32_t element_size(uint8_t t) {
+  switch (t) {
+    case kElemU8: return 1;
+    case kElemU16: case kElemI16: return 2;
+    case kElemU32: case kElemI32: case kElemF32: return 4;
+    default: return 0;
+  }
+}
+
+// ---- File header, at offset 0 ----
+struct FileHeader {
+  uint8_t identifier[12];
+  uint16_t version_major;
+  uint16_t version_minor;
+  uint32_t header_size;        // sizeof(FileHeader) for this version
+  uint32_t entry_size;         // sizeof(SectionEntry) for this version
+  uint64_t file_size;          // total bytes; a shorter file is truncated
+  uint64_t table_offset;       // section table, 64-byte aligned, after the last section
+  uint32_t section_count;
+  uint32_t flags;              // reserved, 0
+  uint64_t required_features;  // Feature bits a reader must know
+  uint64_t optional_features;  // Feature bits a reader may ignore
+  uint64_t table_checksum;     // xxHash64 (seed 0) of the section table bytes
+  uint8_t reserved[48];        // 0
+  uint64_t header_checksum;    // xxHash64 (seed 0) of bytes [0, 120) of this header
+};
+static_assert(sizeof(FileHeader) == 128);
+static_assert(offsetof(FileHeader, version_major) == 12);
+static_assert(offsetof(FileHeader, header_size) == 16);
+static_assert(offsetof(FileHeader, file_size) == 24);
+static_assert(offsetof(FileHeader, table_offset) == 32);
+static_assert(offsetof(FileHeader, section_count) == 40);
+static_assert(offsetof(FileHeader, required_features) == 48);
+static_assert(offsetof(FileHeader, table_checksum) == 64);
+static_assert(offsetof(FileHeader, header_checksum) == 120);
+
+// ---- Section table entry ----
+struct SectionEntry {
+  uint32_t kind;          // SectionKind FourCC
+  uint32_t id;            // distinguishes sections of one kind (0 for singletons)
+  uint8_t codec;          // Codec
+  uint8_t element_type;   // ElementType of the raw (decoded) payload
+  uint8_t channels;       // components per element (RGBA8 atlas: 4)
+  uint8_t rank;           // number of used dims (1..4)
+  uint32_t flags;         // reserved, 0
+  uint64_t offset;        // from file start, multiple of 64
+  uint64_t stored_size;   // bytes in the file
+  uint64_t raw_size;      // bytes after decoding (== stored_size for codec none)
+  uint64_t checksum;      // xxHash64 (seed 0) of the stored bytes
+  uint32_t dims[4];       // unused dims are 1
+  float spacing[3];       // voxel size in mm (volume, mask, tiling cell = 1 voxel of the tiling grid)
+  uint32_t reserved0;
+  float value_range[2];   // min/max of the represented values (volume: data range)
+  uint32_t params[6];     // kind-specific, see SPEC.md (atlas: slot size, sets, colours per axis, ...)
+  uint64_t reserved[2];
+};
+static_assert(sizeof(SectionEntry) == 128);
+static_assert(offsetof(SectionEntry, codec) == 8);
+static_assert(offsetof(SectionEntry, offset) == 16);
+static_assert(offsetof(SectionEntry, stored_size) == 24);
+static_assert(offsetof(SectionEntry, raw_size) == 32);
+static_assert(offsetof(SectionEntry, checksum) == 40);
+static_assert(offsetof(SectionEntry, dims) == 48);
+static_assert(offsetof(SectionEntry, spacing) == 64);
+static_assert(offsetof(SectionEntry, value_range) == 80);
+static_assert(offsetof(SectionEntry, params) == 88);
+
+// Kind-specific params[] indices.
+enum AtlasParam { kAtlasSlotSize = 0, kAtlasSetCount = 1, kAtlasColours = 2, kAtlasLayersPerSet = 3 };
+enum TilingParam { kTilingColours = 2, kTilingSeed = 3 };
+
+// ---- Per-object render parameters (OBJS section records) ----
+enum ObjectFlags : uint32_t {
+  kObjectVisible = 1u << 0,
+  kObjectByValueRange = 1u << 1,  // unsegmented pack: object = scalar values in [value_min, value_max]
+  kObjectHasCubes = 1u << 2,      // atlas_set is valid
+};
+
+struct ObjectParams {
+  uint32_t label;             // mask label (0 = background, never an object)
+  uint32_t flags;             // ObjectFlags
+  char name[48];              // UTF-8, NUL-padded
+  float value_min, value_max; // for kObjectByValueRange (in volume value units)
+  float render_scale;         // voxels per cube edge when the tiling is applied (paper 5.2)
+  float ambient;              // lighting parameter 1: ambient weight
+  float diffuse;              // lighting parameter 2: diffuse weight
+  float opacity;              // default opacity multiplier
+  float silhouette_rgb[3];    // silhouette colour, linear 0..1
+  float silhouette_strength;  // 0 = none
+  uint32_t atlas_set;         // which cube set in the atlas
+  uint32_t cube_size;         // C of this set (<= atlas slot size)
+  uint32_t opacity_tf;        // index of the transfer function in the OTFN section
+  uint32_t texture_source;    // 0 baked, 1 cubes_from another pack, 2 flat colour
+  uint64_t input_hash;        // hash of the inputs + settings that produced the cubes (rebake reuse)
+  uint8_t reserved[24];
+};
+static_assert(sizeof(ObjectParams) == 160);
+static_assert(offsetof(ObjectParams, name) == 8);
+static_assert(offsetof(ObjectParams, value_min) == 56);
+static_assert(offsetof(ObjectParams, render_scale) == 64);
+static_assert(offsetof(ObjectParams, silhouette_rgb) == 80);
+static_assert(offsetof(ObjectParams, atlas_set) == 96);
+static_assert(offsetof(ObjectParams, input_hash) == 112);
+
+// ---- Wang cube face colours (SPEC.md "Cube index table") ----
+// A set with k colours per axis has k^4 cubes. Cube index i = in * k + j, where
+// in = a + k*b + k*k*c encodes the colours of the -x (a), -y (b) and -z (c) faces,
+// and j in [0, k) picks one of k cubes for that input. Its +x, +y, +z faces are
+// (b + j) mod k, (c + j) mod k and (a + j) mod k. For k = 2 that is the 16-cube set:
+// for every (-x,-y,-z) pair there are two cubes whose +faces differ on every axis,
+// so a scanline tiler always has a choice, in every direction.
+struct CubeFaces {
+  uint8_t neg_x, pos_x, neg_y, pos_y, neg_z, pos_z;
+};
+
+constexpr uint32_t cube_count(uint32_t colours) { return colours * colours * colours * colours; }
+
+constexpr CubeFaces cube_faces(uint32_t index, uint32_t colours = 2) {
+  const uint32_t k = colours;
+  const uint32_t j = index % k;
+  const uint32_t in = index / k;
+  const uint32_t a = in % k, b = (in / k) % k, c = in / (k * k);
+  return CubeFaces{uint8_t(a), uint8_t((b + j) % k), uint8_t(b), uint8_t((c + j) % k),
+                   uint8_t(c), uint8_t((a + j) % k)};
+}
+
+// The cube whose -x,-y,-z faces are (a,b,c), choice j.
+constexpr uint32_t cube_index(uint32_t a, uint32_t b, uint32_t c, uint32_t j, uint32_t colours = 2) {
+  return ((a + colours * b + colours * colours * c) * colours) + j;
+}
+
+// Atlas placement: set m, cube i of a set with L = ceil(cubes/16) layers, slot size S.
+struct AtlasSlot {
+  uint32_t x, y, z;  // texel origin of the cube's slot
+};
+constexpr AtlasSlot atlas_slot(uint32_t set, uint32_t cube, uint32_t slot_size, uint32_t layers_per_set) {
+  return AtlasSlot{(cube % 4) * slot_size, ((cube / 4) % 4) * slot_size,
+                   (set * layers_per_set + cube / 16) * slot_size};
+}
+constexpr uint32_t atlas_layers(uint32_t colours) { return (cube_count(colours) + 15) / 16; }
+
+}  // namespace limner::pack

@@ -1,0 +1,17 @@
+// Scaffolding until the render subcommand lands: refuses clearly.
+#include <cstdio>
+
+#include "play_common.h"
+
+namespace limner::play {
+
+void register_render(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("render", "(not built yet)");
+  cmd->allow_extras();
+  cmd->callback([&exit_code] {
+    std::fprintf(stderr, "limner-play: render: not built yet\n");
+    exit_code = 1;
+  });
+}
+
+}  // namespace limner::play
