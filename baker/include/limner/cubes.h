@@ -1,0 +1,138 @@
+// Wang cube synthesis by graph-cut quilting (paper section 4), composition of textures of any
+// size from a cube set and a tiling, seam metrics, and the cube atlas / cube pack helpers.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "limner/pack_format.h"
+#include "limner/result.h"
+#include "limner/tiling.h"
+#include "limner/volume.h"
+
+namespace limner {
+
+// How continuity along cube edges is obtained (paper 4.2).
+enum class EdgeMode : uint8_t {
+  volumes,  // edge volumes per direction rewrite the edge regions of every face volume (default)
+  factor,   // face volumes chosen to minimise E_s = p_i E_i + p_e E_e
+  none,     // face volumes only: edges are discontinuous
+};
+const char* edge_mode_name(EdgeMode mode);
+Result<EdgeMode> parse_edge_mode(std::string_view name);  // "volumes" | "factor" | "none"
+
+struct CubeSynthesisOptions {
+  int cube_size = 16;                    // C: cube edge in voxels, >= 4, <= half the sample on each axis
+  uint64_t seed = 1;
+  EdgeMode edges = EdgeMode::volumes;
+  float sharpen = 0.0f;                  // unsharp-mask amount (0 = off); keeps each cube's mean
+  int max_iterations = 4;                // synthesis attempts per cube (new random base block each)
+  float error_threshold = 1.0f;          // stop once the normalised cut error is below this
+  bool gradient_normalised_cost = false; // Kwatra cost divided by the gradient magnitudes
+  int colours = 2;                       // colours per axis (k); k^4 cubes
+  int factor_trials = 4;                 // EdgeMode::factor: face volume sets tried
+  int factor_candidates = 12;            // EdgeMode::factor: candidate blocks per face volume
+};
+
+// Synthesised cubes. Texels are float, `channels` interleaved (1 scalar, 3 RGB in [0,1]),
+// cube-major: cube i occupies [i * C^3 * channels, (i + 1) * C^3 * channels), x fastest inside.
+struct CubeSet {
+  int cube_size = 0;
+  int channels = 1;
+  int colours = 2;
+  float value_min = 0.0f, value_max = 1.0f;  // range of the sample (scalar sets map it to 0..255)
+  std::vector<float> texels;
+
+  int cube_count() const { return int(pack::cube_count(uint32_t(colours))); }
+  size_t cube_voxels() const { return size_t(cube_size) * cube_size * cube_size; }
+  const float* cube(int i) const { return texels.data() + size_t(i) * cube_voxels() * channels; }
+  float* cube(int i) { return texels.data() + size_t(i) * cube_voxels() * channels; }
+};
+
+struct CubeReport {
+  double seconds_total = 0, seconds_face_volumes = 0, seconds_edge_volumes = 0, seconds_cubes = 0,
+         seconds_sharpen = 0;
+  int graph_cuts = 0;                     // max-flow problems solved
+  int attempts = 0;                       // cube synthesis attempts, all cubes
+  double cut_error = 0;                   // E_i: mean normalised cut cost per cut voxel pair (kept cubes)
+  double edge_error = 0;                  // E_e: mean normalised mismatch of face volumes along edges
+  double weighted_error = 0;              // E_s = p_i E_i + p_e E_e
+  std::vector<double> cube_cut_error;     // per cube, normalised
+  std::vector<std::array<int64_t, 3>> face_volume_origins;  // axis-major: axis * k + colour
+  std::vector<std::array<int64_t, 3>> edge_volume_origins;  // per line direction x, y, z (volumes mode)
+};
+
+// Synthesises the k^4 cubes from a sample (scalar or RGB). Deterministic for a seed whatever
+// the thread count. Errors: cube size < 4, sample smaller than two cubes on an axis, bad channels.
+Result<CubeSet> synthesize_cubes(const Volume& sample, const CubeSynthesisOptions& options,
+                                 CubeReport* report = nullptr);
+
+// Baseline without quilting: every cube is a random block of the sample.
+Result<CubeSet> naive_cubes(const Volume& sample, int cube_size, int colours, uint64_t seed);
+
+// Unsharp mask inside each cube (3x3x3 box blur), then each cube's mean is restored;
+// RGB is clamped to [0,1].
+void sharpen_cubes(CubeSet& set, float amount);
+
+// A tiling large enough for a texture of `size` voxels at `scale` voxels per cube edge.
+Result<Tiling> tiling_for(std::array<int64_t, 3> size, float scale, uint32_t colours, uint64_t seed);
+
+// Gathers a texture: voxel p lies in cell floor(p / scale); inside the cell it samples the cube
+// trilinearly (clamped to the cube), so scale == cube_size copies texels exactly.
+// Errors: size or scale not positive, tiling too small or of another colour count.
+Result<Volume> compose(const CubeSet& set, const Tiling& tiling, std::array<int64_t, 3> size, float scale);
+
+// Seam ratios of a composed texture with cubes of `cube_voxels` voxels (1.0 = invisible seams).
+// face: mean |difference| (summed over channels) of neighbouring voxels across cube boundary
+//       planes, divided by the same mean for neighbouring voxels inside cubes;
+// edge: the same for the subset of cross-plane pairs next to a cube edge line (where 4 cubes meet).
+struct SeamRatios {
+  double face = 0, edge = 0;
+  double inside_mean = 0, face_mean = 0, edge_mean = 0;
+  int64_t inside_pairs = 0, face_pairs = 0, edge_pairs = 0;
+};
+SeamRatios measure_seams(const Volume& composed, int cube_voxels);
+
+// ---- Graph-cut building block (exposed for tests) ----
+// Per-voxel constraint of a cut between block A (kept) and block B (pasted).
+enum CutConstraint : uint8_t { kCutFree = 0, kCutKeepA = 1, kCutTakeB = 2 };
+struct CutResult {
+  std::vector<uint8_t> take_b;  // per voxel, 1 = comes from B
+  double cost = 0;              // summed seam cost of neighbour pairs with different sources
+  int64_t seam_pairs = 0;       // number of such pairs
+};
+// Min cut (Boykov-Kolmogorov max flow) over a dims[0] x dims[1] x dims[2] block, 6-neighbourhood,
+// cost M(s,t) = |A(s)-B(s)| + |A(t)-B(t)| summed over channels, optionally divided by the
+// gradient magnitudes along the pair's axis (Kwatra et al. 2003).
+CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::array<int, 3> dims, int channels,
+                    std::span<const uint8_t> constraint, bool gradient_normalised);
+
+// ---- Atlas and cube packs ----
+// RGBA8 atlas of 4S x 4S x (sets * L * S) texels, cube placement by pack::atlas_slot (L layers
+// per set, L = pack::atlas_layers(colours)); all sets must share `colours`; cube_size <= slot_size.
+// RGB texels are scaled from [0,1]; scalar texels map [value_min, value_max] to grey; alpha 255.
+// Unused slot texels repeat the cube's border (clamp-to-edge).
+Result<std::vector<uint8_t>> pack_atlas_rgba8(std::span<const CubeSet* const> sets, int slot_size);
+std::array<uint32_t, 3> atlas_dims(int set_count, int slot_size, int colours);
+// Reads set `set` back as an RGB CubeSet (channels 3, values /255) from an atlas of those dims.
+Result<CubeSet> unpack_atlas_set(std::span<const uint8_t> atlas, std::array<uint32_t, 3> dims, int slot_size,
+                                 int colours, int set, int cube_size);
+
+// A cube pack: ATLS (one set), TILE, OBJS (one object with kObjectHasCubes), META (JSON).
+struct CubePack {
+  CubeSet set;           // as unpacked from the atlas (RGB), or exact floats when META holds them
+  Tiling tiling;
+  pack::ObjectParams object{};
+  std::string meta_json;
+};
+// Writes atomically through PackWriter. `meta_json` must be a JSON object; the scalar value range
+// and the channel count are recorded in it so read_cube_pack can restore scalar sets.
+Status write_cube_pack(const std::string& path, const CubeSet& set, const Tiling& tiling,
+                       std::string_view object_name, float render_scale, const std::string& meta_json);
+Result<CubePack> read_cube_pack(const std::string& path);
+
+}  // namespace limner
