@@ -29,6 +29,17 @@ struct SectionShape {
 class SectionData {
  public:
   SectionData() = default;
+  // Copies re-point the view at their own buffer (a defaulted copy would dangle into the source).
+  SectionData(const SectionData& other) { *this = other; }
+  SectionData& operator=(const SectionData& other) {
+    if (this != &other) {
+      owned_ = other.owned_;
+      view_ = other.is_view() ? other.view_ : std::span<const std::byte>(owned_);
+    }
+    return *this;
+  }
+  SectionData(SectionData&&) noexcept = default;  // a moved vector keeps its buffer, so the view stays valid
+  SectionData& operator=(SectionData&&) noexcept = default;
   static SectionData view(std::span<const std::byte> bytes);
   static SectionData owned(std::vector<std::byte> bytes);
   std::span<const std::byte> bytes() const { return view_; }
@@ -122,6 +133,12 @@ class PackStreamWriter {
   ~PackStreamWriter();
   Status add(uint32_t kind, uint32_t id, const SectionShape& shape, std::span<const std::byte> bytes,
              pack::Codec codec = pack::kCodecNone);
+  // A large raw (codec none) section written in pieces: begin, append..., end. The appended
+  // sizes must add up to the size the shape implies (for kElemBytes/kElemStruct: `raw_size`).
+  // All-zero pieces of 64 KiB or more become holes, so a mostly empty pack stays sparse on disk.
+  Status begin(uint32_t kind, uint32_t id, const SectionShape& shape, uint64_t raw_size);
+  Status append(std::span<const std::byte> bytes);
+  Status end();
   Status commit();
 
  private:

@@ -144,7 +144,7 @@ struct ObjectParams {
   uint32_t opacity_tf;        // index of the transfer function in the OTFN section
   uint32_t texture_source;    // 0 baked, 1 cubes_from another pack, 2 flat colour
   uint64_t input_hash;        // hash of the inputs + settings that produced the cubes (rebake reuse)
-  uint8_t reserved[24];
+  uint8_t reserved[40];       // 0; pads the record to 160 bytes
 };
 static_assert(sizeof(ObjectParams) == 160);
 static_assert(offsetof(ObjectParams, name) == 8);

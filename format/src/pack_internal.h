@@ -1,0 +1,65 @@
+// Pieces shared by the pack reader and writers (not part of the public API).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "limner/pack.h"
+#include "limner/pack_format.h"
+#include "limner/result.h"
+
+namespace limner::detail {
+
+constexpr uint64_t align_up(uint64_t v, uint64_t a) { return (v + a - 1) / a * a; }
+
+// "section 2 (SVOL id 0, table entry at byte 1216)"
+std::string describe_section(const pack::SectionEntry& e, size_t index, uint64_t entry_offset);
+
+// Checks what an entry says about itself: codec, element type, rank, dims, channels, sizes, and the
+// kind-specific shape rules of SPEC.md. Returns a reason (without the section prefix) or nothing.
+std::optional<std::string> check_entry_shape(const pack::SectionEntry& e);
+
+// validate(): what the decoded payload of a known kind must satisfy (SPEC.md), and the rules that
+// tie sections together (mask dims = volume dims, objects point at existing atlas sets, ...).
+std::optional<std::string> check_payload(const pack::SectionEntry& e, std::span<const std::byte> data);
+std::optional<std::string> check_across_sections(std::span<const pack::SectionEntry> entries,
+                                                 std::span<const std::byte> objects);
+
+// Fills an entry from a shape (offset, sizes and checksum are left to the caller).
+pack::SectionEntry entry_from_shape(uint32_t kind, uint32_t id, const SectionShape& shape, pack::Codec codec);
+
+// Compresses `bytes` as one zstd frame with its content size.
+Result<std::vector<std::byte>> zstd_compress(std::span<const std::byte> bytes, int level);
+
+// The 128-byte header for a pack whose table holds `count` entries at `table_offset`.
+pack::FileHeader make_header(uint64_t table_offset, uint32_t count, uint64_t required_features,
+                             uint64_t table_checksum);
+
+// Header checksum: bytes [0,120) and, for a newer minor with a larger header, [128, header_size).
+uint64_t header_checksum(std::span<const std::byte> header_bytes);
+
+// Atomic output: a temporary file beside the target, renamed over it once complete and synced.
+class TempFile {
+ public:
+  static Result<TempFile> create(const std::string& target);
+  TempFile(TempFile&& o) noexcept;
+  TempFile& operator=(TempFile&& o) noexcept;
+  ~TempFile();  // removes the temporary file unless committed
+
+  Status write_at(uint64_t offset, std::span<const std::byte> bytes);
+  Status set_size(uint64_t size);
+  Status commit();  // fsync, close, rename, fsync the directory
+  const std::string& temp_path() const { return temp_path_; }
+
+ private:
+  TempFile(std::string target, std::string temp, int fd) : target_(std::move(target)), temp_path_(std::move(temp)), fd_(fd) {}
+  void discard();
+  std::string target_;
+  std::string temp_path_;
+  int fd_ = -1;
+};
+
+}  // namespace limner::detail
