@@ -84,7 +84,12 @@ struct TransferOptions {
   float weight_power = 4.0f;  // q(D) = 1 / (D^p + weight_epsilon); p = 2, 4, 8 are fast paths
   float weight_epsilon = 1e-6f;
   bool progress = false;      // progress bar on stderr when it is a terminal
+  // Scalar sources: the output colour is a function of the scalar alone, so it is tabulated at
+  // kScalarLookupSize values and interpolated linearly (false = evaluate Eq. 2/3 per voxel).
+  bool scalar_lookup_table = true;
+  FitOptions fit;             // bins, EM limits; its threshold and max_clusters are set from above
 };
+inline constexpr int kScalarLookupSize = 4096;
 
 struct TransferReport {
   TransferOptions::Method method = TransferOptions::Method::clusters;

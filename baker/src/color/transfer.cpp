@@ -1,0 +1,281 @@
+// Per-voxel colour transfer (paper Eq. 2, 3) and the Reinhard global baseline.
+// Each source cluster i contributes c_i = a_i * c_v + b_i per channel (a = sigma_e / sigma_s,
+// b = mean_e - a * mean_s, precomputed), blended by q(D_i) = 1 / (D_i^p + eps) where D_i is the
+// distance to the cluster centre with each channel divided by the source's value range.
+// Scalar sources are luminance-only: c_v = [l, l, l] with l the l-alpha-beta luminance of the grey
+// [c, c, c], c normalised to [0,1] over the region; D_i = |l - mean_i| / V_l (paper 3.2).
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "limner/color_transfer.h"
+#include "limner/progress.h"
+
+namespace limner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct ClusterTransform {
+  float mean[3];
+  float a[3], b[3];
+};
+
+struct TransferModel {
+  std::vector<ClusterTransform> clusters;
+  float inv_range[3] = {1, 1, 1};
+  bool luminance_only = false;
+  int power_kind = 0;  // 1: p=2, 2: p=4, 3: p=8, 0: general pow
+  float half_power = 2;
+  float epsilon = 1e-6f;
+};
+
+inline float weight_of(const TransferModel& m, float d2) {
+  switch (m.power_kind) {
+    case 1: return 1.0f / (d2 + m.epsilon);
+    case 2: return 1.0f / (d2 * d2 + m.epsilon);
+    case 3: { const float d4 = d2 * d2; return 1.0f / (d4 * d4 + m.epsilon); }
+    default: return 1.0f / (std::pow(d2, m.half_power) + m.epsilon);
+  }
+}
+
+// Eq. 2 and 3 for one l-alpha-beta colour.
+inline Lab apply_model(const TransferModel& m, const float c[3]) {
+  if (m.clusters.size() == 1) {
+    const auto& t = m.clusters[0];
+    return {t.a[0] * c[0] + t.b[0], t.a[1] * c[1] + t.b[1], t.a[2] * c[2] + t.b[2]};
+  }
+  float total = 0, acc[3] = {0, 0, 0};
+  for (const auto& t : m.clusters) {
+    float d2;
+    if (m.luminance_only) {
+      const float d = (c[0] - t.mean[0]) * m.inv_range[0];
+      d2 = d * d;
+    } else {
+      const float d0 = (c[0] - t.mean[0]) * m.inv_range[0], d1 = (c[1] - t.mean[1]) * m.inv_range[1],
+                  d2c = (c[2] - t.mean[2]) * m.inv_range[2];
+      d2 = d0 * d0 + d1 * d1 + d2c * d2c;
+    }
+    const float q = weight_of(m, d2);
+    total += q;
+    for (int j = 0; j < 3; ++j) acc[j] += q * (t.a[j] * c[j] + t.b[j]);
+  }
+  const float inv = 1.0f / total;
+  return {acc[0] * inv, acc[1] * inv, acc[2] * inv};
+}
+
+inline std::array<float, 3> to_display(const Lab& lab) {
+  std::array<float, 3> rgb = lab_to_rgb(lab);
+  for (float& v : rgb) v = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;
+  return rgb;
+}
+
+inline float grey_luminance(float c) { return rgb_to_lab({c, c, c})[0]; }
+
+TransferModel build_model(const ColorFit& source, const ColorFit& example, const std::vector<int>& to_example,
+                          const TransferOptions& options, bool luminance_only) {
+  TransferModel m;
+  m.luminance_only = luminance_only;
+  for (int j = 0; j < 3; ++j) m.inv_range[j] = 1.0f / std::max(source.range_max[j] - source.range_min[j], 1e-6f);
+  const float p = options.weight_power;
+  m.power_kind = p == 2.0f ? 1 : p == 4.0f ? 2 : p == 8.0f ? 3 : 0;
+  m.half_power = 0.5f * p;
+  m.epsilon = options.weight_epsilon;
+  for (size_t i = 0; i < source.clusters.size(); ++i) {
+    const ColorCluster& s = source.clusters[i];
+    const ColorCluster& e = example.clusters[to_example[i]];
+    ClusterTransform t;
+    for (int j = 0; j < 3; ++j) {
+      t.mean[j] = s.mean[j];
+      t.a[j] = e.sigma[j] / std::max(s.sigma[j], 1e-12f);
+      t.b[j] = e.mean[j] - t.a[j] * s.mean[j];
+    }
+    m.clusters.push_back(t);
+  }
+  return m;
+}
+
+std::string voxel_text(const VolumeGrid& g, int64_t index) {
+  const int64_t x = index % g.dims[0], y = (index / g.dims[0]) % g.dims[1], z = index / (g.dims[0] * g.dims[1]);
+  char text[80];
+  std::snprintf(text, sizeof text, "(%lld,%lld,%lld)", static_cast<long long>(x), static_cast<long long>(y),
+                static_cast<long long>(z));
+  return text;
+}
+
+}  // namespace
+
+Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> source_region, const Image& example,
+                               const TransferOptions& options, TransferReport* report) {
+  const auto start = Clock::now();
+  if (!(options.threshold > 0.0f && options.threshold < 1.0f))
+    return make_error(Errc::invalid_argument, "threshold must lie strictly between 0 and 1 (got " +
+                                                  std::to_string(options.threshold) + ")");
+  if (!(options.weight_power > 0.0f) || !(options.weight_epsilon > 0.0f))
+    return make_error(Errc::invalid_argument, "weight power and epsilon must be positive");
+  if (source.channels != 1 && source.channels != 3)
+    return make_error(Errc::invalid_argument, "source must have 1 (scalar) or 3 (RGB) channels");
+  const int64_t voxels = source.grid.voxel_count();
+  if (source.data.size() != static_cast<size_t>(voxels * source.channels))
+    return make_error(Errc::invalid_argument, "source data size does not match its dims");
+  if (!source_region.empty() && source_region.size() != static_cast<size_t>(voxels))
+    return make_error(Errc::invalid_argument, "source region mask does not match the source dims");
+  const size_t pixels = static_cast<size_t>(example.width) * static_cast<size_t>(example.height);
+  if (example.rgb.size() != pixels * 3 || (!example.mask.empty() && example.mask.size() != pixels))
+    return make_error(Errc::invalid_argument, "example image data does not match its size");
+  auto inside = [&](int64_t i) { return source_region.empty() || source_region[static_cast<size_t>(i)] != 0; };
+  const int ch = source.channels;
+
+  // Source region: finite check, scalar range.
+  int64_t region_voxels = 0;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (int64_t i = 0; i < voxels; ++i) {
+    if (!inside(i)) continue;
+    ++region_voxels;
+    for (int j = 0; j < ch; ++j) {
+      const float v = source.data[static_cast<size_t>(i * ch + j)];
+      if (!std::isfinite(v))
+        return make_error(Errc::bad_input, std::string("source has a ") + (std::isnan(v) ? "NaN" : "infinite") +
+                                               " voxel at " + voxel_text(source.grid, i));
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+  }
+  if (region_voxels == 0) return make_error(Errc::bad_input, "source region is empty");
+
+  // Example region in l-alpha-beta.
+  std::vector<float> example_lab;
+  example_lab.reserve(pixels * 3);
+  for (size_t p = 0; p < pixels; ++p) {
+    if (!example.mask.empty() && example.mask[p] == 0) continue;
+    const float* c = &example.rgb[p * 3];
+    if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]))
+      return make_error(Errc::bad_input, "example has a NaN or infinite pixel at (" +
+                                             std::to_string(p % example.width) + "," + std::to_string(p / example.width) + ")");
+    const Lab lab = rgb_to_lab({c[0], c[1], c[2]});
+    example_lab.insert(example_lab.end(), lab.begin(), lab.end());
+  }
+  const int64_t example_count = static_cast<int64_t>(example_lab.size() / 3);
+  if (example_count == 0) return make_error(Errc::bad_input, "example region is empty (mask selects no pixels)");
+  {
+    double max_sigma = 0;
+    for (int j = 0; j < 3; ++j) {
+      double s = 0, s2 = 0;
+      for (int64_t i = 0; i < example_count; ++i) s += example_lab[i * 3 + j], s2 += double(example_lab[i * 3 + j]) * example_lab[i * 3 + j];
+      const double mean = s / example_count;
+      max_sigma = std::max(max_sigma, std::sqrt(std::max(0.0, s2 / example_count - mean * mean)));
+    }
+    if (max_sigma < 1e-4) return make_error(Errc::bad_input, "example has no colour variance (its region is one flat colour)");
+  }
+
+  // Source samples: luminance of normalised grey for scalars, l-alpha-beta for colour.
+  const bool scalar = ch == 1;
+  const float scalar_scale = hi > lo ? 1.0f / (hi - lo) : 0.0f;
+  auto normalised = [&](float v) { return hi > lo ? (v - lo) * scalar_scale : 0.5f; };
+  const int sample_ch = scalar ? 1 : 3;
+  std::vector<int64_t> region_index;
+  region_index.reserve(static_cast<size_t>(region_voxels));
+  for (int64_t i = 0; i < voxels; ++i)
+    if (inside(i)) region_index.push_back(i);
+  std::vector<float> source_samples(static_cast<size_t>(region_voxels) * sample_ch);
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, region_voxels, 8192), [&](const tbb::blocked_range<int64_t>& r) {
+    for (int64_t k = r.begin(); k != r.end(); ++k) {
+      const int64_t i = region_index[static_cast<size_t>(k)];
+      if (scalar) {
+        source_samples[static_cast<size_t>(k)] = grey_luminance(normalised(source.data[static_cast<size_t>(i)]));
+      } else {
+        const float* c = &source.data[static_cast<size_t>(i * 3)];
+        const Lab lab = rgb_to_lab({c[0], c[1], c[2]});
+        for (int j = 0; j < 3; ++j) source_samples[static_cast<size_t>(k * 3 + j)] = lab[j];
+      }
+    }
+  });
+
+  // Clustering: the example first, then the source with at least as many clusters.
+  FitOptions fit = options.fit;
+  fit.threshold = options.threshold;
+  const bool reinhard = options.method == TransferOptions::Method::reinhard;
+  fit.max_clusters = reinhard ? 1 : options.max_clusters;
+  fit.min_clusters = 1;
+  auto example_fit = fit_clusters(example_lab, 3, fit);
+  if (!example_fit) return std::move(example_fit).error();
+  fit.min_clusters = static_cast<int>(example_fit->clusters.size());
+  fit.max_clusters = std::max(fit.max_clusters, fit.min_clusters);
+  auto source_fit = fit_clusters(source_samples, sample_ch, fit);
+  if (!source_fit) return std::move(source_fit).error();
+  std::vector<float> source_areas, example_areas;
+  for (const auto& c : source_fit->clusters) source_areas.push_back(c.area);
+  for (const auto& c : example_fit->clusters) example_areas.push_back(c.area);
+  auto mapping = map_clusters(source_areas, example_areas, source_fit->clusters);
+  if (!mapping) return std::move(mapping).error();
+  const TransferModel model = build_model(*source_fit, *example_fit, mapping->source_to_example, options, scalar);
+  const double fit_seconds = seconds_since(start);
+
+  // Transfer.
+  const auto transfer_start = Clock::now();
+  Volume out;
+  out.grid = source.grid;
+  out.channels = 3;
+  out.stored_type = VoxelType::rgb8;
+  out.data.assign(static_cast<size_t>(voxels) * 3, 0.0f);
+  std::vector<float> table;
+  const bool use_table = scalar && options.scalar_lookup_table;
+  if (use_table) {
+    table.resize(static_cast<size_t>(kScalarLookupSize) * 3);
+    tbb::parallel_for(0, kScalarLookupSize, [&](int t) {
+      const float l = grey_luminance(static_cast<float>(t) / (kScalarLookupSize - 1));
+      const float c[3] = {l, l, l};
+      const auto rgb = to_display(apply_model(model, c));
+      for (int j = 0; j < 3; ++j) table[static_cast<size_t>(t) * 3 + j] = rgb[j];
+    });
+  }
+  Progress progress("colour transfer", voxels, options.progress);
+  constexpr int64_t kGrain = 16384;
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, voxels, kGrain), [&](const tbb::blocked_range<int64_t>& r) {
+    float* dst = out.data.data();
+    for (int64_t i = r.begin(); i != r.end(); ++i) {
+      if (!inside(i)) continue;
+      std::array<float, 3> rgb;
+      if (use_table) {
+        const float x = std::clamp(normalised(source.data[static_cast<size_t>(i)]), 0.0f, 1.0f) * (kScalarLookupSize - 1);
+        const int t = std::min(static_cast<int>(x), kScalarLookupSize - 2);
+        const float f = x - static_cast<float>(t);
+        const float* a = &table[static_cast<size_t>(t) * 3];
+        for (int j = 0; j < 3; ++j) rgb[j] = a[j] + f * (a[j + 3] - a[j]);
+      } else if (scalar) {
+        const float l = grey_luminance(normalised(source.data[static_cast<size_t>(i)]));
+        const float c[3] = {l, l, l};
+        rgb = to_display(apply_model(model, c));
+      } else {
+        const float* s = &source.data[static_cast<size_t>(i * 3)];
+        const Lab lab = rgb_to_lab({s[0], s[1], s[2]});
+        rgb = to_display(apply_model(model, lab.data()));
+      }
+      dst[i * 3] = rgb[0], dst[i * 3 + 1] = rgb[1], dst[i * 3 + 2] = rgb[2];
+    }
+    progress.advance(static_cast<int64_t>(r.size()));
+  });
+  progress.finish();
+
+  if (report) {
+    report->method = options.method;
+    report->source = std::move(*source_fit);
+    report->example = std::move(*example_fit);
+    report->mapping = std::move(*mapping);
+    report->source_is_scalar = scalar;
+    report->source_scalar_min = scalar ? lo : 0;
+    report->source_scalar_max = scalar ? hi : 0;
+    report->region_voxels = region_voxels;
+    report->example_pixels = example_count;
+    report->fit_seconds = fit_seconds;
+    report->transfer_seconds = seconds_since(transfer_start);
+  }
+  return out;
+}
+
+}  // namespace limner
