@@ -88,8 +88,10 @@ Result<Volume> compose(const CubeSet& set, const Tiling& tiling, std::array<int6
 
 // Seam ratios of a composed texture with cubes of `cube_voxels` voxels (1.0 = invisible seams).
 // face: mean |difference| (summed over channels) of neighbouring voxels across cube boundary
-//       planes, divided by the same mean for neighbouring voxels inside cubes;
-// edge: the same for the subset of cross-plane pairs next to a cube edge line (where 4 cubes meet).
+//       planes (pairs next to an edge line excluded), divided by the same mean for neighbouring
+//       voxels inside cubes;
+// edge: the same for the cross-plane pairs next to a cube edge line (where 4 cubes meet), i.e.
+//       whose voxels also touch a boundary plane of another axis.
 struct SeamRatios {
   double face = 0, edge = 0;
   double inside_mean = 0, face_mean = 0, edge_mean = 0;
@@ -99,10 +101,11 @@ SeamRatios measure_seams(const Volume& composed, int cube_voxels);
 
 // ---- Graph-cut building block (exposed for tests) ----
 // Per-voxel constraint of a cut between block A (kept) and block B (pasted).
-enum CutConstraint : uint8_t { kCutFree = 0, kCutKeepA = 1, kCutTakeB = 2 };
+// kCutIgnore: keeps A and its pairs cost nothing (the voxel is overwritten later anyway).
+enum CutConstraint : uint8_t { kCutFree = 0, kCutKeepA = 1, kCutTakeB = 2, kCutIgnore = 3 };
 struct CutResult {
   std::vector<uint8_t> take_b;  // per voxel, 1 = comes from B
-  double cost = 0;              // summed seam cost of neighbour pairs with different sources
+  double cost = 0;              // summed plain Kwatra cost of neighbour pairs with different sources
   int64_t seam_pairs = 0;       // number of such pairs
 };
 // Min cut (Boykov-Kolmogorov max flow) over a dims[0] x dims[1] x dims[2] block, 6-neighbourhood,

@@ -1,0 +1,167 @@
+// Composition of textures from a cube set and a tiling (gather), and the seam ratio metric.
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "limner/cubes.h"
+
+namespace limner {
+
+Result<Tiling> tiling_for(std::array<int64_t, 3> size, float scale, uint32_t colours, uint64_t seed) {
+  if (!(scale > 0.0f) || !std::isfinite(scale))
+    return make_error(Errc::invalid_argument, "render scale must be positive, got " + std::to_string(scale));
+  std::array<uint32_t, 3> dims{};
+  for (size_t a = 0; a < 3; ++a) {
+    if (size[a] <= 0)
+      return make_error(Errc::invalid_argument, "texture size must be positive on every axis, got " +
+                                                    std::to_string(size[0]) + "," + std::to_string(size[1]) + "," +
+                                                    std::to_string(size[2]));
+    const double cells = std::ceil(double(size[a]) / double(scale));
+    if (cells > 65535.0) return make_error(Errc::invalid_argument, "texture needs more than 65535 cubes on an axis");
+    dims[a] = uint32_t(cells);
+  }
+  return make_tiling(dims, colours, seed);
+}
+
+Result<Volume> compose(const CubeSet& set, const Tiling& tiling, std::array<int64_t, 3> size, float scale) {
+  if (!(scale > 0.0f) || !std::isfinite(scale))
+    return make_error(Errc::invalid_argument, "render scale must be positive, got " + std::to_string(scale));
+  const int C = set.cube_size, ch = set.channels;
+  if (C <= 0 || (ch != 1 && ch != 3) || set.texels.size() != set.cube_voxels() * size_t(ch) * size_t(set.cube_count()))
+    return make_error(Errc::invalid_argument, "cube set is empty or inconsistent");
+  if (tiling.colours != uint32_t(set.colours))
+    return make_error(Errc::invalid_argument, "tiling has " + std::to_string(tiling.colours) +
+                                                  " colours per axis, cube set " + std::to_string(set.colours));
+  if (tiling.cells.size() != tiling.cell_count()) return make_error(Errc::invalid_argument, "tiling is inconsistent");
+  for (size_t a = 0; a < 3; ++a) {
+    if (size[a] <= 0) return make_error(Errc::invalid_argument, "texture size must be positive on every axis");
+    const double need = std::ceil(double(size[a]) / double(scale));
+    if (need > double(tiling.dims[a]))
+      return make_error(Errc::invalid_argument, "tiling has " + std::to_string(tiling.dims[a]) + " cells on axis " +
+                                                    std::to_string(a) + ", the texture needs " +
+                                                    std::to_string(int64_t(need)));
+  }
+  const uint32_t ncubes = uint32_t(set.cube_count());
+  for (uint16_t c : tiling.cells)
+    if (c >= ncubes) return make_error(Errc::invalid_argument, "tiling refers to cube " + std::to_string(c));
+
+  Volume out;
+  out.grid.dims = size;
+  out.channels = ch;
+  out.stored_type = ch == 3 ? VoxelType::rgb8 : VoxelType::f32;
+  out.data.resize(size_t(size[0]) * size_t(size[1]) * size_t(size[2]) * size_t(ch));
+  const int64_t X = size[0], Y = size[1];
+  const size_t cv = set.cube_voxels();
+  const bool exact = double(scale) == double(C);
+
+  tbb::parallel_for(int64_t(0), size[2], [&](int64_t z) {
+    for (int64_t y = 0; y < Y; ++y) {
+      float* row = out.data.data() + size_t((z * Y + y) * X) * ch;
+      if (exact) {
+        const uint32_t cz = uint32_t(z / C), cy = uint32_t(y / C);
+        const int lz = int(z % C), ly = int(y % C);
+        for (int64_t x = 0; x < X;) {
+          const uint32_t cx = uint32_t(x / C);
+          const int lx = int(x % C);
+          const int64_t run = std::min<int64_t>(C - lx, X - x);
+          const float* src = set.texels.data() + (size_t(tiling.at(cx, cy, cz)) * cv + size_t((lz * C + ly) * C + lx)) * ch;
+          std::memcpy(row + size_t(x) * ch, src, size_t(run) * ch * sizeof(float));
+          x += run;
+        }
+        continue;
+      }
+      // Scaled: position inside the cell in texels, trilinear within the cube (clamped to it).
+      auto locate = [&](int64_t p, uint32_t& cell, int& i0, int& i1, float& f) {
+        const double q = (double(p) + 0.5) / double(scale);
+        cell = uint32_t(std::floor(q));
+        double u = (q - cell) * C - 0.5;
+        u = std::clamp(u, 0.0, double(C - 1));
+        i0 = int(u);
+        i1 = std::min(i0 + 1, C - 1);
+        f = float(u - i0);
+      };
+      uint32_t cy, cz;
+      int y0, y1, z0, z1;
+      float fy, fz;
+      locate(y, cy, y0, y1, fy);
+      locate(z, cz, z0, z1, fz);
+      for (int64_t x = 0; x < X; ++x) {
+        uint32_t cx;
+        int x0, x1;
+        float fx;
+        locate(x, cx, x0, x1, fx);
+        const float* cube = set.cube(tiling.at(cx, cy, cz));
+        auto at = [&](int xx, int yy, int zz, int k) { return cube[size_t((zz * C + yy) * C + xx) * ch + k]; };
+        for (int k = 0; k < ch; ++k) {
+          const float c00 = at(x0, y0, z0, k) * (1 - fx) + at(x1, y0, z0, k) * fx;
+          const float c10 = at(x0, y1, z0, k) * (1 - fx) + at(x1, y1, z0, k) * fx;
+          const float c01 = at(x0, y0, z1, k) * (1 - fx) + at(x1, y0, z1, k) * fx;
+          const float c11 = at(x0, y1, z1, k) * (1 - fx) + at(x1, y1, z1, k) * fx;
+          const float c0 = c00 * (1 - fy) + c10 * fy, c1 = c01 * (1 - fy) + c11 * fy;
+          row[size_t(x) * ch + k] = c0 * (1 - fz) + c1 * fz;
+        }
+      }
+    }
+  });
+  return out;
+}
+
+SeamRatios measure_seams(const Volume& v, int cv) {
+  SeamRatios r;
+  const int64_t X = v.grid.dims[0], Y = v.grid.dims[1], Z = v.grid.dims[2];
+  const int ch = v.channels;
+  if (cv <= 0 || X <= 0 || Y <= 0 || Z <= 0 || v.data.size() < size_t(X * Y * Z) * size_t(ch)) return r;
+  struct Acc {
+    double sum[3] = {0, 0, 0};  // inside, face, edge
+    int64_t n[3] = {0, 0, 0};
+  };
+  std::vector<Acc> per_z(static_cast<size_t>(Z));
+  const int64_t dims[3] = {X, Y, Z};
+  tbb::parallel_for(int64_t(0), Z, [&](int64_t z) {
+    Acc acc;
+    for (int64_t y = 0; y < Y; ++y)
+      for (int64_t x = 0; x < X; ++x) {
+        const int64_t p[3] = {x, y, z};
+        const float* s = v.data.data() + size_t((z * Y + y) * X + x) * ch;
+        // next to a boundary plane of axis b that has cubes on both sides
+        auto near_plane = [&](int b) {
+          const int64_t m = p[b] % cv;
+          return (m == 0 && p[b] > 0) || (m == cv - 1 && p[b] + 1 < dims[b]);
+        };
+        for (int a = 0; a < 3; ++a) {
+          if (p[a] + 1 >= dims[a]) continue;
+          const size_t stride = a == 0 ? 1 : a == 1 ? size_t(X) : size_t(X * Y);
+          const float* t = s + stride * ch;
+          float d = 0;
+          for (int k = 0; k < ch; ++k) d += std::fabs(t[k] - s[k]);
+          int cls = 0;
+          if ((p[a] + 1) % cv == 0) cls = near_plane((a + 1) % 3) || near_plane((a + 2) % 3) ? 2 : 1;
+          acc.sum[cls] += d;
+          ++acc.n[cls];
+        }
+      }
+    per_z[size_t(z)] = acc;
+  });
+  Acc total;
+  for (const Acc& a : per_z)
+    for (int c = 0; c < 3; ++c) {
+      total.sum[c] += a.sum[c];
+      total.n[c] += a.n[c];
+    }
+  r.inside_pairs = total.n[0];
+  r.face_pairs = total.n[1];
+  r.edge_pairs = total.n[2];
+  r.inside_mean = total.n[0] ? total.sum[0] / double(total.n[0]) : 0;
+  r.face_mean = total.n[1] ? total.sum[1] / double(total.n[1]) : 0;
+  r.edge_mean = total.n[2] ? total.sum[2] / double(total.n[2]) : 0;
+  if (r.inside_mean > 0) {
+    r.face = r.face_mean / r.inside_mean;
+    r.edge = r.edge_mean / r.inside_mean;
+  }
+  return r;
+}
+
+}  // namespace limner
