@@ -1,16 +1,320 @@
-// Scaffolding until the info subcommand lands: refuses clearly.
+// limner-play info / validate: what a pack holds, and whether it is sound.
+//
+// Exit codes (validate and info): 0 sound, 3 unreadable file, 4 malformed pack,
+// 5 newer format version or unsupported required feature, 6 out of memory.
+#include <cinttypes>
 #include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
 
+#include "limner/pack.h"
 #include "play_common.h"
 
 namespace limner::play {
 
+namespace {
+
+using nlohmann::json;
+
+constexpr int kExitUnreadable = 3;
+constexpr int kExitMalformed = 4;
+constexpr int kExitNewer = 5;
+constexpr int kExitOutOfMemory = 6;
+
+int exit_code_for(Errc e) {
+  switch (e) {
+    case Errc::ok: return 0;
+    case Errc::io_error: return kExitUnreadable;
+    case Errc::unsupported_version:
+    case Errc::unsupported_feature: return kExitNewer;
+    case Errc::out_of_memory: return kExitOutOfMemory;
+    default: return kExitMalformed;
+  }
+}
+
+std::string hex64(uint64_t v) {
+  char buf[20];
+  std::snprintf(buf, sizeof(buf), "%016" PRIx64, v);
+  return buf;
+}
+
+const char* codec_name(uint8_t c) { return c == pack::kCodecNone ? "none" : c == pack::kCodecZstd ? "zstd" : "unknown"; }
+
+const char* element_name(uint8_t t) {
+  static constexpr const char* kNames[] = {"bytes", "u8", "u16", "u32", "i16", "i32", "f32", "struct"};
+  return t <= pack::kElemStruct ? kNames[t] : "unknown";
+}
+
+std::string dump(const json& j, int indent = 2) { return j.dump(indent, ' ', false, json::error_handler_t::replace); }
+
+json features_json(uint64_t bits) {
+  json names = json::array();
+  if (bits & pack::kFeatureZstd) names.push_back("zstd");
+  if (uint64_t rest = bits & ~pack::kKnownFeatures) names.push_back("0x" + hex64(rest));
+  return names;
+}
+
+json section_json(const pack::SectionEntry& e, size_t index) {
+  json dims = json::array();
+  for (int i = 0; i < e.rank && i < 4; ++i) dims.push_back(e.dims[i]);
+  return json{{"index", index},
+              {"kind", fourcc_string(e.kind)},
+              {"id", e.id},
+              {"codec", codec_name(e.codec)},
+              {"element_type", element_name(e.element_type)},
+              {"channels", e.channels},
+              {"dims", dims},
+              {"spacing", {e.spacing[0], e.spacing[1], e.spacing[2]}},
+              {"value_range", {e.value_range[0], e.value_range[1]}},
+              {"params", {e.params[0], e.params[1], e.params[2], e.params[3], e.params[4], e.params[5]}},
+              {"offset", e.offset},
+              {"stored_size", e.stored_size},
+              {"raw_size", e.raw_size},
+              {"checksum", hex64(e.checksum)}};
+}
+
+json cube_json(uint32_t index, uint32_t colours) {
+  const pack::CubeFaces f = pack::cube_faces(index, colours);
+  return json{{"index", index}, {"-x", f.neg_x}, {"+x", f.pos_x}, {"-y", f.neg_y},
+              {"+y", f.pos_y},  {"-z", f.neg_z}, {"+z", f.pos_z}};
+}
+
+// Counts neighbouring faces that do not match (SPEC.md, TILE validity).
+uint64_t tiling_mismatches(const pack::SectionEntry& e, std::span<const std::byte> data) {
+  const uint32_t k = e.params[pack::kTilingColours];
+  const uint64_t tx = e.dims[0], ty = e.dims[1], tz = e.dims[2];
+  const bool wide = e.element_type == pack::kElemU16;
+  auto at = [&](uint64_t i, uint64_t j, uint64_t l) -> uint32_t {
+    const uint64_t n = i + tx * (j + ty * l);
+    if (wide) {
+      uint16_t v;
+      std::memcpy(&v, data.data() + 2 * n, 2);
+      return v;
+    }
+    return std::to_integer<uint32_t>(data[n]);
+  };
+  uint64_t bad = 0;
+  for (uint64_t l = 0; l < tz; ++l)
+    for (uint64_t j = 0; j < ty; ++j)
+      for (uint64_t i = 0; i < tx; ++i) {
+        const pack::CubeFaces f = pack::cube_faces(at(i, j, l), k);
+        if (i + 1 < tx && f.pos_x != pack::cube_faces(at(i + 1, j, l), k).neg_x) ++bad;
+        if (j + 1 < ty && f.pos_y != pack::cube_faces(at(i, j + 1, l), k).neg_y) ++bad;
+        if (l + 1 < tz && f.pos_z != pack::cube_faces(at(i, j, l + 1), k).neg_z) ++bad;
+      }
+  return bad;
+}
+
+// Builds the whole description; fails only if a section needed for it cannot be decoded.
+Result<json> describe(const PackReader& reader) {
+  const pack::FileHeader& h = reader.header();
+  json out{{"path", reader.path()},
+           {"format_version", std::to_string(h.version_major) + "." + std::to_string(h.version_minor)},
+           {"version_major", h.version_major},
+           {"version_minor", h.version_minor},
+           {"file_size", h.file_size},
+           {"header_size", h.header_size},
+           {"entry_size", h.entry_size},
+           {"section_count", h.section_count},
+           {"table_offset", h.table_offset},
+           {"required_features", features_json(h.required_features)},
+           {"optional_features", features_json(h.optional_features)}};
+  json sections = json::array();
+  for (size_t i = 0; i < reader.sections().size(); ++i) sections.push_back(section_json(reader.sections()[i], i));
+  out["sections"] = sections;
+
+  uint32_t colours = 2;
+  if (const auto* atlas = reader.find(pack::kKindAtlas)) {
+    out["atlas"] = {{"slot_size", atlas->params[pack::kAtlasSlotSize]},
+                    {"sets", atlas->params[pack::kAtlasSetCount]},
+                    {"colours", atlas->params[pack::kAtlasColours]},
+                    {"layers_per_set", atlas->params[pack::kAtlasLayersPerSet]},
+                    {"dims", {atlas->dims[0], atlas->dims[1], atlas->dims[2]}}};
+    colours = atlas->params[pack::kAtlasColours];
+  }
+  if (const auto* tiling = reader.find(pack::kKindTiling)) {
+    colours = tiling->params[pack::kTilingColours];
+    auto data = reader.read(*tiling);
+    if (!data) return std::move(data).error();
+    out["tiling"] = {{"dims", {tiling->dims[0], tiling->dims[1], tiling->dims[2]}},
+                     {"colours", colours},
+                     {"cube_count", pack::cube_count(colours)},
+                     {"seed", tiling->params[pack::kTilingSeed]},
+                     {"mismatched_faces", tiling_mismatches(*tiling, data->bytes())}};
+  }
+  json cubes = json::array();
+  for (uint32_t i = 0; i < pack::cube_count(colours); ++i) cubes.push_back(cube_json(i, colours));
+  out["cube_faces"] = {{"colours", colours}, {"cubes", cubes}};
+
+  if (const auto* objs = reader.find(pack::kKindObjects)) {
+    auto data = reader.read(*objs);
+    if (!data) return std::move(data).error();
+    json objects = json::array();
+    const size_t count = objs->dims[0];
+    const size_t record = count ? data->size() / count : 0;
+    for (size_t i = 0; i < count && record >= sizeof(pack::ObjectParams); ++i) {
+      pack::ObjectParams o;
+      std::memcpy(&o, data->bytes().data() + i * record, sizeof(o));
+      objects.push_back({{"label", o.label},
+                         {"name", std::string(o.name, strnlen(o.name, sizeof(o.name)))},
+                         {"flags", o.flags},
+                         {"visible", bool(o.flags & pack::kObjectVisible)},
+                         {"by_value_range", bool(o.flags & pack::kObjectByValueRange)},
+                         {"has_cubes", bool(o.flags & pack::kObjectHasCubes)},
+                         {"value_range", {o.value_min, o.value_max}},
+                         {"render_scale", o.render_scale},
+                         {"ambient", o.ambient},
+                         {"diffuse", o.diffuse},
+                         {"opacity", o.opacity},
+                         {"silhouette_rgb", {o.silhouette_rgb[0], o.silhouette_rgb[1], o.silhouette_rgb[2]}},
+                         {"silhouette_strength", o.silhouette_strength},
+                         {"atlas_set", o.atlas_set},
+                         {"cube_size", o.cube_size},
+                         {"opacity_tf", o.opacity_tf},
+                         {"texture_source", o.texture_source},
+                         {"input_hash", hex64(o.input_hash)}});
+    }
+    out["objects"] = objects;
+  }
+  if (const auto* meta = reader.find(pack::kKindMeta)) {
+    auto data = reader.read(*meta);
+    if (!data) return std::move(data).error();
+    const auto* p = reinterpret_cast<const char*>(data->data());
+    json parsed = json::parse(p, p + data->size(), nullptr, false);
+    if (parsed.is_discarded())
+      out["meta_error"] = "META is not valid JSON";
+    else
+      out["meta"] = parsed;
+  }
+  return out;
+}
+
+void print_human(const json& d) {
+  std::printf("%s: Limner pack, format %s, %s bytes, %s sections\n", d["path"].get<std::string>().c_str(),
+              d["format_version"].get<std::string>().c_str(), d["file_size"].dump().c_str(),
+              d["section_count"].dump().c_str());
+  std::printf("required features: %s   optional features: %s\n", d["required_features"].dump().c_str(),
+              d["optional_features"].dump().c_str());
+  std::printf("\n  #  kind  id  codec  type    ch  dims                      stored        raw           checksum\n");
+  for (const auto& s : d["sections"]) {
+    std::string dims;
+    for (const auto& v : s["dims"]) {
+      if (!dims.empty()) dims.push_back('x');
+      dims.append(v.dump());
+    }
+    std::printf("%3s  %-4s %3s  %-5s  %-6s  %2s  %-24s  %-12s  %-12s  %s\n", s["index"].dump().c_str(),
+                s["kind"].get<std::string>().c_str(), s["id"].dump().c_str(), s["codec"].get<std::string>().c_str(),
+                s["element_type"].get<std::string>().c_str(), s["channels"].dump().c_str(), dims.c_str(),
+                s["stored_size"].dump().c_str(), s["raw_size"].dump().c_str(), s["checksum"].get<std::string>().c_str());
+  }
+  if (d.contains("atlas")) {
+    const auto& a = d["atlas"];
+    std::printf("\natlas: slot size %s, %s sets, %s colours per axis, %s layers per set\n", a["slot_size"].dump().c_str(),
+                a["sets"].dump().c_str(), a["colours"].dump().c_str(), a["layers_per_set"].dump().c_str());
+  }
+  if (d.contains("tiling")) {
+    const auto& t = d["tiling"];
+    std::printf("tiling: %s cells, %s colours per axis (%s cubes), seed %s, mismatched faces %s\n",
+                t["dims"].dump().c_str(), t["colours"].dump().c_str(), t["cube_count"].dump().c_str(),
+                t["seed"].dump().c_str(), t["mismatched_faces"].dump().c_str());
+  }
+  if (d.contains("objects")) {
+    std::printf("\nobjects:\n");
+    for (const auto& o : d["objects"])
+      std::printf(
+          "  label %-4s %-20s %-8s scale %-6s ambient %-5s diffuse %-5s opacity %-5s silhouette %s x %s  set %s C %s "
+          "tf %s source %s\n",
+          o["label"].dump().c_str(), o["name"].get<std::string>().c_str(), o["visible"].get<bool>() ? "visible" : "hidden",
+          o["render_scale"].dump().c_str(), o["ambient"].dump().c_str(), o["diffuse"].dump().c_str(),
+          o["opacity"].dump().c_str(), o["silhouette_rgb"].dump().c_str(), o["silhouette_strength"].dump().c_str(),
+          o["atlas_set"].dump().c_str(), o["cube_size"].dump().c_str(), o["opacity_tf"].dump().c_str(),
+          o["texture_source"].dump().c_str());
+  }
+  const auto& cubes = d["cube_faces"]["cubes"];
+  if (cubes.size() <= 256) {
+    std::printf("\ncube faces (%s colours per axis):\n  index  -x +x -y +y -z +z\n", d["cube_faces"]["colours"].dump().c_str());
+    for (const auto& c : cubes)
+      std::printf("  %5s  %2s %2s %2s %2s %2s %2s\n", c["index"].dump().c_str(), c["-x"].dump().c_str(),
+                  c["+x"].dump().c_str(), c["-y"].dump().c_str(), c["+y"].dump().c_str(), c["-z"].dump().c_str(),
+                  c["+z"].dump().c_str());
+  }
+  if (d.contains("meta")) std::printf("\nmeta:\n%s\n", dump(d["meta"]).c_str());
+  if (d.contains("meta_error")) std::printf("\nmeta: %s\n", d["meta_error"].get<std::string>().c_str());
+}
+
+void report_error(const std::string& command, const Error& e, bool as_json, const std::string& path) {
+  if (as_json)
+    std::printf("%s\n", dump(json{{"path", path},
+                                  {"valid", false},
+                                  {"error", errc_name(e.code)},
+                                  {"message", e.message},
+                                  {"exit_code", exit_code_for(e.code)}})
+                            .c_str());
+  else
+    std::fprintf(stderr, "limner-play %s: %s: %s\n", command.c_str(), errc_name(e.code), e.message.c_str());
+}
+
+struct Options {
+  std::string path;
+  bool json = false;
+};
+
+}  // namespace
+
 void register_info(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("info", "(not built yet)");
-  cmd->allow_extras();
-  cmd->callback([&exit_code] {
-    std::fprintf(stderr, "limner-play: info: not built yet\n");
-    exit_code = 1;
+  auto info_opts = std::make_shared<Options>();
+  auto* info = app.add_subcommand("info", "Print what a pack holds: header, sections, objects, atlas, tiling, cubes");
+  info->add_option("pack", info_opts->path, "the .limner pack")->required();
+  info->add_flag("--json", info_opts->json, "machine-readable output");
+  info->callback([info_opts, &exit_code] {
+    auto reader = PackReader::open(info_opts->path);
+    if (!reader) {
+      report_error("info", reader.error(), info_opts->json, info_opts->path);
+      exit_code = exit_code_for(reader.error().code);
+      return;
+    }
+    auto d = describe(*reader);
+    if (!d) {
+      report_error("info", d.error(), info_opts->json, info_opts->path);
+      exit_code = exit_code_for(d.error().code);
+      return;
+    }
+    if (info_opts->json)
+      std::printf("%s\n", dump(*d).c_str());
+    else
+      print_human(*d);
+    exit_code = 0;
+  });
+
+  auto val_opts = std::make_shared<Options>();
+  auto* validate = app.add_subcommand(
+      "validate", "Check a pack completely (exit 0 sound, 3 unreadable, 4 malformed, 5 newer version or feature)");
+  validate->add_option("pack", val_opts->path, "the .limner pack")->required();
+  validate->add_flag("--json", val_opts->json, "machine-readable output");
+  validate->callback([val_opts, &exit_code] {
+    auto reader = PackReader::open(val_opts->path);
+    Status status = reader ? reader->validate() : Status(reader.error());
+    if (!status) {
+      Error e = status.error();
+      if (reader) e.message = val_opts->path + ": " + e.message;
+      report_error("validate", e, val_opts->json, val_opts->path);
+      exit_code = exit_code_for(e.code);
+      return;
+    }
+    const pack::FileHeader& h = reader->header();
+    const std::string version = std::to_string(h.version_major) + "." + std::to_string(h.version_minor);
+    if (val_opts->json)
+      std::printf("%s\n", dump(json{{"path", val_opts->path},
+                                    {"valid", true},
+                                    {"format_version", version},
+                                    {"section_count", h.section_count},
+                                    {"exit_code", 0}})
+                              .c_str());
+    else
+      std::printf("%s: sound (format %s, %u sections, %" PRIu64 " bytes)\n", val_opts->path.c_str(), version.c_str(),
+                  h.section_count, h.file_size);
+    exit_code = 0;
   });
 }
 

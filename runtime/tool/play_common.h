@@ -2,11 +2,38 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "limner/limner.h"
 
 namespace limner::play {
 
 void register_info(CLI::App& app, int& exit_code);    // info, validate (cmd_info.cpp)
 void register_render(CLI::App& app, int& exit_code);  // render         (cmd_render.cpp)
 void register_view(CLI::App& app, int& exit_code);    // view           (cmd_view.cpp)
+
+// View options shared by render and view: parsed strings, applied to a renderer.
+struct SceneOptions {
+  std::string mode = "volume";
+  std::string camera;                 // "YAW,PITCH[,DISTANCE]"
+  std::string eye, target, up;        // "X,Y,Z" world mm (overrides --camera)
+  float fov = 30;
+  std::string plane;                  // "z=0.5" or "PX,PY,PZ,NX,NY,NZ"
+  std::vector<std::string> cuts;      // "x>0.5", "plane:PX,PY,PZ,NX,NY,NZ", "ellipsoid:CX,CY,CZ,RX,RY,RZ[,FALLOFF]"
+  std::vector<std::string> hide;      // object names
+  std::vector<std::string> opacity;   // "NAME=VALUE"
+  float sample_distance = 0.5f;
+  std::string background;             // "R,G,B[,A]" 0..1
+  std::string light;                  // "X,Y,Z" view relative
+};
+void add_scene_options(CLI::App& cmd, SceneOptions& o);
+
+// Applies everything; false with a message (already printed) on a bad value.
+bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_renderer* renderer, float& yaw, float& pitch,
+                         float& distance);
+
+// Parses "a,b,c" into exactly n (or at least min_n) floats.
+bool parse_floats(const std::string& text, std::vector<float>& out, size_t min_n, size_t max_n);
 
 }  // namespace limner::play

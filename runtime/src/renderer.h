@@ -1,0 +1,84 @@
+// The GL renderer behind the C API: owns the textures, programs and view state.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "gl.h"
+#include "gpu_layout.h"
+#include "limner/limner.h"
+#include "precompute.h"
+#include "scene.h"
+#include "shader_program.h"
+#include "vec_math.h"
+
+namespace limner::rt {
+
+struct ClipPlane {
+  Vec3 point, normal;
+  bool enabled = false;
+};
+
+struct ViewState {
+  limner_mode mode = LIMNER_MODE_VOLUME;
+  limner_camera camera{};
+  Vec3 plane_point, plane_normal{0, 0, 1};
+  float pan_x = 0, pan_y = 0, zoom = 1, rotation_degrees = 0;
+  float sample_distance = 0.5f;
+  Vec3 light{-0.4f, 0.6f, 1.0f};
+  bool light_view_relative = true;
+  std::array<float, 4> background{0, 0, 0, 1};
+  std::array<ClipPlane, LIMNER_MAX_CLIP_PLANES> clips{};
+  Vec3 ellipsoid_center, ellipsoid_radii{1, 1, 1};
+  float ellipsoid_falloff = 0.2f;
+  bool ellipsoid_enabled = false;
+};
+
+class Renderer {
+ public:
+  // Needs a current GL 3.3+ context. Keeps only what later updates need of `scene`.
+  static Result<std::unique_ptr<Renderer>> create(Scene scene, const limner_renderer_options& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  ViewState view;
+  std::vector<limner_object_params> params;  // per object, edited through the C API
+  void mark_objects_dirty() { objects_dirty_ = true; }
+
+  Status set_opacity_table(uint32_t table, const float* values, size_t count);
+  void opacity_shape(uint32_t& entries, uint32_t& bins, uint32_t& tables) const;
+  Status render(int width, int height);
+  limner_memory_report memory() const { return memory_; }
+
+  // Volume geometry (world mm).
+  Vec3 extent() const;
+  Vec3 center() const { return extent() * 0.5f; }
+  void set_orbit(float yaw_degrees, float pitch_degrees, float distance_scale);
+  void set_plane_axis(int axis, float position);
+  const Scene& scene_info() const { return scene_; }  // geometry and objects (voxel arrays freed)
+
+ private:
+  Renderer() = default;
+  Status upload(const limner_renderer_options& options);
+  void update_objects();
+  void bind_common(Program& program, Vec3 light_world);
+  GLuint make_texture_3d(GLenum internal, GLenum format, GLenum type, const std::array<uint32_t, 3>& dims,
+                         const void* data, bool linear, uint64_t bytes, uint64_t* counter);
+
+  Scene scene_;
+  BrickGrid bricks_;
+  uint32_t flags_ = 0;
+  bool objects_dirty_ = true;
+  bool has_labels_ = false;
+  float value_scale_ = 1, value_bias_ = 0;
+
+  Program slice_, volume_;
+  GLuint vao_ = 0, ubo_ = 0;
+  GLuint tex_volume_ = 0, tex_gradient_ = 0, tex_labels_ = 0, tex_tiling_ = 0, tex_atlas_ = 0, tex_tf_ = 0,
+         tex_value_lut_ = 0, tex_skip_ = 0;
+  limner_memory_report memory_{};
+};
+
+}  // namespace limner::rt

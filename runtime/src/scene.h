@@ -1,0 +1,71 @@
+// CPU side of a loaded pack: every section the renderer uses, decoded, validated and in the
+// layout the GPU textures take. No GL here, so tests and tools can use it directly.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "limner/pack.h"
+#include "limner/pack_format.h"
+#include "limner/result.h"
+
+namespace limner::rt {
+
+inline constexpr uint32_t kMaxObjects = 255;      // label texture holds object index + 1 in 8 bits
+inline constexpr uint32_t kValueLutSize = 1024;   // value -> object lookup for value-range objects
+
+struct Scene {
+  // SVOL
+  std::array<uint32_t, 3> dims{};
+  std::array<float, 3> spacing{1, 1, 1};
+  float value_min = 0, value_max = 1;
+  uint8_t element_type = pack::kElemU8;
+  std::vector<uint8_t> volume_u8;     // element type u8: the data as stored
+  std::vector<uint16_t> volume_norm;  // every type: (v - min) / (max - min) in 0..65535
+
+  // MASK, densified: object index + 1 per voxel, 0 = background. Empty when unsegmented.
+  std::vector<uint8_t> labels;
+
+  // TILE
+  std::array<uint32_t, 3> tiling_dims{};
+  std::vector<uint16_t> tiling;
+
+  // ATLS
+  std::array<uint32_t, 3> atlas_dims{};
+  uint32_t slot_size = 0, set_count = 0, colours = 0, layers_per_set = 0;
+  std::vector<uint8_t> atlas;  // RGBA8
+
+  // OBJS
+  std::vector<pack::ObjectParams> objects;
+
+  // OTFN: tables[t][g][n], value fastest. Without a section: one linear ramp.
+  uint32_t tf_entries = 0, tf_gradient_bins = 1, tf_tables = 0;
+  std::vector<float> tf;
+
+  // Value -> object index + 1 for objects flagged kObjectByValueRange (0 = none), over
+  // kValueLutSize equal bins of the normalised value.
+  std::vector<uint8_t> value_lut;
+  bool has_value_objects = false;  // any record flagged by value range (shown or not)
+
+  size_t voxel_count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
+  size_t index(uint32_t x, uint32_t y, uint32_t z) const {
+    return (size_t(z) * dims[1] + y) * dims[0] + x;
+  }
+};
+
+// Reads and checks everything (section checksums included). Errors name the section and field.
+Result<Scene> load_scene(const PackReader& reader);
+
+// Value -> object table over the objects shown: `visible` per object, or the pack's visible flags
+// (SPEC: the first visible value-range record whose range holds the value).
+void build_value_lut(Scene& scene, const std::vector<bool>* visible);
+
+// The MASK adapter (mask_vdb.cpp, the only file that includes OpenVDB): fills `labels` from the
+// grid stream, mapping each label through `label_to_object` (object index + 1, 0 = none).
+Status densify_mask(const std::byte* data, size_t size, const std::array<uint32_t, 3>& dims,
+                    const std::vector<std::pair<uint32_t, uint8_t>>& label_to_object,
+                    std::vector<uint8_t>& labels);
+
+}  // namespace limner::rt

@@ -1,0 +1,75 @@
+// Shared by the slice and volume shaders: textures of the pack, the object parameter block and
+// the paper's texture lookup (mask -> object, tiling -> cube, cube -> atlas texel).
+// Positions p are in voxel space: voxel i covers [i, i + 1) on each axis.
+
+// std140; mirrored by GpuObject in runtime/src/gpu_layout.h (a test compares the offsets).
+struct ObjectGpu {
+  vec4 silhouette;  // rgb, strength
+  vec4 shading;     // ambient, diffuse, opacity, render scale
+  vec4 extra;       // 1 / render scale, opacity table row coordinate, cube size C, unused
+  ivec4 info;       // flags (1 visible, 2 has cubes, 4 cut by the ellipsoid), atlas set, C, table
+};
+layout(std140) uniform Objects {
+  ObjectGpu objects[256];
+};
+
+uniform sampler3D u_volume;      // scalar; normalised value = texel * u_value_scale_bias.x + .y
+uniform sampler3D u_gradient;    // rgb unit world gradient * 0.5 + 0.5, a = |g| per voxel (0..1)
+uniform usampler3D u_labels;     // object index + 1, 0 = background
+uniform usampler3D u_tiling;     // cube index per tiling cell
+uniform sampler3D u_atlas;       // RGBA8 cube atlas
+uniform sampler3D u_tf;          // opacity tables: (entries, gradient bins, tables)
+uniform usampler2D u_value_lut;  // 1024 x 1: normalised value -> object index + 1
+
+uniform vec3 u_dims;
+uniform vec3 u_inv_dims;
+uniform vec2 u_value_scale_bias;
+uniform int u_has_labels;
+uniform int u_has_value_objects;
+uniform ivec3 u_tiling_dims;
+uniform vec3 u_inv_atlas_dims;
+uniform float u_slot_size;
+uniform int u_layers_per_set;
+uniform vec2 u_tf_scale_bias;    // value -> table coordinate (texel centres)
+uniform vec2 u_grad_scale_bias;  // gradient magnitude -> table coordinate
+uniform vec3 u_light;            // unit direction towards the light, world space
+
+float scalar_at(vec3 p) {
+  return texture(u_volume, p * u_inv_dims).r * u_value_scale_bias.x + u_value_scale_bias.y;
+}
+
+// Object index + 1 at p (0 = none): the mask, else the value range of unsegmented objects.
+int object_at(vec3 p, float value) {
+  int o = 0;
+  if (u_has_labels != 0) {
+    ivec3 voxel = clamp(ivec3(floor(p)), ivec3(0), ivec3(u_dims) - 1);
+    o = int(texelFetch(u_labels, voxel, 0).r);
+  }
+  if (o == 0 && u_has_value_objects != 0) {
+    int n = clamp(int(value * 1024.0), 0, 1023);
+    o = int(texelFetch(u_value_lut, ivec2(n, 0), 0).r);
+  }
+  return o;
+}
+
+// Paper 5.2: the cube from the tiling at p scaled by the render scale, then the texel inside
+// that cube's atlas slot, kept half a texel from the slot's faces so filtering never bleeds.
+vec3 cube_colour(vec3 p, int k) {
+  vec3 q = p * objects[k].extra.x;
+  ivec3 cell = clamp(ivec3(floor(q)), ivec3(0), u_tiling_dims - 1);
+  int cube = int(texelFetch(u_tiling, cell, 0).r);
+  float c = objects[k].extra.z;
+  vec3 local = clamp(fract(q) * c, vec3(0.5), vec3(c - 0.5));
+  int layer = objects[k].info.y * u_layers_per_set + cube / 16;
+  vec3 origin = vec3(float(cube % 4), float((cube / 4) % 4), float(layer)) * u_slot_size;
+  return texture(u_atlas, (origin + local) * u_inv_atlas_dims).rgb;
+}
+
+float opacity_at(int k, float value, float gradient_magnitude) {
+  vec3 coord = vec3(value * u_tf_scale_bias.x + u_tf_scale_bias.y,
+                    gradient_magnitude * u_grad_scale_bias.x + u_grad_scale_bias.y, objects[k].extra.y);
+  return texture(u_tf, coord).r * objects[k].shading.z;
+}
+
+// Gradient weight: homogeneous regions (tiny gradients) get no directional shading.
+float gradient_weight(float magnitude) { return smoothstep(0.01, 0.06, magnitude); }

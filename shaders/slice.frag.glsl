@@ -1,0 +1,34 @@
+// Illustrative slice (paper 5.1): any plane through the volume, coloured by the cube textures
+// of the object at each point, with relief lighting from the scalar volume's gradient.
+in vec2 v_ndc;
+out vec4 frag_colour;
+
+uniform vec3 u_plane_center;  // world
+uniform vec3 u_plane_u;       // world offset at ndc.x = 1
+uniform vec3 u_plane_v;       // world offset at ndc.y = 1
+uniform vec3 u_spacing;
+uniform vec4 u_background;
+
+void main() {
+  vec3 world = u_plane_center + v_ndc.x * u_plane_u + v_ndc.y * u_plane_v;
+  vec3 p = world / u_spacing;
+  if (any(lessThan(p, vec3(0.0))) || any(greaterThanEqual(p, u_dims))) {
+    frag_colour = u_background;
+    return;
+  }
+  float value = scalar_at(p);
+  int o = object_at(p, value);
+  vec3 colour = vec3(value);
+  float ambient = 0.4;
+  float diffuse = 0.6;
+  if (o > 0 && (objects[o - 1].info.x & 1) != 0) {
+    int k = o - 1;
+    if ((objects[k].info.x & 2) != 0) colour = cube_colour(p, k);
+    ambient = objects[k].shading.x;
+    diffuse = objects[k].shading.y;
+  }
+  vec4 g = texture(u_gradient, p * u_inv_dims);
+  vec3 n = g.rgb * 2.0 - 1.0;
+  float relief = mix(1.0, max(dot(n, u_light), 0.0), gradient_weight(g.a));
+  frag_colour = vec4(clamp(colour * (ambient + diffuse * relief), 0.0, 1.0), 1.0);
+}

@@ -1,0 +1,22 @@
+# Runtime tests: EGL + llvmpipe, no GPU. Synthetic packs come from fixture.cpp (OpenVDB only in
+# fixture_mask.cpp).
+add_library(limner_runtime_fixture STATIC fixture.cpp fixture_mask.cpp)
+target_include_directories(limner_runtime_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(limner_runtime_fixture PUBLIC limner_format PRIVATE limner_warnings OpenVDB::openvdb)
+set_source_files_properties(fixture_mask.cpp PROPERTIES COMPILE_OPTIONS "-Wno-pedantic")
+
+add_executable(make_runtime_fixture make_fixture_main.cpp)
+target_link_libraries(make_runtime_fixture PRIVATE limner_runtime_fixture limner_warnings)
+
+add_executable(limner_runtime_tests runtime_test.cpp slice_reference_test.cpp std140_test.cpp)
+target_link_libraries(limner_runtime_tests PRIVATE limner_runtime limner_runtime_fixture limner_warnings
+                                                   GTest::gtest_main OpenGL::OpenGL OpenGL::EGL)
+target_include_directories(limner_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src
+                                                        ${PROJECT_BINARY_DIR}/runtime/generated)
+gtest_discover_tests(limner_runtime_tests PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1" DISCOVERY_TIMEOUT 60)
+
+# The tool on good and bad packs: errors must be non-zero exits with a message, never crashes.
+add_test(NAME runtime_cli_render_errors
+         COMMAND ${CMAKE_COMMAND} -DPLAY=$<TARGET_FILE:limner-play> -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
+set_tests_properties(runtime_cli_render_errors PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")

@@ -1,0 +1,149 @@
+#include "fixture.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include "limner/pack.h"
+
+namespace limner::test {
+namespace {
+
+template <class T>
+std::span<const std::byte> bytes_of(const std::vector<T>& v) {
+  return {reinterpret_cast<const std::byte*>(v.data()), v.size() * sizeof(T)};
+}
+
+void must(const Status& st) {
+  if (!st) throw std::runtime_error(st.error().message);
+}
+
+pack::ObjectParams object(const char* name, uint32_t label, uint32_t set, const FixtureOptions& o) {
+  pack::ObjectParams p{};
+  p.label = label;
+  p.flags = pack::kObjectVisible | pack::kObjectHasCubes | (o.segmented ? 0u : uint32_t(pack::kObjectByValueRange));
+  std::strncpy(p.name, name, sizeof p.name - 1);
+  p.render_scale = 4;
+  p.ambient = o.ambient;
+  p.diffuse = o.diffuse;
+  p.opacity = 1;
+  p.silhouette_rgb[0] = p.silhouette_rgb[1] = p.silhouette_rgb[2] = 0;
+  p.silhouette_strength = o.silhouette_strength;
+  p.atlas_set = set;
+  p.cube_size = 4;
+  p.opacity_tf = set;
+  return p;
+}
+
+}  // namespace
+
+Fixture make_fixture(const FixtureOptions& o) {
+  Fixture f;
+  const auto [X, Y, Z] = f.dims;
+  f.volume.assign(size_t(X) * Y * Z, 10);
+  f.labels.assign(f.volume.size(), 0);
+  std::vector<int32_t> mask(f.volume.size(), 0);
+  for (uint32_t z = 0; z < Z; ++z)
+    for (uint32_t y = 0; y < Y; ++y)
+      for (uint32_t x = 0; x < X; ++x) {
+        const size_t i = (size_t(z) * Y + y) * X + x;
+        auto d = [&](float cx) { return std::hypot(x + 0.5f - cx, y + 0.5f - 16.0f, z + 0.5f - 16.0f); };
+        if (d(10) < 7) {
+          f.volume[i] = 200;
+          f.labels[i] = 1;
+          mask[i] = 5;
+        } else if (d(22) < 7) {
+          f.volume[i] = 120;
+          f.labels[i] = 2;
+          mask[i] = 9;
+        }
+      }
+  // Atlas 16 x 16 x 8 (S = 4, two sets of one layer). Set 0 red-dominant, set 1 green-dominant.
+  f.atlas.assign(16 * 16 * 8 * 4, 0);
+  for (uint32_t z = 0; z < 8; ++z)
+    for (uint32_t y = 0; y < 16; ++y)
+      for (uint32_t x = 0; x < 16; ++x) {
+        uint8_t* t = &f.atlas[((size_t(z) * 16 + y) * 16 + x) * 4];
+        const uint32_t set = z / 4;
+        const uint8_t a = uint8_t(120 + x * 8), b = uint8_t(y * 6 + (z % 4) * 10);
+        t[0] = set == 0 ? a : b;
+        t[1] = set == 0 ? b : a;
+        t[2] = uint8_t(20 + (z % 4) * 5);
+        t[3] = 255;
+      }
+  f.tiling.resize(8 * 8 * 8);
+  uint32_t state = 12345;
+  for (auto& c : f.tiling) {
+    state = state * 1664525u + 1013904223u;
+    c = uint16_t((state >> 16) % 16);
+  }
+  f.objects = {object("red", o.segmented ? 5 : 0, 0, o), object("green", o.segmented ? 9 : 0, 1, o)};
+  if (!o.segmented) {  // value ranges: red = 150..255, green = 100..149
+    f.objects[0].value_min = 150;
+    f.objects[0].value_max = 255;
+    f.objects[1].value_min = 100;
+    f.objects[1].value_max = 149;
+  }
+
+  PackWriter w;
+  SectionShape vol;
+  vol.element_type = pack::kElemU8;
+  vol.rank = 3;
+  vol.dims[0] = X, vol.dims[1] = Y, vol.dims[2] = Z;
+  vol.value_range[0] = 10;
+  vol.value_range[1] = 200;
+  must(w.add(pack::kKindVolume, 0, vol, bytes_of(f.volume)));
+  if (o.segmented) {
+    SectionShape m = vol;
+    m.element_type = pack::kElemBytes;
+    m.value_range[0] = m.value_range[1] = 0;
+    must(w.add(pack::kKindMask, 0, m, bytes_of(vdb_label_stream(mask, f.dims)), pack::kCodecZstd));
+  }
+  SectionShape tile;
+  tile.element_type = pack::kElemU8;
+  tile.rank = 3;
+  tile.dims[0] = tile.dims[1] = tile.dims[2] = 8;
+  tile.params[pack::kTilingColours] = 2;
+  std::vector<uint8_t> t8(f.tiling.begin(), f.tiling.end());
+  must(w.add(pack::kKindTiling, 0, tile, bytes_of(t8)));
+  SectionShape atlas;
+  atlas.element_type = pack::kElemU8;
+  atlas.channels = 4;
+  atlas.rank = 3;
+  atlas.dims[0] = 16, atlas.dims[1] = 16, atlas.dims[2] = 8;
+  atlas.params[pack::kAtlasSlotSize] = 4;
+  atlas.params[pack::kAtlasSetCount] = 2;
+  atlas.params[pack::kAtlasColours] = 2;
+  atlas.params[pack::kAtlasLayersPerSet] = 1;
+  must(w.add(pack::kKindAtlas, 0, atlas, bytes_of(f.atlas)));
+  SectionShape objs;
+  objs.element_type = pack::kElemStruct;
+  objs.rank = 1;
+  objs.dims[0] = uint32_t(f.objects.size());
+  must(w.add(pack::kKindObjects, 0, objs, bytes_of(f.objects)));
+  SectionShape tf;
+  tf.element_type = pack::kElemF32;
+  const uint32_t N = 64, G = o.rank3_tf > 0 ? uint32_t(o.rank3_tf) : 1, T = 2;
+  tf.rank = o.rank3_tf > 0 ? 3 : 2;
+  tf.dims[0] = N;
+  if (o.rank3_tf > 0) tf.dims[1] = G, tf.dims[2] = T;
+  else tf.dims[1] = T;
+  tf.value_range[0] = 0;
+  tf.value_range[1] = 1;
+  std::vector<float> table(size_t(N) * G * T);
+  for (uint32_t t = 0; t < T; ++t)
+    for (uint32_t g = 0; g < G; ++g)
+      for (uint32_t n = 0; n < N; ++n) table[(size_t(t) * G + g) * N + n] = float(n) / (N - 1) > 0.3f ? o.opacity : 0.0f;
+  must(w.add(pack::kKindOpacity, 0, tf, bytes_of(table)));
+  f.pack = w.finish_memory();
+  return f;
+}
+
+void write_file(const std::string& path, const std::vector<std::byte>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace limner::test

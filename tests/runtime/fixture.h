@@ -1,0 +1,46 @@
+// Small synthetic packs for the runtime tests, built with PackWriter (and OpenVDB for the mask,
+// in fixture_mask.cpp only).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "limner/pack_format.h"
+
+namespace limner::test {
+
+// 32^3 u8 volume, background value 10. Object "red" (label 5): a ball at (10, 16, 16) r 7,
+// value 200. Object "green" (label 9): a ball at (22, 16, 16) r 7, value 120. Atlas: S = 4,
+// k = 2, two sets; set 0 is red-dominant, set 1 green-dominant, every texel different.
+// Tiling 8^3 (render scale 4) of pseudo-random cubes. Opacity tables: 0 above value 0.3.
+struct FixtureOptions {
+  bool segmented = true;            // MASK + label objects, else value-range objects
+  float silhouette_strength = 0.0f;
+  float ambient = 0.35f, diffuse = 0.65f;
+  float opacity = 1.0f;             // table level above the threshold
+  int rank3_tf = 0;                 // > 0: a 2D table with this many gradient bins
+};
+
+struct Fixture {
+  std::array<uint32_t, 3> dims{32, 32, 32};
+  std::vector<uint8_t> volume;
+  std::vector<uint8_t> labels;  // object index + 1 per voxel (0 none), as the renderer densifies it
+  std::vector<uint16_t> tiling;
+  std::vector<uint8_t> atlas;   // RGBA8 16 x 16 x 8
+  uint32_t slot = 4, sets = 2;
+  std::vector<pack::ObjectParams> objects;
+  std::vector<std::byte> pack;  // the complete pack
+};
+
+Fixture make_fixture(const FixtureOptions& options = {});
+
+// OpenVDB Int32Grid "labels" stream of a dense label volume (0 = background).
+std::vector<std::byte> vdb_label_stream(const std::vector<int32_t>& labels, const std::array<uint32_t, 3>& dims);
+
+// Writes bytes to a file (for the CLI tests).
+void write_file(const std::string& path, const std::vector<std::byte>& bytes);
+
+}  // namespace limner::test
