@@ -1,0 +1,257 @@
+// Identifier, versions, features and the structural rules: each failure has its own error code.
+#include "test_util.h"
+
+namespace limner {
+namespace {
+
+using test::entry_of;
+using test::header_of;
+using test::reseal;
+using test::set_entry;
+using test::set_header;
+
+size_t index_of_kind(const std::vector<std::byte>& b, uint32_t kind) {
+  for (size_t i = 0; i < header_of(b).section_count; ++i)
+    if (entry_of(b, i).kind == kind) return i;
+  ADD_FAILURE() << "no section " << fourcc_string(kind);
+  return 0;
+}
+
+Error open_error(const std::vector<std::byte>& b) {
+  auto r = PackReader::open_memory(b);
+  EXPECT_FALSE(r.ok());
+  return r.ok() ? Error{} : r.error();
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+TEST(Identifier, WrongMagicIsNotAPack) {
+  auto b = test::small_pack();
+  b[3] = std::byte{'X'};
+  EXPECT_EQ(open_error(b).code, Errc::not_a_pack);
+  std::vector<std::byte> text(200, std::byte{'a'});
+  EXPECT_EQ(open_error(text).code, Errc::not_a_pack);
+}
+
+TEST(Identifier, TextModeMangledIdentifierIsNamed) {
+  auto b = test::small_pack();
+  b.erase(b.begin() + 8);  // CR LF -> LF, as a text-mode transfer would
+  const Error e = open_error(b);
+  EXPECT_EQ(e.code, Errc::not_a_pack);
+  EXPECT_TRUE(contains(e.message, "text mode")) << e.message;
+}
+
+TEST(Version, NewerMajorIsRefusedNamingBothVersions) {
+  auto b = test::small_pack();
+  auto h = header_of(b);
+  h.version_major = 2;
+  set_header(b, h);
+  reseal(b);
+  const Error e = open_error(b);
+  EXPECT_EQ(e.code, Errc::unsupported_version);
+  EXPECT_TRUE(contains(e.message, "pack format 2.0 is newer than this reader (1.0)")) << e.message;
+}
+
+TEST(Version, NewerMinorWithUnknownKindOpens) {
+  auto b = test::small_pack();
+  const size_t t = index_of_kind(b, pack::kKindTiling);
+  auto e = entry_of(b, t);
+  e.kind = pack::fourcc('N', 'E', 'W', 'K');
+  e.element_type = 99;  // a type a later minor might add for its kind
+  set_entry(b, t, e);
+  auto h = header_of(b);
+  h.version_minor = 7;
+  set_header(b, h);
+  reseal(b);
+  auto r = PackReader::open_memory(b);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->version_minor(), 7);
+  EXPECT_NE(r->find(pack::fourcc('N', 'E', 'W', 'K')), nullptr) << "unknown kinds are listed";
+  EXPECT_TRUE(r->validate().ok());
+  auto vol = r->read(*r->find(pack::kKindVolume));
+  ASSERT_TRUE(vol.ok());
+  EXPECT_EQ(vol->as<uint8_t>()[4], 12);
+}
+
+TEST(Version, NewerMinorFixtureWithLargerHeaderAndEntries) {
+  auto r = PackReader::open(LIMNER_GOLDEN_DIR "/future_v1_1.limner");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->version_minor(), 1);
+  EXPECT_EQ(r->header().header_size, 192u);
+  EXPECT_EQ(r->header().entry_size, 160u);
+  ASSERT_EQ(r->sections().size(), 2u);
+  EXPECT_EQ(fourcc_string(r->sections()[0].kind), "FUTR");
+  EXPECT_TRUE(r->validate().ok());
+  auto vol = r->read(*r->find(pack::kKindVolume));
+  ASSERT_TRUE(vol.ok());
+  EXPECT_EQ(vol->size(), 8u * 6 * 4);
+  EXPECT_EQ(vol->as<uint8_t>()[1 + 8 * (2 + 6 * 3)], uint8_t((7 + 26 + 87) % 251));
+}
+
+TEST(Version, UnknownRequiredFeatureIsRefusedUnknownOptionalIsNot) {
+  auto b = test::small_pack();
+  auto h = header_of(b);
+  h.required_features |= 1ull << 9;
+  set_header(b, h);
+  reseal(b);
+  EXPECT_EQ(open_error(b).code, Errc::unsupported_feature);
+  h.required_features &= ~(1ull << 9);
+  h.optional_features |= 1ull << 9;
+  set_header(b, h);
+  reseal(b);
+  EXPECT_TRUE(PackReader::open_memory(b).ok());
+}
+
+TEST(Structure, OverlappingSections) {
+  auto b = test::small_pack();
+  auto a = entry_of(b, 1), c = entry_of(b, 2);
+  c.offset = a.offset;  // TILE placed on top of SVOL
+  set_entry(b, 2, c);
+  reseal(b);
+  const Error e = open_error(b);
+  EXPECT_EQ(e.code, Errc::corrupt);
+  EXPECT_TRUE(contains(e.message, "overlaps")) << e.message;
+  EXPECT_TRUE(contains(e.message, "section ")) << e.message;
+}
+
+TEST(Structure, SectionOverlappingTheTableOrHeader) {
+  auto b = test::small_pack();
+  auto e = entry_of(b, 1);
+  e.offset = header_of(b).table_offset;
+  set_entry(b, 1, e);
+  reseal(b);
+  EXPECT_EQ(open_error(b).code, Errc::corrupt);
+  b = test::small_pack();
+  e = entry_of(b, 1);
+  e.offset = 64;
+  set_entry(b, 1, e);
+  reseal(b);
+  EXPECT_TRUE(contains(open_error(b).message, "header"));
+}
+
+TEST(Structure, MisalignedRawSection) {
+  auto b = test::small_pack();
+  const size_t v = index_of_kind(b, pack::kKindVolume);
+  auto e = entry_of(b, v);
+  e.offset += 8;
+  set_entry(b, v, e);
+  reseal(b);
+  const Error err = open_error(b);
+  EXPECT_EQ(err.code, Errc::corrupt);
+  EXPECT_TRUE(contains(err.message, "multiple of 64")) << err.message;
+  EXPECT_TRUE(contains(err.message, "SVOL")) << err.message;
+  EXPECT_TRUE(contains(err.message, "byte " + std::to_string(e.offset))) << err.message;
+}
+
+TEST(Structure, OutOfBoundsAndOverflowingSizes) {
+  auto b = test::small_pack();
+  auto e = entry_of(b, 1);
+  e.offset = 0xFFFFFFFFFFFFFFC0ull;  // offset + size would wrap
+  set_entry(b, 1, e);
+  reseal(b);
+  EXPECT_EQ(open_error(b).code, Errc::corrupt);
+  b = test::small_pack();
+  e = entry_of(b, 1);
+  e.stored_size = e.raw_size = ~0ull - 7;
+  set_entry(b, 1, e);
+  reseal(b);
+  EXPECT_EQ(open_error(b).code, Errc::corrupt);
+  b = test::small_pack();
+  auto h = header_of(b);
+  h.section_count = 0xFFFFFFFF;
+  set_header(b, h);
+  reseal(b);
+  EXPECT_EQ(open_error(b).code, Errc::corrupt);
+}
+
+TEST(Structure, ShapeMustMatchRawSize) {
+  auto b = test::small_pack();
+  const size_t v = index_of_kind(b, pack::kKindVolume);
+  auto e = entry_of(b, v);
+  e.dims[0] += 1;
+  set_entry(b, v, e);
+  reseal(b);
+  EXPECT_EQ(open_error(b).code, Errc::corrupt);
+  b = test::small_pack();
+  e = entry_of(b, v);
+  e.codec = 9;
+  set_entry(b, v, e);
+  reseal(b);
+  EXPECT_TRUE(contains(open_error(b).message, "codec"));
+}
+
+TEST(Structure, ZstdSectionNeedsTheFeatureBit) {
+  auto b = test::small_pack();
+  auto h = header_of(b);
+  h.required_features = 0;
+  set_header(b, h);
+  reseal(b);
+  EXPECT_EQ(open_error(b).code, Errc::corrupt);
+}
+
+TEST(Structure, ZstdFrameMustHoldRawSize) {
+  auto b = test::small_pack();
+  const size_t m = index_of_kind(b, pack::kKindMeta);
+  auto e = entry_of(b, m);
+  e.raw_size = 1ull << 40;  // an absurd claim must be refused before allocating
+  set_entry(b, m, e);
+  reseal(b);
+  auto r = PackReader::open_memory(b);
+  ASSERT_TRUE(r.ok());
+  auto d = r->read(r->sections()[m]);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().code, Errc::corrupt);
+  EXPECT_EQ(r->validate().error().code, Errc::corrupt);
+}
+
+TEST(Checksums, HeaderTableAndSectionEachMismatch) {
+  auto b = test::small_pack();
+  b[100] ^= std::byte{1};  // reserved header byte: only the checksum notices
+  Error e = open_error(b);
+  EXPECT_EQ(e.code, Errc::checksum_mismatch);
+  EXPECT_TRUE(contains(e.message, "header")) << e.message;
+
+  b = test::small_pack();
+  const uint64_t table = header_of(b).table_offset;
+  b[table + 120] ^= std::byte{1};  // reserved entry byte
+  e = open_error(b);
+  EXPECT_EQ(e.code, Errc::checksum_mismatch);
+  EXPECT_TRUE(contains(e.message, "table")) << e.message;
+
+  b = test::small_pack();
+  const size_t v = index_of_kind(b, pack::kKindVolume);
+  b[entry_of(b, v).offset + 3] ^= std::byte{1};
+  auto r = PackReader::open_memory(b);
+  ASSERT_TRUE(r.ok());
+  Status s = r->validate();
+  EXPECT_EQ(s.error().code, Errc::checksum_mismatch);
+  EXPECT_TRUE(contains(s.error().message, "SVOL")) << s.error().message;
+  auto verified = PackReader::open_memory(b, ReaderOptions{.verify_checksums = true});
+  EXPECT_EQ(verified.error().code, Errc::checksum_mismatch);
+}
+
+TEST(Validate, PayloadRules) {
+  // A tiling value outside the cube set, with a consistent checksum, is still corrupt.
+  auto b = test::small_pack();
+  const size_t t = index_of_kind(b, pack::kKindTiling);
+  auto e = entry_of(b, t);
+  b[e.offset] = std::byte{16};
+  e.checksum = xxhash64(b.data() + e.offset, e.stored_size);
+  set_entry(b, t, e);
+  reseal(b);
+  auto r = PackReader::open_memory(b);
+  ASSERT_TRUE(r.ok());
+  Status s = r->validate();
+  EXPECT_EQ(s.error().code, Errc::corrupt);
+  EXPECT_TRUE(contains(s.error().message, "cube 16")) << s.error().message;
+}
+
+TEST(Errors, CodesAreDistinct) {
+  EXPECT_STREQ(errc_name(Errc::not_a_pack), "not_a_pack");
+  EXPECT_STREQ(errc_name(Errc::unsupported_version), "unsupported_version");
+  EXPECT_EQ(fourcc_string(pack::kKindAtlas), "ATLS");
+  EXPECT_EQ(fourcc_string(0x01424100u), "\\x00AB\\x01");
+}
+
+}  // namespace
+}  // namespace limner
