@@ -15,7 +15,7 @@ namespace limner::play {
 
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keeps fields in the order written
 
 constexpr int kExitUnreadable = 3;
 constexpr int kExitMalformed = 4;
@@ -44,6 +44,24 @@ const char* codec_name(uint8_t c) { return c == pack::kCodecNone ? "none" : c ==
 const char* element_name(uint8_t t) {
   static constexpr const char* kNames[] = {"bytes", "u8", "u16", "u32", "i16", "i32", "f32", "struct"};
   return t <= pack::kElemStruct ? kNames[t] : "unknown";
+}
+
+// Numbers for people: floats with 4 significant digits.
+std::string num(const json& j) {
+  if (j.is_number_float()) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.4g", j.get<double>());
+    return buf;
+  }
+  if (j.is_array()) {
+    std::string s = "(";
+    for (size_t i = 0; i < j.size(); ++i) {
+      if (i) s.append(", ");
+      s.append(num(j[i]));
+    }
+    return s + ")";
+  }
+  return j.dump();
 }
 
 std::string dump(const json& j, int indent = 2) { return j.dump(indent, ' ', false, json::error_handler_t::replace); }
@@ -216,7 +234,7 @@ void print_human(const json& d) {
   if (d.contains("tiling")) {
     const auto& t = d["tiling"];
     std::printf("tiling: %s cells, %s colours per axis (%s cubes), seed %s, mismatched faces %s\n",
-                t["dims"].dump().c_str(), t["colours"].dump().c_str(), t["cube_count"].dump().c_str(),
+                num(t["dims"]).c_str(), t["colours"].dump().c_str(), t["cube_count"].dump().c_str(),
                 t["seed"].dump().c_str(), t["mismatched_faces"].dump().c_str());
   }
   if (d.contains("objects")) {
@@ -225,11 +243,10 @@ void print_human(const json& d) {
       std::printf(
           "  label %-4s %-20s %-8s scale %-6s ambient %-5s diffuse %-5s opacity %-5s silhouette %s x %s  set %s C %s "
           "tf %s source %s\n",
-          o["label"].dump().c_str(), o["name"].get<std::string>().c_str(), o["visible"].get<bool>() ? "visible" : "hidden",
-          o["render_scale"].dump().c_str(), o["ambient"].dump().c_str(), o["diffuse"].dump().c_str(),
-          o["opacity"].dump().c_str(), o["silhouette_rgb"].dump().c_str(), o["silhouette_strength"].dump().c_str(),
-          o["atlas_set"].dump().c_str(), o["cube_size"].dump().c_str(), o["opacity_tf"].dump().c_str(),
-          o["texture_source"].dump().c_str());
+          num(o["label"]).c_str(), o["name"].get<std::string>().c_str(), o["visible"].get<bool>() ? "visible" : "hidden",
+          num(o["render_scale"]).c_str(), num(o["ambient"]).c_str(), num(o["diffuse"]).c_str(), num(o["opacity"]).c_str(),
+          num(o["silhouette_rgb"]).c_str(), num(o["silhouette_strength"]).c_str(), num(o["atlas_set"]).c_str(),
+          num(o["cube_size"]).c_str(), num(o["opacity_tf"]).c_str(), num(o["texture_source"]).c_str());
   }
   const auto& cubes = d["cube_faces"]["cubes"];
   if (cubes.size() <= 256) {
