@@ -28,7 +28,7 @@ void main() {
     diffuse = objects[k].shading.y;
   }
   vec4 g = texture(u_gradient, p * u_inv_dims);
-  vec3 n = g.rgb * 2.0 - 1.0;
+  vec3 n = -(g.rgb * 2.0 - 1.0);  // outward from denser material, like a surface normal
   float relief = mix(1.0, max(dot(n, u_light), 0.0), gradient_weight(g.a));
   frag_colour = vec4(clamp(colour * (ambient + diffuse * relief), 0.0, 1.0), 1.0);
 }
