@@ -34,6 +34,7 @@ struct PackReader::Impl {
   void* map = nullptr;
   size_t map_size = 0;
   std::span<const std::byte> bytes;
+  int fd = -1;  // during open(): header and table are read with pread, so opening never faults pages in
   pack::FileHeader header{};
   std::vector<pack::SectionEntry> entries;
   ReaderOptions options;
@@ -59,20 +60,45 @@ struct PackReader::Impl {
     return detail::describe_section(e, i, entry_offset(i));
   }
   Status parse();
+  // Bytes [off, off+len) of the file, which the caller has bounds-checked.
+  Result<std::span<const std::byte>> fetch(uint64_t off, uint64_t len, std::vector<std::byte>& buf) const;
 };
+
+Result<std::span<const std::byte>> PackReader::Impl::fetch(uint64_t off, uint64_t len, std::vector<std::byte>& buf) const {
+  if (fd < 0) return bytes.subspan(size_t(off), size_t(len));
+  try {
+    buf.resize(size_t(len));
+  } catch (const std::bad_alloc&) {
+    return make_error(Errc::out_of_memory, "cannot read " + std::to_string(len) + " bytes at byte " + std::to_string(off));
+  }
+  size_t done = 0;
+  while (done < len) {
+    const ssize_t got = ::pread(fd, buf.data() + done, size_t(len) - done, off_t(off + done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0)
+      return make_error(Errc::io_error, "cannot read byte " + std::to_string(off + done) + ": " +
+                                            (got < 0 ? std::strerror(errno) : "unexpected end of file"));
+    done += size_t(got);
+  }
+  return std::span<const std::byte>(buf);
+}
 
 Status PackReader::Impl::parse() {
   const uint64_t n = bytes.size();
+  std::vector<std::byte> head_buf, table_buf;
+  auto head_or = fetch(0, std::min<uint64_t>(n, kMaxHeaderOrEntrySize), head_buf);
+  if (!head_or) return std::move(head_or).error();
+  const std::span<const std::byte> head = *head_or;
   const size_t id_len = std::min<uint64_t>(n, sizeof(pack::kIdentifier));
-  if (std::memcmp(bytes.data(), pack::kIdentifier, id_len) != 0) {
-    if (n >= 7 && std::memcmp(bytes.data() + 1, "LIMNER", 6) == 0)
+  if (std::memcmp(head.data(), pack::kIdentifier, id_len) != 0) {
+    if (n >= 7 && std::memcmp(head.data() + 1, "LIMNER", 6) == 0)
       return make_error(Errc::not_a_pack,
                         "identifier bytes 0..11 are damaged (was the file transferred in text mode?)");
     return make_error(Errc::not_a_pack, "not a Limner pack: identifier bytes 0..11 do not match");
   }
   if (n < sizeof(pack::FileHeader))
     return make_error(Errc::truncated, "file is " + std::to_string(n) + " bytes, shorter than the 128-byte header");
-  std::memcpy(&header, bytes.data(), sizeof(header));
+  std::memcpy(&header, head.data(), sizeof(header));
   const pack::FileHeader& h = header;
   const std::string reader_version = std::to_string(pack::kVersionMajor) + "." + std::to_string(pack::kVersionMinor);
   const std::string pack_version = std::to_string(h.version_major) + "." + std::to_string(h.version_minor);
@@ -87,7 +113,7 @@ Status PackReader::Impl::parse() {
   if (h.header_size > n)
     return make_error(Errc::truncated, "file is " + std::to_string(n) + " bytes, shorter than its " +
                                            std::to_string(h.header_size) + "-byte header");
-  const uint64_t hsum = detail::header_checksum(bytes.first(h.header_size));
+  const uint64_t hsum = detail::header_checksum(head.first(h.header_size));
   if (hsum != h.header_checksum)
     return make_error(Errc::checksum_mismatch, "header checksum (byte 120) is " + hex(h.header_checksum) +
                                                    " but the header hashes to " + hex(hsum));
@@ -110,7 +136,10 @@ Status PackReader::Impl::parse() {
     return corrupt("section table at byte " + std::to_string(h.table_offset) + " (" + std::to_string(h.section_count) +
                    " entries of " + std::to_string(h.entry_size) + " bytes) runs past the end of the file at byte " +
                    std::to_string(h.file_size));
-  const uint64_t tsum = xxhash64(bytes.data() + h.table_offset, table_bytes);
+  auto table_or = fetch(h.table_offset, table_bytes, table_buf);
+  if (!table_or) return std::move(table_or).error();
+  const std::byte* table = table_or->data();
+  const uint64_t tsum = xxhash64(table, table_bytes);
   if (tsum != h.table_checksum)
     return make_error(Errc::checksum_mismatch, "section table checksum (header byte 64) is " + hex(h.table_checksum) +
                                                    " but the table at byte " + std::to_string(h.table_offset) +
@@ -123,7 +152,7 @@ Status PackReader::Impl::parse() {
   }
   for (size_t i = 0; i < entries.size(); ++i) {
     pack::SectionEntry& e = entries[i];
-    std::memcpy(&e, bytes.data() + entry_offset(i), sizeof(e));  // a newer minor's extra entry bytes are skipped
+    std::memcpy(&e, table + uint64_t(i) * h.entry_size, sizeof(e));  // a newer minor's extra entry bytes are skipped
     const std::string where = detail::describe_section(e, i, entry_offset(i));
     if (auto why = detail::check_entry_shape(e)) return corrupt(where + ": " + *why);
     if (e.codec == pack::kCodecZstd && !(h.required_features & pack::kFeatureZstd))
@@ -199,8 +228,11 @@ Result<PackReader> PackReader::open(const std::string& path, ReaderOptions optio
     impl->map_size = size_t(st.st_size);
     impl->bytes = {static_cast<const std::byte*>(map), size_t(st.st_size)};
   }
+  impl->fd = fd;
+  Status parsed = impl->parse();
+  impl->fd = -1;
   ::close(fd);  // the mapping stays valid
-  if (Status s = impl->parse(); !s) return fail(std::move(s).error());
+  if (!parsed) return fail(std::move(parsed).error());
   PackReader reader(std::move(impl));
   if (options.verify_checksums)
     for (const auto& e : reader.sections())
