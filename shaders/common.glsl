@@ -18,7 +18,11 @@ uniform sampler3D u_gradient;    // rgb unit world gradient * 0.5 + 0.5, a = |g|
 uniform usampler3D u_labels;     // object index + 1, 0 = background
 uniform usampler3D u_tiling;     // cube index per tiling cell
 uniform sampler3D u_atlas;       // RGBA8 cube atlas
+#if LIMNER_TF_2D
 uniform sampler3D u_tf;          // opacity tables: (entries, gradient bins, tables)
+#else
+uniform sampler2D u_tf;          // opacity tables: (entries, tables)
+#endif
 uniform usampler2D u_value_lut;  // 1024 x 1: normalised value -> object index + 1
 
 uniform vec3 u_dims;
@@ -66,8 +70,12 @@ vec3 cube_colour(vec3 p, int k) {
 }
 
 float opacity_at(int k, float value, float gradient_magnitude) {
+#if LIMNER_TF_2D
   vec3 coord = vec3(value * u_tf_scale_bias.x + u_tf_scale_bias.y,
                     gradient_magnitude * u_grad_scale_bias.x + u_grad_scale_bias.y, objects[k].extra.y);
+#else
+  vec2 coord = vec2(value * u_tf_scale_bias.x + u_tf_scale_bias.y, objects[k].extra.y);
+#endif
   return texture(u_tf, coord).r * objects[k].shading.z;
 }
 

@@ -53,13 +53,16 @@ void main() {
   vec3 view_w = -ray_w;
   vec4 acc = vec4(0.0);
   float t = t_near;
+  ivec3 active_brick = ivec3(-1);  // the brick last found active: no refetch while inside it
   for (int steps = 0; steps < 16384; ++steps) {
     if (t >= t_far) break;
     vec3 p = ro + rd * t;
-    if (u_skipping != 0) {
-      ivec3 b = clamp(ivec3(p / u_brick), ivec3(0), u_brick_dims - 1);
+    ivec3 b = clamp(ivec3(p / u_brick), ivec3(0), u_brick_dims - 1);
+    if (u_skipping != 0 && b != active_brick) {
       int d = int(texelFetch(u_skip, b, 0).r);
-      if (d > 0) {
+      if (d == 0) {
+        active_brick = b;
+      } else {
         vec3 lo = vec3(b - ivec3(d - 1)) * u_brick;
         vec3 hi = vec3(b + ivec3(d)) * u_brick;
         vec3 exits = (mix(lo, hi, step(0.0, rd)) - ro) * inv_rd;
@@ -69,20 +72,25 @@ void main() {
         continue;
       }
     }
-    float value = scalar_at(p);
+    vec3 uvw = p * u_inv_dims;
+    float value = texture(u_volume, uvw).r * u_value_scale_bias.x + u_value_scale_bias.y;
     int o = object_at(p, value);
     if (o > 0 && (objects[o - 1].info.x & 1) != 0) {
       int k = o - 1;
+#if LIMNER_TF_2D
+      vec4 g = texture(u_gradient, uvw);  // the 2D table needs the gradient first
+#else
       vec4 g = vec4(0.5, 0.5, 0.5, 0.0);
-      bool have_gradient = u_grad_scale_bias.x != 0.0;  // 2D table: gradient needed first
-      if (have_gradient) g = texture(u_gradient, p * u_inv_dims);
+#endif
       float alpha = opacity_at(k, value, g.a);
       if (u_ellipsoid != 0 && (objects[k].info.x & 4) != 0) {
         float e = length(p * u_ellipsoid_scale - u_ellipsoid_offset);
         alpha *= smoothstep(1.0, 1.0 + u_ellipsoid_falloff, e);
       }
       if (alpha > 0.002) {
-        if (!have_gradient) g = texture(u_gradient, p * u_inv_dims);
+#if !LIMNER_TF_2D
+        g = texture(u_gradient, uvw);
+#endif
         vec3 n = g.rgb * 2.0 - 1.0;
         float w = gradient_weight(g.a);
         vec3 colour = (objects[k].info.x & 2) != 0 ? cube_colour(p, k) : vec3(value);

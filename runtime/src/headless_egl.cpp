@@ -4,6 +4,7 @@
 #include <EGL/eglext.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <new>
 #include <string>
 #include <vector>
@@ -21,25 +22,33 @@ struct limner_headless {
 
 namespace {
 
+EGLDisplay open_device_display(PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display) {
+  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  if (!get_platform_display || !query_devices) return EGL_NO_DISPLAY;
+  EGLDeviceEXT devices[8];
+  EGLint count = 0;
+  if (query_devices(8, devices, &count))
+    for (EGLint i = 0; i < count; ++i) {
+      EGLDisplay d = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+      if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
+    }
+  return EGL_NO_DISPLAY;
+}
+
+// LIMNER_EGL_PLATFORM=device tries EGL devices (a GPU) before Mesa's surfaceless platform.
 EGLDisplay open_display() {
   auto get_platform_display =
       reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   const std::string extensions = client ? client : "";
+  const char* platform = std::getenv("LIMNER_EGL_PLATFORM");
+  if (platform && std::string(platform) == "device")
+    if (EGLDisplay d = open_device_display(get_platform_display); d != EGL_NO_DISPLAY) return d;
   if (get_platform_display && extensions.find("EGL_MESA_platform_surfaceless") != std::string::npos) {
     EGLDisplay d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
   }
-  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-  if (get_platform_display && query_devices) {
-    EGLDeviceEXT devices[8];
-    EGLint count = 0;
-    if (query_devices(8, devices, &count))
-      for (EGLint i = 0; i < count; ++i) {
-        EGLDisplay d = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
-        if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
-      }
-  }
+  if (EGLDisplay d = open_device_display(get_platform_display); d != EGL_NO_DISPLAY) return d;
   EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
   if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
   return EGL_NO_DISPLAY;

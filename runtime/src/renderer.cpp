@@ -166,8 +166,20 @@ Status Renderer::upload(const limner_renderer_options& options) {
     tex_atlas_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, one, zero4, true, 4, &memory_.atlas);
   }
   // Opacity tables as R16F: filterable everywhere (GLSL ES 3.00 included).
-  tex_tf_ = make_texture_3d(GL_R16F, GL_RED, GL_FLOAT, {s.tf_entries, s.tf_gradient_bins, s.tf_tables}, s.tf.data(), true,
-                            s.tf.size() * 2, &memory_.opacity);
+  // 1D tables as a 2D texture (entries x tables): half the filtering work of a 3D lookup.
+  if (tf_2d()) {
+    tex_tf_ = make_texture_3d(GL_R16F, GL_RED, GL_FLOAT, {s.tf_entries, s.tf_gradient_bins, s.tf_tables}, s.tf.data(), true,
+                              s.tf.size() * 2, &memory_.opacity);
+  } else {
+    glGenTextures(1, &tex_tf_);
+    glBindTexture(GL_TEXTURE_2D, tex_tf_);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R16F, GLsizei(s.tf_entries), GLsizei(s.tf_tables), 0, GL_RED, GL_FLOAT, s.tf.data());
+    memory_.opacity += s.tf.size() * 2;
+  }
   glGenTextures(1, &tex_value_lut_);
   glBindTexture(GL_TEXTURE_2D, tex_value_lut_);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -195,8 +207,9 @@ Status Renderer::upload(const limner_renderer_options& options) {
   memory_.full_textures = uint64_t(sets.size()) * voxels * 4;
   if (auto st = gl_status("texture upload"); !st) return st;
 
-  if (auto st = slice_.create("fullscreen.vert", "slice.frag"); !st) return st;
-  if (auto st = volume_.create("fullscreen.vert", "volume.frag"); !st) return st;
+  const std::string defines = tf_2d() ? "#define LIMNER_TF_2D 1\n" : "#define LIMNER_TF_2D 0\n";
+  if (auto st = slice_.create("fullscreen.vert", "slice.frag", defines); !st) return st;
+  if (auto st = volume_.create("fullscreen.vert", "volume.frag", defines); !st) return st;
   for (Program* p : {&slice_, &volume_}) {
     const GLuint block = glGetUniformBlockIndex(p->id(), "Objects");
     if (block == GL_INVALID_INDEX) return make_error(Errc::gl_error, "shader lacks the Objects uniform block");
@@ -257,10 +270,15 @@ Status Renderer::set_opacity_table(uint32_t table, const float* values, size_t c
     return make_error(Errc::invalid_argument, "opacity table needs " + std::to_string(per_table) + " values");
   float* dst = scene_.tf.data() + per_table * table;
   for (size_t i = 0; i < count; ++i) dst[i] = std::isfinite(values[i]) ? std::clamp(values[i], 0.0f, 1.0f) : 0.0f;
-  glBindTexture(GL_TEXTURE_3D, tex_tf_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, GLint(table), GLsizei(scene_.tf_entries), GLsizei(scene_.tf_gradient_bins), 1,
-                  GL_RED, GL_FLOAT, dst);
+  if (tf_2d()) {
+    glBindTexture(GL_TEXTURE_3D, tex_tf_);
+    glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, GLint(table), GLsizei(scene_.tf_entries), GLsizei(scene_.tf_gradient_bins), 1,
+                    GL_RED, GL_FLOAT, dst);
+  } else {
+    glBindTexture(GL_TEXTURE_2D, tex_tf_);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, GLint(table), GLsizei(scene_.tf_entries), 1, GL_RED, GL_FLOAT, dst);
+  }
   objects_dirty_ = true;
   return gl_status("opacity table upload");
 }
@@ -278,7 +296,7 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
   const char* names[] = {"u_volume", "u_gradient", "u_labels", "u_tiling", "u_atlas", "u_tf"};
   for (int i = 0; i < 6; ++i) {
     glActiveTexture(GLenum(GL_TEXTURE0 + i));
-    glBindTexture(GL_TEXTURE_3D, textures[i]);
+    glBindTexture(i == kUnitTf && !tf_2d() ? GL_TEXTURE_2D : GL_TEXTURE_3D, textures[i]);
     glUniform1i(p.uniform(names[i]), i);
   }
   glActiveTexture(GL_TEXTURE0 + kUnitValueLut);

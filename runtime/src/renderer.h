@@ -63,6 +63,7 @@ class Renderer {
   Renderer() = default;
   Status upload(const limner_renderer_options& options);
   void update_objects();
+  bool tf_2d() const { return scene_.tf_gradient_bins > 1; }  // value x gradient tables
   void bind_common(Program& program, Vec3 light_world);
   GLuint make_texture_3d(GLenum internal, GLenum format, GLenum type, const std::array<uint32_t, 3>& dims,
                          const void* data, bool linear, uint64_t bytes, uint64_t* counter);

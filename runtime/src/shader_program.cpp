@@ -13,8 +13,10 @@ std::string glsl_prelude(GlslDialect dialect) {
          "precision highp usampler3D;\nprecision highp usampler2D;\n";
 }
 
-std::string shader_source(GlslDialect dialect, const char* stage_name) {
+std::string shader_source(GlslDialect dialect, const char* stage_name, const std::string& defines) {
   std::string s = glsl_prelude(dialect);
+  s += defines;
+  if (defines.find("LIMNER_TF_2D") == std::string::npos) s += "#define LIMNER_TF_2D 0\n";
   const std::string name = stage_name;
   if (name == "fullscreen.vert") return s + "#line 1\n" + shaders::fullscreen_vert;
   s += "#line 1\n";
@@ -79,8 +81,9 @@ Result<GLuint> Program::build(const std::string& vertex, const std::string& frag
   return program;
 }
 
-Status Program::create(const char* vertex_stage, const char* fragment_stage) {
-  auto p = build(shader_source(GlslDialect::core330, vertex_stage), shader_source(GlslDialect::core330, fragment_stage),
+Status Program::create(const char* vertex_stage, const char* fragment_stage, const std::string& defines) {
+  auto p = build(shader_source(GlslDialect::core330, vertex_stage, defines),
+                 shader_source(GlslDialect::core330, fragment_stage, defines),
                  std::string(fragment_stage) + ".glsl");
   if (!p) return p.error();
   id_ = *p;

@@ -13,8 +13,9 @@ namespace limner::rt {
 enum class GlslDialect { core330, es300 };
 std::string glsl_prelude(GlslDialect dialect);
 
-// Full source of a stage: prelude + (common.glsl for fragment stages) + the stage file.
-std::string shader_source(GlslDialect dialect, const char* stage_name);  // "slice.frag", ...
+// Full source of a stage: prelude + defines + (common.glsl for fragment stages) + the stage file.
+// `defines` are "#define NAME VALUE" lines; LIMNER_TF_2D defaults to 0 (1D opacity tables).
+std::string shader_source(GlslDialect dialect, const char* stage_name, const std::string& defines = "");
 
 class Program {
  public:
@@ -24,7 +25,7 @@ class Program {
   ~Program();
   // Compiles and links; errors carry the GLSL info log.
   static Result<GLuint> build(const std::string& vertex, const std::string& fragment, const std::string& name);
-  Status create(const char* vertex_stage, const char* fragment_stage);
+  Status create(const char* vertex_stage, const char* fragment_stage, const std::string& defines = "");
   GLuint id() const { return id_; }
   GLint uniform(const char* name);  // cached location (-1 when the compiler removed it)
 
