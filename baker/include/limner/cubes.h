@@ -30,7 +30,8 @@ struct CubeSynthesisOptions {
   uint64_t seed = 1;
   EdgeMode edges = EdgeMode::volumes;
   float sharpen = 0.0f;                  // unsharp-mask amount (0 = off); keeps each cube's mean
-  int max_iterations = 4;                // synthesis attempts per cube (new random base block each)
+  int max_iterations = 3;                // synthesis attempts per cube (new base block each)
+  int block_candidates = 16;             // random blocks compared per attempt; the best is the base
   float error_threshold = 1.0f;          // stop once the normalised cut error is below this
   bool gradient_normalised_cost = false; // Kwatra cost divided by the gradient magnitudes
   int colours = 2;                       // colours per axis (k); k^4 cubes
@@ -63,7 +64,7 @@ struct CubeReport {
   double weighted_error = 0;              // E_s = p_i E_i + p_e E_e
   std::vector<double> cube_cut_error;     // per cube, normalised
   std::vector<std::array<int64_t, 3>> face_volume_origins;  // axis-major: axis * k + colour
-  std::vector<std::array<int64_t, 3>> edge_volume_origins;  // per line direction x, y, z (volumes mode)
+  std::vector<std::array<int64_t, 3>> edge_volume_origins;  // line directions x, y, z, then the corner volume
 };
 
 // Synthesises the k^4 cubes from a sample (scalar or RGB). Deterministic for a seed whatever
@@ -118,7 +119,7 @@ CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::arr
 // RGBA8 atlas of 4S x 4S x (sets * L * S) texels, cube placement by pack::atlas_slot (L layers
 // per set, L = pack::atlas_layers(colours)); all sets must share `colours`; cube_size <= slot_size.
 // RGB texels are scaled from [0,1]; scalar texels map [value_min, value_max] to grey; alpha 255.
-// Unused slot texels repeat the cube's border (clamp-to-edge).
+// A cube smaller than the slot fills its first C^3 texels; the rest of the slot is 0 (SPEC.md).
 Result<std::vector<uint8_t>> pack_atlas_rgba8(std::span<const CubeSet* const> sets, int slot_size);
 std::array<uint32_t, 3> atlas_dims(int set_count, int slot_size, int colours);
 // Reads set `set` back as an RGB CubeSet (channels 3, values /255) from an atlas of those dims.

@@ -98,6 +98,8 @@ Geometry make_geometry(int C) {
   g.r0 = std::max(1.5f, float(C) / 8.0f);
   g.r1 = std::min(std::max(g.r0 + 1.5f, float(C) / 3.0f), half - 0.5f);
   if (g.r1 < g.r0) g.r1 = g.r0;
+  g.rc0 = std::min(1.8f * g.r0, half - 0.5f);  // covers where two edge cores of a face volume overlap
+  g.rc1 = std::min(g.rc0 + 2.0f, half - 0.5f);
   g.an_pos = float(g.h) - 1.0f;
   g.an_neg = float(C - g.h) - 1.0f;
   g.ap = 0.81f * float(C);  // covers the face square's corners near the face (0.707 C) with margin
@@ -108,6 +110,37 @@ Geometry make_geometry(int C) {
 static inline int face_u(const Geometry& g, int x, bool pos) { return pos ? x - (g.C - g.h) : x + g.h; }
 
 static inline size_t vidx(int C, int x, int y, int z) { return size_t((z * C + y) * C + x); }
+
+// Rewrites both ends of edge volume `e` (line direction d) from the corner volume, through a cut
+// in a ball shell around each corner, so that all edge volumes agree where their lines meet.
+CutStats apply_corner_volume(Block& e, int d, const Block& corner, int ch, const Geometry& g, bool gradient_normalised) {
+  const int C = g.C;
+  const size_t n = size_t(C) * C * C;
+  std::vector<uint8_t> constraint(n);
+  Block patch(n * ch);
+  for (int z = 0; z < C; ++z)
+    for (int y = 0; y < C; ++y)
+      for (int x = 0; x < C; ++x) {
+        const int p[3] = {x, y, z};
+        const size_t v = vidx(C, x, y, z);
+        const bool high = p[d] >= C - g.h;
+        int k[3] = {x, y, z};
+        k[d] = high ? p[d] - (C - g.h) : p[d] + g.h;
+        const float* src = corner.data() + vidx(C, k[0], k[1], k[2]) * ch;
+        std::copy(src, src + ch, patch.data() + v * ch);
+        float r2 = 0;
+        for (int a = 0; a < 3; ++a) {
+          const float c = a == d ? (high ? float(C) : 0.0f) : float(g.h);
+          r2 += (float(p[a]) + 0.5f - c) * (float(p[a]) + 0.5f - c);
+        }
+        const float r = std::sqrt(r2);
+        constraint[v] = r < g.rc0 ? kCutTakeB : r < g.rc1 ? kCutFree : kCutKeepA;
+      }
+  const CutResult cut = graph_cut(e, patch, {C, C, C}, ch, constraint, gradient_normalised);
+  for (size_t v = 0; v < n; ++v)
+    if (cut.take_b[v]) std::copy(patch.data() + v * ch, patch.data() + (v + 1) * ch, e.data() + v * ch);
+  return CutStats{cut.cost, cut.seam_pairs, 1};
+}
 
 // Rewrites the four edge regions of face volume `f` (normal `axis`) from the edge volumes.
 CutStats apply_edge_volumes(Block& f, int axis, const std::array<Block, 3>& edges, int ch, const Geometry& g,
@@ -159,14 +192,10 @@ CutStats apply_edge_volumes(Block& f, int axis, const std::array<Block, 3>& edge
   return stats;
 }
 
-// One synthesis attempt of a cube: base block quilted with its face volumes, axis by axis.
-CutStats quilt_cube(Block& cube, const pack::CubeFaces& faces, const FaceVolumes& fv, int ch, const Geometry& g,
-                    bool gradient_normalised) {
+CubePlan plan_cube(const pack::CubeFaces& faces, const FaceVolumes& fv, int ch, const Geometry& g) {
   const int C = g.C;
   const size_t n = size_t(C) * C * C;
-  std::vector<uint8_t> constraint(n);
-  Block patch(n * ch);
-  CutStats stats;
+  CubePlan plan;
   const int neg[3] = {faces.neg_x, faces.neg_y, faces.neg_z};
   const int pos[3] = {faces.pos_x, faces.pos_y, faces.pos_z};
   const float c2 = float(C) / 2.0f;
@@ -174,6 +203,10 @@ CutStats quilt_cube(Block& cube, const pack::CubeFaces& faces, const FaceVolumes
   for (int a = 0; a < 3; ++a) {
     const Block& fneg = fv[size_t(a)][size_t(neg[a])];
     const Block& fpos = fv[size_t(a)][size_t(pos[a])];
+    Block& patch = plan.patch[size_t(a)];
+    std::vector<uint8_t>& constraint = plan.constraint[size_t(a)];
+    patch.resize(n * ch);
+    constraint.resize(n);
     for (int z = 0; z < C; ++z)
       for (int y = 0; y < C; ++y)
         for (int x = 0; x < C; ++x) {
@@ -187,8 +220,8 @@ CutStats quilt_cube(Block& cube, const pack::CubeFaces& faces, const FaceVolumes
           auto in_slab = [&](int axis) { return p[axis] < kSlab || p[axis] >= C - kSlab; };
           uint8_t k;
           if (in_slab(a)) k = kCutTakeB;
-          else if ((a > 0 && in_slab(0)) || (a > 1 && in_slab(1))) k = kCutKeepA;        // done: keep
-          else if ((a < 1 && in_slab(1)) || (a < 2 && in_slab(2))) k = kCutIgnore;       // later axis rewrites
+          else if ((a > 0 && in_slab(0)) || (a > 1 && in_slab(1))) k = kCutKeepA;   // done: keep
+          else if ((a < 1 && in_slab(1)) || (a < 2 && in_slab(2))) k = kCutIgnore;  // a later axis rewrites it
           else {
             const float depth = hi ? float(C) - (float(p[a]) + 0.5f) : float(p[a]) + 0.5f;
             const float an = hi ? g.an_pos : g.an_neg;
@@ -199,8 +232,31 @@ CutStats quilt_cube(Block& cube, const pack::CubeFaces& faces, const FaceVolumes
             k = e < inner * inner ? kCutTakeB : e < 1.0f ? kCutFree : kCutKeepA;
           }
           constraint[v] = k;
+          if (k == kCutFree) plan.scored.push_back(uint32_t(v) * 3 + uint32_t(a));
         }
-    const CutResult cut = graph_cut(cube, patch, {C, C, C}, ch, constraint, gradient_normalised);
+  }
+  return plan;
+}
+
+double block_mismatch(const Block& cube, const CubePlan& plan, int ch) {
+  double m = 0;
+  for (uint32_t code : plan.scored) {
+    const size_t v = code / 3;
+    const float* a = cube.data() + v * ch;
+    const float* b = plan.patch[code % 3].data() + v * ch;
+    for (int k = 0; k < ch; ++k) m += std::fabs(a[k] - b[k]);
+  }
+  return m;
+}
+
+// One synthesis attempt of a cube: base block quilted with its face volumes, axis by axis.
+CutStats quilt_cube(Block& cube, const CubePlan& plan, int ch, const Geometry& g, bool gradient_normalised) {
+  const int C = g.C;
+  const size_t n = size_t(C) * C * C;
+  CutStats stats;
+  for (int a = 0; a < 3; ++a) {
+    const Block& patch = plan.patch[size_t(a)];
+    const CutResult cut = graph_cut(cube, patch, {C, C, C}, ch, plan.constraint[size_t(a)], gradient_normalised);
     for (size_t v = 0; v < n; ++v)
       if (cut.take_b[v]) std::copy(patch.data() + v * ch, patch.data() + (v + 1) * ch, cube.data() + v * ch);
     stats.cost += cut.cost;
@@ -208,6 +264,25 @@ CutStats quilt_cube(Block& cube, const pack::CubeFaces& faces, const FaceVolumes
     ++stats.cuts;
   }
   return stats;
+}
+
+// Mean |difference| of neighbouring voxels inside a block (summed over channels).
+double block_activity(const Block& b, int C, int ch) {
+  double sum = 0;
+  int64_t n = 0;
+  const size_t st[3] = {size_t(ch), size_t(C) * ch, size_t(C) * C * ch};
+  for (int z = 0; z < C; ++z)
+    for (int y = 0; y < C; ++y)
+      for (int x = 0; x < C; ++x) {
+        const int p[3] = {x, y, z};
+        const float* v = b.data() + vidx(C, x, y, z) * ch;
+        for (int a = 0; a < 3; ++a) {
+          if (p[a] + 1 >= C) continue;
+          for (int k = 0; k < ch; ++k) sum += std::fabs(v[st[a] + size_t(k)] - v[k]);
+          ++n;
+        }
+      }
+  return n ? sum / double(n) : 0.0;
 }
 
 // Mean |F_a1 - F_a2| (summed over channels) of face volumes of two axes on the voxels next to
@@ -289,11 +364,21 @@ CubesOutcome synthesize_all(const Volume& sample, const FaceVolumes& fv, const C
   tbb::parallel_for(tbb::blocked_range<int>(0, count), [&](const tbb::blocked_range<int>& r) {
     for (int i = r.begin(); i != r.end(); ++i) {
       SplitMix64 rng(derive_seed(seed, 1000 + uint64_t(i)));
-      const pack::CubeFaces faces = pack::cube_faces(uint32_t(i), uint32_t(o.colours));
+      const CubePlan plan = plan_cube(pack::cube_faces(uint32_t(i), uint32_t(o.colours)), fv, sample.channels, g);
       double best = 1e300;
       for (int t = 0; t < max_attempts; ++t) {
-        Block cube = extract(sample, random_origin(rng, sample, o.cube_size), o.cube_size);
-        const CutStats st = quilt_cube(cube, faces, fv, sample.channels, g, o.gradient_normalised_cost);
+        // Base block: the best of a few random candidates against the face volumes in the cut shells.
+        Block cube;
+        double best_match = 1e300;
+        for (int cand = 0; cand < std::max(1, o.block_candidates); ++cand) {
+          Block b = extract(sample, random_origin(rng, sample, o.cube_size), o.cube_size);
+          const double m = block_mismatch(b, plan, sample.channels);
+          if (m < best_match) {
+            best_match = m;
+            cube = std::move(b);
+          }
+        }
+        const CutStats st = quilt_cube(cube, plan, sample.channels, g, o.gradient_normalised_cost);
         const double err = st.pairs ? st.cost / double(st.pairs) / (2.0 * nat) : 0.0;
         ++attempts[size_t(i)];
         cuts[size_t(i)] += st.cuts;
@@ -359,8 +444,11 @@ Result<CubeSet> synthesize_cubes(const Volume& sample, const CubeSynthesisOption
           for (int c = 0; c < k; ++c)
             for (int cand = 0; cand < std::max(0, o.factor_candidates); ++cand) {
               const Origin org = random_origin(trng, sample, C);
+              Block cand_block = extract(sample, org, C);
+              // Flat blocks would win on edge error alone and leave textureless cubes: skip them.
+              if (block_activity(cand_block, C, ch) < 0.5 * nat) continue;
               Block keep = std::move(tfv[size_t(a)][size_t(c)]);
-              tfv[size_t(a)][size_t(c)] = extract(sample, org, C);
+              tfv[size_t(a)][size_t(c)] = std::move(cand_block);
               const double e = edge_mismatch(tfv, k, ch, g) / nat;
               if (e < ee) {
                 ee = e;
@@ -393,6 +481,11 @@ Result<CubeSet> synthesize_cubes(const Volume& sample, const CubeSynthesisOption
         rep.edge_volume_origins.push_back(org);
         edges[size_t(d)] = extract(sample, org, C);
       }
+      const Origin corner_origin = random_origin(rng, sample, C);
+      rep.edge_volume_origins.push_back(corner_origin);
+      const Block corner = extract(sample, corner_origin, C);
+      for (int d = 0; d < 3; ++d)
+        rep.graph_cuts += apply_corner_volume(edges[size_t(d)], d, corner, ch, g, o.gradient_normalised_cost).cuts;
       std::vector<CutStats> stats(size_t(3 * k));
       tbb::parallel_for(0, 3 * k, [&](int slot) {
         stats[size_t(slot)] = apply_edge_volumes(fv[size_t(slot / k)][size_t(slot % k)], slot / k, edges, ch, g,
