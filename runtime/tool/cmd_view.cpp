@@ -1,17 +1,418 @@
-// Scaffolding until the view subcommand lands: refuses clearly.
+// limner-play view: a GLFW window on the runtime's C API. Mouse: left drag orbits (volume) or
+// pans (slice), right drag / wheel zooms, middle drag pans. A Dear ImGui panel switches modes,
+// moves and tilts the plane, toggles objects and edits their parameters and opacity ramps live.
+// Keys: S slice, V volume, X/Y/Z plane axis, PgUp/PgDn move the plane, 1-9 toggle objects, Esc quit.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#ifndef GL_GLEXT_PROTOTYPES
+#define GL_GLEXT_PROTOTYPES 1
+#endif
+#include <GL/glcorearb.h>
+
+#ifdef LIMNER_HAVE_IMGUI
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+#endif
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "play_common.h"
 
 namespace limner::play {
+namespace {
+
+struct ViewArgs {
+  std::string pack;
+  std::string size = "1024x768";
+  int exit_after = 0;        // frames; 0 = run until closed (for tests under Xvfb)
+  std::string screenshot;    // PNG of the last frame before exiting
+  SceneOptions scene;
+};
+
+struct Ramp {
+  float lo = 0.3f, hi = 1.0f, top = 0.6f;
+};
+
+struct App {
+  limner_pack* pack = nullptr;
+  limner_renderer* r = nullptr;
+  float yaw = -60, pitch = 25, distance = 1;
+  float pan[2] = {0, 0};        // volume: target offset along the camera's right/up (mm)
+  int mode = LIMNER_MODE_VOLUME;
+  int axis = 2;
+  float plane_pos = 0.5f, tilt[2] = {0, 0};
+  float slice_pan[2] = {0, 0}, slice_zoom = 1, slice_rotation = 0;
+  float sample_distance = 0.5f;
+  float light[3] = {-0.4f, 0.6f, 1.0f};
+  bool clip = false;
+  int clip_axis = 0;
+  float clip_pos = 0.5f;
+  bool clip_flip = false;
+  bool ellipsoid = false;
+  float ell_center[3] = {0.5f, 0.5f, 0.5f}, ell_radii[3] = {0.3f, 0.3f, 0.3f}, ell_falloff = 0.2f;
+  std::vector<Ramp> ramps;
+  bool dirty = true;
+  double last_x = 0, last_y = 0;
+  limner_volume_info info{};
+};
+
+float extent(const App& a, int i) { return float(a.info.dims[i]) * a.info.spacing[i]; }
+
+void apply_camera(App& a) {
+  limner_set_orbit(a.r, a.yaw, a.pitch, a.distance);
+  if (a.pan[0] != 0 || a.pan[1] != 0) {
+    limner_camera c{};
+    limner_get_camera(a.r, &c);
+    float f[3] = {c.target[0] - c.eye[0], c.target[1] - c.eye[1], c.target[2] - c.eye[2]};
+    const float up[3] = {0, 0, 1};
+    float right[3] = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
+    const float rl = std::sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]) + 1e-9f;
+    const float fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) + 1e-9f;
+    float u[3] = {right[1] * f[2] - right[2] * f[1], right[2] * f[0] - right[0] * f[2], right[0] * f[1] - right[1] * f[0]};
+    for (int i = 0; i < 3; ++i) {
+      const float d = a.pan[0] * right[i] / rl + a.pan[1] * u[i] / (rl * fl);
+      c.eye[i] += d;
+      c.target[i] += d;
+    }
+    limner_set_camera(a.r, &c);
+  }
+}
+
+void apply_plane(App& a) {
+  float n[3] = {0, 0, 0};
+  n[a.axis] = 1;
+  const int u = (a.axis + 1) % 3, v = (a.axis + 2) % 3;
+  n[u] = std::tan(a.tilt[0] * 3.14159265f / 180.0f);
+  n[v] = std::tan(a.tilt[1] * 3.14159265f / 180.0f);
+  float p[3] = {extent(a, 0) * 0.5f, extent(a, 1) * 0.5f, extent(a, 2) * 0.5f};
+  p[a.axis] = a.plane_pos * extent(a, a.axis);
+  limner_set_plane(a.r, p, n);
+  limner_set_slice_view(a.r, a.slice_pan[0], a.slice_pan[1], a.slice_zoom, a.slice_rotation);
+}
+
+void apply_cutaways(App& a) {
+  float point[3] = {0, 0, 0}, normal[3] = {0, 0, 0};
+  point[a.clip_axis] = a.clip_pos * extent(a, a.clip_axis);
+  normal[a.clip_axis] = a.clip_flip ? -1.0f : 1.0f;
+  limner_set_clip_plane(a.r, 0, point, normal, a.clip ? 1 : 0);
+  float c[3], radii[3];
+  for (int i = 0; i < 3; ++i) c[i] = a.ell_center[i] * extent(a, i), radii[i] = std::max(a.ell_radii[i], 0.01f) * extent(a, i);
+  limner_set_cutaway_ellipsoid(a.r, c, radii, a.ell_falloff, a.ellipsoid ? 1 : 0);
+}
+
+void apply_ramp(App& a, uint32_t table) {
+  uint32_t n = 0, g = 0, t = 0;
+  if (limner_get_opacity_table_shape(a.r, &n, &g, &t) != LIMNER_OK || table >= t) return;
+  const Ramp& rp = a.ramps[table];
+  std::vector<float> values(size_t(n) * g);
+  for (uint32_t gi = 0; gi < g; ++gi)
+    for (uint32_t i = 0; i < n; ++i) {
+      const float x = float(i) / float(n - 1);
+      values[size_t(gi) * n + i] = std::clamp((x - rp.lo) / std::max(rp.hi - rp.lo, 1e-3f), 0.0f, 1.0f) * rp.top;
+    }
+  limner_set_opacity_table(a.r, table, values.data(), values.size());
+}
+
+void toggle_object(App& a, uint32_t i) {
+  limner_object_params p{};
+  if (limner_get_object_params(a.r, i, &p) != LIMNER_OK) return;
+  p.visible = !p.visible;
+  limner_set_object_params(a.r, i, &p);
+  a.dirty = true;
+}
+
+App* app_of(GLFWwindow* w) { return static_cast<App*>(glfwGetWindowUserPointer(w)); }
+
+bool ui_wants_mouse() {
+#ifdef LIMNER_HAVE_IMGUI
+  return ImGui::GetIO().WantCaptureMouse;
+#else
+  return false;
+#endif
+}
+
+void on_scroll(GLFWwindow* w, double, double dy) {
+  if (ui_wants_mouse()) return;
+  App& a = *app_of(w);
+  const float f = std::pow(0.9f, float(dy));
+  if (a.mode == LIMNER_MODE_VOLUME) a.distance = std::clamp(a.distance * f, 0.1f, 10.0f), apply_camera(a);
+  else a.slice_zoom = std::clamp(a.slice_zoom / f, 0.1f, 50.0f), apply_plane(a);
+  a.dirty = true;
+}
+
+void on_key(GLFWwindow* w, int key, int, int action, int) {
+#ifdef LIMNER_HAVE_IMGUI
+  if (ImGui::GetIO().WantCaptureKeyboard) return;
+#endif
+  if (action == GLFW_RELEASE) return;
+  App& a = *app_of(w);
+  if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, 1);
+  else if (key == GLFW_KEY_S) a.mode = LIMNER_MODE_SLICE, limner_set_mode(a.r, LIMNER_MODE_SLICE);
+  else if (key == GLFW_KEY_V) a.mode = LIMNER_MODE_VOLUME, limner_set_mode(a.r, LIMNER_MODE_VOLUME);
+  else if (key == GLFW_KEY_X || key == GLFW_KEY_Y || key == GLFW_KEY_Z) a.axis = key - GLFW_KEY_X, apply_plane(a);
+  else if (key == GLFW_KEY_PAGE_UP || key == GLFW_KEY_PAGE_DOWN) {
+    a.plane_pos = std::clamp(a.plane_pos + (key == GLFW_KEY_PAGE_UP ? 0.01f : -0.01f), 0.0f, 1.0f);
+    apply_plane(a);
+  } else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9) toggle_object(a, uint32_t(key - GLFW_KEY_1));
+  else return;
+  a.dirty = true;
+}
+
+void handle_drag(GLFWwindow* w, App& a) {
+  double x, y;
+  glfwGetCursorPos(w, &x, &y);
+  const float dx = float(x - a.last_x), dy = float(y - a.last_y);
+  a.last_x = x, a.last_y = y;
+  if ((dx == 0 && dy == 0) || ui_wants_mouse()) return;
+  const bool left = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+  const bool right = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+  const bool middle = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+  if (!left && !right && !middle) return;
+  int ww, wh;
+  glfwGetWindowSize(w, &ww, &wh);
+  const float mm_per_px = std::max({extent(a, 0), extent(a, 1), extent(a, 2)}) / float(std::max(wh, 1));
+  if (a.mode == LIMNER_MODE_VOLUME) {
+    if (left) a.yaw -= dx * 0.4f, a.pitch = std::clamp(a.pitch + dy * 0.4f, -89.0f, 89.0f);
+    if (right) a.distance = std::clamp(a.distance * std::pow(1.01f, dy), 0.1f, 10.0f);
+    if (middle) a.pan[0] -= dx * mm_per_px * a.distance, a.pan[1] += dy * mm_per_px * a.distance;
+    apply_camera(a);
+  } else {
+    if (left || middle) a.slice_pan[0] -= dx * mm_per_px / a.slice_zoom, a.slice_pan[1] += dy * mm_per_px / a.slice_zoom;
+    if (right) a.slice_zoom = std::clamp(a.slice_zoom * std::pow(0.99f, dy), 0.1f, 50.0f);
+    apply_plane(a);
+  }
+  a.dirty = true;
+}
+
+#ifdef LIMNER_HAVE_IMGUI
+void panel(App& a) {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(330, 560), ImGuiCond_FirstUseEver);
+  ImGui::Begin("limner");
+  bool changed = false;
+  if (ImGui::RadioButton("slice", a.mode == LIMNER_MODE_SLICE)) a.mode = LIMNER_MODE_SLICE, changed = true;
+  ImGui::SameLine();
+  if (ImGui::RadioButton("volume", a.mode == LIMNER_MODE_VOLUME)) a.mode = LIMNER_MODE_VOLUME, changed = true;
+  if (changed) limner_set_mode(a.r, limner_mode(a.mode));
+  if (ImGui::CollapsingHeader("plane", ImGuiTreeNodeFlags_DefaultOpen)) {
+    bool p = ImGui::Combo("axis", &a.axis, "x (sagittal)\0y (coronal)\0z (axial)\0");
+    p |= ImGui::SliderFloat("position", &a.plane_pos, 0, 1);
+    p |= ImGui::SliderFloat2("tilt", a.tilt, -60, 60, "%.0f deg");
+    p |= ImGui::SliderFloat("rotate", &a.slice_rotation, -180, 180, "%.0f deg");
+    if (p) apply_plane(a), changed = true;
+  }
+  if (ImGui::CollapsingHeader("rendering")) {
+    if (ImGui::SliderFloat("sample distance", &a.sample_distance, 0.25f, 2.0f, "%.2f voxel"))
+      limner_set_sample_distance(a.r, a.sample_distance), changed = true;
+    if (ImGui::SliderFloat3("light", a.light, -1, 1)) {
+      if (std::fabs(a.light[0]) + std::fabs(a.light[1]) + std::fabs(a.light[2]) > 1e-3f) limner_set_light(a.r, a.light, 1);
+      changed = true;
+    }
+  }
+  if (ImGui::CollapsingHeader("cutaways")) {
+    bool c = ImGui::Checkbox("clip plane", &a.clip);
+    c |= ImGui::Combo("clip axis", &a.clip_axis, "x\0y\0z\0");
+    c |= ImGui::SliderFloat("clip position", &a.clip_pos, 0, 1);
+    c |= ImGui::Checkbox("keep the far side", &a.clip_flip);
+    c |= ImGui::Checkbox("ellipsoid", &a.ellipsoid);
+    c |= ImGui::SliderFloat3("centre", a.ell_center, 0, 1);
+    c |= ImGui::SliderFloat3("radii", a.ell_radii, 0.01f, 1);
+    c |= ImGui::SliderFloat("falloff", &a.ell_falloff, 0, 1);
+    if (c) apply_cutaways(a), changed = true;
+  }
+  if (ImGui::CollapsingHeader("opacity tables")) {
+    for (uint32_t t = 0; t < a.ramps.size(); ++t) {
+      ImGui::PushID(int(t));
+      ImGui::Text("table %u", t);
+      Ramp& rp = a.ramps[t];
+      bool c = ImGui::SliderFloat("from", &rp.lo, 0, 1);
+      c |= ImGui::SliderFloat("to", &rp.hi, 0, 1);
+      c |= ImGui::SliderFloat("max", &rp.top, 0, 1);
+      if (c) apply_ramp(a, t), changed = true;
+      ImGui::PopID();
+    }
+  }
+  if (ImGui::CollapsingHeader("objects", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const uint32_t n = limner_renderer_object_count(a.r);
+    for (uint32_t i = 0; i < n; ++i) {
+      limner_object_info info{};
+      limner_pack_object_info(a.pack, i, &info);
+      limner_object_params p{};
+      limner_get_object_params(a.r, i, &p);
+      ImGui::PushID(int(i));
+      bool visible = p.visible != 0, cut = p.cutaway != 0;
+      bool c = ImGui::Checkbox("##visible", &visible);
+      ImGui::SameLine();
+      if (ImGui::TreeNode("object", "%s", info.name[0] ? info.name : "(unnamed)")) {
+        c |= ImGui::SliderFloat("opacity", &p.opacity, 0, 2);
+        c |= ImGui::SliderFloat("render scale", &p.render_scale, 0.25f, 32, "%.2f", ImGuiSliderFlags_Logarithmic);
+        c |= ImGui::SliderFloat("ambient", &p.ambient, 0, 1.5f);
+        c |= ImGui::SliderFloat("diffuse", &p.diffuse, 0, 1.5f);
+        c |= ImGui::ColorEdit3("silhouette", p.silhouette_rgb);
+        c |= ImGui::SliderFloat("strength", &p.silhouette_strength, 0, 1);
+        c |= ImGui::Checkbox("cut by the ellipsoid", &cut);
+        ImGui::TreePop();
+      }
+      if (c) {
+        p.visible = visible, p.cutaway = cut;
+        limner_set_object_params(a.r, i, &p);
+        changed = true;
+      }
+      ImGui::PopID();
+    }
+  }
+  ImGui::Text("%.1f ms per UI frame", 1000.0f / std::max(ImGui::GetIO().Framerate, 1.0f));
+  ImGui::End();
+  if (changed) a.dirty = true;
+}
+#endif
+
+int run(const ViewArgs& args) {
+  int width = 1024, height = 768;
+  if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0) {
+    std::fprintf(stderr, "limner-play: view: --size needs WxH\n");
+    return int(LIMNER_ERROR_INVALID_ARGUMENT);
+  }
+  App a;
+  if (limner_pack_open(args.pack.c_str(), &a.pack) != LIMNER_OK) {
+    std::fprintf(stderr, "limner-play: view: cannot open pack: %s\n", limner_last_error());
+    return 1;
+  }
+  limner_pack_volume_info(a.pack, &a.info);
+  if (!glfwInit()) {
+    std::fprintf(stderr, "limner-play: view: cannot initialise GLFW (no display?)\n");
+    limner_pack_close(a.pack);
+    return int(LIMNER_ERROR_GL);
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);  // macOS needs it for a core context
+  GLFWwindow* window = glfwCreateWindow(width, height, ("limner-play view: " + args.pack).c_str(), nullptr, nullptr);
+  if (!window) {
+    std::fprintf(stderr, "limner-play: view: cannot create an OpenGL 3.3 core window\n");
+    glfwTerminate();
+    limner_pack_close(a.pack);
+    return int(LIMNER_ERROR_GL);
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+  int code = 0;
+  if (limner_renderer_create(a.pack, nullptr, &a.r) != LIMNER_OK) {
+    std::fprintf(stderr, "limner-play: view: cannot load pack: %s\n", limner_last_error());
+    code = 1;
+  } else if (!apply_scene_options(args.scene, a.pack, a.r, a.yaw, a.pitch, a.distance)) {
+    code = int(LIMNER_ERROR_INVALID_ARGUMENT);
+  }
+  if (code == 0) {
+    a.mode = args.scene.mode == "slice" ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME;
+    a.sample_distance = args.scene.sample_distance;
+    uint32_t n = 0, g = 0, t = 0;
+    limner_get_opacity_table_shape(a.r, &n, &g, &t);
+    a.ramps.resize(t);
+    if (args.scene.plane.empty()) apply_plane(a);
+    glfwSetWindowUserPointer(window, &a);
+    glfwSetScrollCallback(window, on_scroll);
+    glfwSetKeyCallback(window, on_key);
+#ifdef LIMNER_HAVE_IMGUI
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains to the callbacks installed above
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+#endif
+    // The (slow on llvmpipe) volume frame renders into an offscreen framebuffer only when the
+    // view changed; every window frame blits it and draws the panel on top.
+    GLuint fbo = 0, colour = 0;
+    glGenFramebuffers(1, &fbo);
+    glGenRenderbuffers(1, &colour);
+    int fbw = 0, fbh = 0;
+    std::vector<uint8_t> pixels;
+    for (int frame = 0; !glfwWindowShouldClose(window); ++frame) {
+      if (args.exit_after > 0) glfwPollEvents();
+      else glfwWaitEventsTimeout(0.05);
+      handle_drag(window, a);
+      int w, h;
+      glfwGetFramebufferSize(window, &w, &h);
+      if (w <= 0 || h <= 0) continue;
+      if (w != fbw || h != fbh) {
+        glBindRenderbuffer(GL_RENDERBUFFER, colour);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+        fbw = w, fbh = h, a.dirty = true;
+      }
+#ifdef LIMNER_HAVE_IMGUI
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      panel(a);
+      ImGui::Render();
+#endif
+      if (a.dirty) {
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        if (limner_render(a.r, w, h) != LIMNER_OK) {
+          std::fprintf(stderr, "limner-play: view: %s\n", limner_last_error());
+          code = 1;
+          break;
+        }
+        a.dirty = false;
+      }
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+      glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      glViewport(0, 0, w, h);
+#ifdef LIMNER_HAVE_IMGUI
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+#endif
+      const bool last = args.exit_after > 0 && frame + 1 >= args.exit_after;
+      if (last && !args.screenshot.empty()) {
+        pixels.assign(size_t(w) * h * 4, 0);
+        std::vector<uint8_t> flipped(pixels.size());
+        glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+        for (int y = 0; y < h; ++y)
+          std::copy_n(pixels.data() + size_t(h - 1 - y) * w * 4, size_t(w) * 4, flipped.data() + size_t(y) * w * 4);
+        if (limner_write_png(args.screenshot.c_str(), w, h, flipped.data()) != LIMNER_OK) {
+          std::fprintf(stderr, "limner-play: view: %s\n", limner_last_error());
+          code = 1;
+        }
+      }
+      glfwSwapBuffers(window);
+      if (last) break;
+    }
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteRenderbuffers(1, &colour);
+#ifdef LIMNER_HAVE_IMGUI
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+#endif
+  }
+  limner_renderer_destroy(a.r);
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  limner_pack_close(a.pack);
+  return code;
+}
+
+}  // namespace
 
 void register_view(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("view", "(not built yet)");
-  cmd->allow_extras();
-  cmd->callback([&exit_code] {
-    std::fprintf(stderr, "limner-play: view: not built yet\n");
-    exit_code = 1;
-  });
+  auto args = std::make_shared<ViewArgs>();
+  auto* cmd = app.add_subcommand("view", "interactive window: orbit, zoom, pan, slice/volume, objects and opacity");
+  cmd->add_option("pack", args->pack, "illustration pack (.limner)")->required();
+  cmd->add_option("--size", args->size, "window WxH (default 1024x768)");
+  cmd->add_option("--exit-after", args->exit_after, "close after N frames (tests)");
+  cmd->add_option("--screenshot", args->screenshot, "with --exit-after: write the last frame as PNG");
+  add_scene_options(*cmd, args->scene);
+  cmd->callback([args, &exit_code] { exit_code = run(*args); });
 }
 
 }  // namespace limner::play

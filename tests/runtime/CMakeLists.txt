@@ -20,3 +20,11 @@ add_test(NAME runtime_cli_render_errors
          COMMAND ${CMAKE_COMMAND} -DPLAY=$<TARGET_FILE:limner-play> -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
 set_tests_properties(runtime_cli_render_errors PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
+
+# The windowed viewer under a virtual X server (Xvfb, from scripts/setup), when one is installed.
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME runtime_cli_view_xvfb
+           COMMAND ${CMAKE_COMMAND} -DPLAY=$<TARGET_FILE:limner-play> -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>
+                   -DXVFB_RUN=${XVFB_RUN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/view_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.cmake)
+endif()
