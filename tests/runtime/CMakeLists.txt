@@ -28,3 +28,12 @@ if(XVFB_RUN)
            COMMAND ${CMAKE_COMMAND} -DPLAY=$<TARGET_FILE:limner-play> -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>
                    -DXVFB_RUN=${XVFB_RUN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/view_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.cmake)
 endif()
+
+# The embedding sample is built (and run under Xvfb) with the runtime tests.
+add_subdirectory(${PROJECT_SOURCE_DIR}/samples/embed ${PROJECT_BINARY_DIR}/samples/embed)
+if(XVFB_RUN)
+  add_test(NAME runtime_embed_sample_xvfb
+           COMMAND ${CMAKE_COMMAND} -E env LIBGL_ALWAYS_SOFTWARE=1 ${XVFB_RUN} -a -s "-screen 0 800x600x24 -noreset"
+                   $<TARGET_FILE:limner_embed_sample> ${CMAKE_CURRENT_BINARY_DIR}/view_work/fixture.limner --frames 3)
+  set_tests_properties(runtime_embed_sample_xvfb PROPERTIES DEPENDS runtime_cli_view_xvfb)
+endif()
