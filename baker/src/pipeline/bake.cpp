@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <optional>
 #include <mutex>
@@ -508,7 +509,8 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     for (size_t a = 0; a < 3; ++a) s.dims[a] = uint32_t(dims[a]), s.spacing[a] = spacing[a];
     s.value_range[0] = ev.min, s.value_range[1] = ev.max;
     report.volume_bytes = ev.bytes.size();
-    if (auto st = add(pack::kKindVolume, s, ev.bytes, codec); !st.ok()) return st.error();
+    // Uncompressed, so the runtime can upload it in place (SPEC.md SVOL).
+    if (auto st = add(pack::kKindVolume, s, ev.bytes, pack::kCodecNone); !st.ok()) return st.error();
   }
   if (!in.object_of_voxel.empty()) {
     std::vector<int32_t> labels(in.object_of_voxel.begin(), in.object_of_voxel.end());
@@ -517,7 +519,6 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     SectionShape s;
     s.element_type = pack::kElemBytes, s.rank = 3;
     for (size_t a = 0; a < 3; ++a) s.dims[a] = uint32_t(dims[a]), s.spacing[a] = spacing[a];
-    s.value_range[1] = float(n);
     if (auto st = add(pack::kKindMask, s, *vdb, pack::kCodecNone); !st.ok()) return st.error();
   }
   {
@@ -560,12 +561,32 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
   for (ObjectWork& w : work) report.objects.push_back(w.report);
 
   json meta;
-  meta["tool"] = std::string("limner-bake ") + LIMNER_VERSION_STRING;
+  meta["tool"] = "limner-bake";
+  meta["tool_version"] = LIMNER_VERSION_STRING;
+  meta["format_version"] = std::to_string(pack::kVersionMajor) + "." + std::to_string(pack::kVersionMinor);
+  {
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    meta["created_utc"] = stamp;
+  }
   meta["recipe_path"] = recipe.path;
   meta["recipe"] = json::parse(recipe.canonical_json);
-  json inputs = json::object();
-  for (const auto& [f, h] : in.file_hashes) inputs[f] = detail::hex64(h);
-  meta["input_hashes_xxh64"] = inputs;
+  json inputs = json::array();
+  for (const auto& [f, h] : in.file_hashes) {
+    std::string role = "example";
+    if (f == recipe.volume) role = "volume";
+    else if (f == recipe.labels) role = "labels";
+    else
+      for (const ObjectSpec& o : recipe.objects) {
+        if (f == o.sample.volume) role = "sample_volume";
+        if (f == o.sample.labels) role = "sample_labels";
+        if (f == o.cubes_from_pack) role = "cubes_from";
+        if (o.example && f == o.example->mask) role = "example_mask";
+      }
+    inputs.push_back({{"role", role}, {"path", f}, {"xxh64", detail::hex64(h)}});
+  }
+  meta["inputs"] = inputs;
   json grid;
   grid["dims"] = dims;
   grid["spacing"] = spacing;

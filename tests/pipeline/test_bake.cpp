@@ -1,0 +1,283 @@
+// End-to-end bakes of a small synthetic segmented volume: pack contents, rebake reuse,
+// cubes_from, cancellation and the bake-time errors.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "limner/pack.h"
+#include "limner/pipeline.h"
+#include "limner/recipe.h"
+#include "limner/volume.h"
+
+namespace limner {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int64_t kX = 32, kY = 20, kZ = 20;
+
+// Label 1 fills x < 16, label 2 fills x >= 16 except a 2-voxel border of background.
+int32_t label_at(int64_t x, int64_t y, int64_t z) {
+  if (y < 2 || z < 2 || y >= kY - 2 || z >= kZ - 2) return 0;
+  return x < 16 ? 1 : 2;
+}
+
+class BakeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("limner_bake_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    Volume v;
+    v.grid.dims = {kX, kY, kZ};
+    v.grid.spacing = {1.0f, 1.0f, 2.0f};
+    v.data.resize(size_t(kX * kY * kZ));
+    LabelVolume l;
+    l.grid = v.grid;
+    l.labels.resize(v.data.size());
+    std::mt19937 rng(3);
+    for (int64_t z = 0; z < kZ; ++z)
+      for (int64_t y = 0; y < kY; ++y)
+        for (int64_t x = 0; x < kX; ++x) {
+          const size_t i = size_t(v.grid.index(x, y, z));
+          l.labels[i] = label_at(x, y, z);
+          const float base = l.labels[i] == 1 ? 80.f : l.labels[i] == 2 ? 170.f : 30.f;
+          v.data[i] = std::round(base + 20.f * std::sin(0.7f * float(x)) * std::cos(0.5f * float(y + z)) +
+                                 float(rng() % 15));
+        }
+    const Status sv = write_nifti((dir_ / "vol.nii.gz").string(), v);
+    ASSERT_TRUE(sv.ok()) << sv.error().message;
+    const Status sl = write_nifti_labels((dir_ / "lab.nii.gz").string(), l);
+    ASSERT_TRUE(sl.ok()) << sl.error().message;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static std::string example() { return std::string(LIMNER_SHARED_DATA) + "/textures/embark_unsplash_1.jpg"; }
+
+  // Two objects; `b_extra` is spliced into object b.
+  static std::string recipe_text(const std::string& a_extra = "", const std::string& b_extra = "") {
+    return R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"seed": 5},
+      "objects": [
+        {"name": "a", "label": 1, "cube_size": 4, "render_scale": 2, "ambient": 0.2, "diffuse": 0.8,
+         "silhouette": {"colour": [0.1, 0.2, 0.3], "strength": 0.6},
+         "example": {"image": ")" + example() + R"(", "crop": [0, 0, 48, 48]})" + a_extra + R"(},
+        {"name": "b", "label": 2, "cube_size": 4, "render_scale": 3, "opacity": 0.5, "visible": false)" + b_extra + R"(}
+      ]})";
+  }
+  static Recipe recipe(const std::string& text) {
+    auto r = parse_recipe(text, dir_.string());
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    return r.ok() ? *r : Recipe{};
+  }
+  static Result<BakeReport> run(const Recipe& r, const std::string& out, bool force = false,
+                                const std::atomic<bool>* cancel = nullptr, const std::string& reuse = "") {
+    BakeOptions o;
+    o.out = (dir_ / out).string();
+    o.force = force;
+    o.quiet = true;
+    o.threads = 2;
+    o.cancel = cancel;
+    o.reuse = reuse;
+    return bake(r, o);
+  }
+  static std::string path(const std::string& f) { return (dir_ / f).string(); }
+
+  static json meta_of(const PackReader& p) {
+    auto d = p.read(*p.find(pack::kKindMeta));
+    EXPECT_TRUE(d.ok());
+    return json::parse(std::string(reinterpret_cast<const char*>(d->data()), d->size()));
+  }
+  static std::vector<pack::ObjectParams> objects_of(const PackReader& p) {
+    auto d = p.read(*p.find(pack::kKindObjects));
+    std::vector<pack::ObjectParams> out(d->size() / sizeof(pack::ObjectParams));
+    std::memcpy(out.data(), d->data(), out.size() * sizeof(pack::ObjectParams));
+    return out;
+  }
+  // The RGBA texels of one set's 16 cubes, cube after cube.
+  static std::vector<uint8_t> set_texels(const PackReader& p, uint32_t set, uint32_t cube_size) {
+    const pack::SectionEntry* e = p.find(pack::kKindAtlas);
+    auto d = p.read(*e);
+    const uint8_t* a = reinterpret_cast<const uint8_t*>(d->data());
+    const uint32_t S = e->params[pack::kAtlasSlotSize];
+    std::vector<uint8_t> out;
+    for (uint32_t c = 0; c < 16; ++c) {
+      const auto slot = pack::atlas_slot(set, c, S, 1);
+      for (uint32_t z = 0; z < cube_size; ++z)
+        for (uint32_t y = 0; y < cube_size; ++y)
+          for (uint32_t x = 0; x < cube_size; ++x) {
+            const size_t i = ((size_t(slot.z + z) * e->dims[1] + slot.y + y) * e->dims[0] + slot.x + x) * 4;
+            out.insert(out.end(), a + i, a + i + 4);
+          }
+    }
+    return out;
+  }
+
+  static fs::path dir_;
+};
+fs::path BakeTest::dir_;
+
+TEST_F(BakeTest, TwoObjectPackMatchesTheRecipe) {
+  auto rep = run(recipe(recipe_text()), "two.limner");
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  auto p = PackReader::open(path("two.limner"));
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  ASSERT_TRUE(p->validate().ok()) << p->validate().error().message;
+
+  const auto objs = objects_of(*p);
+  ASSERT_EQ(objs.size(), 2u);
+  EXPECT_STREQ(objs[0].name, "a");
+  EXPECT_STREQ(objs[1].name, "b");
+  EXPECT_EQ(objs[0].label, 1u);
+  EXPECT_EQ(objs[1].label, 2u);
+  EXPECT_FLOAT_EQ(objs[0].render_scale, 2.f);
+  EXPECT_FLOAT_EQ(objs[0].ambient, 0.2f);
+  EXPECT_FLOAT_EQ(objs[0].diffuse, 0.8f);
+  EXPECT_FLOAT_EQ(objs[0].silhouette_rgb[2], 0.3f);
+  EXPECT_FLOAT_EQ(objs[0].silhouette_strength, 0.6f);
+  EXPECT_FLOAT_EQ(objs[1].opacity, 0.5f);
+  EXPECT_TRUE(objs[0].flags & pack::kObjectVisible);
+  EXPECT_FALSE(objs[1].flags & pack::kObjectVisible);
+  EXPECT_EQ(objs[1].cube_size, 4u);
+  EXPECT_EQ(objs[1].atlas_set, 1u);
+  EXPECT_NE(objs[0].input_hash, objs[1].input_hash);
+
+  // Mask: read back through OpenVDB, one object label per voxel.
+  const pack::SectionEntry* m = p->find(pack::kKindMask);
+  ASSERT_NE(m, nullptr);
+  auto mb = p->read(*m);
+  auto mask = decode_label_mask(mb->bytes(), {kX, kY, kZ});
+  ASSERT_TRUE(mask.ok()) << mask.error().message;
+  for (int64_t z = 0; z < kZ; ++z)
+    for (int64_t y = 0; y < kY; ++y)
+      for (int64_t x = 0; x < kX; ++x) ASSERT_EQ((*mask)[size_t((z * kY + y) * kX + x)], label_at(x, y, z));
+
+  // Volume stored as u8 (it fits), tiling over the smallest render scale, atlas of two sets.
+  const pack::SectionEntry* v = p->find(pack::kKindVolume);
+  EXPECT_EQ(v->element_type, pack::kElemU8);
+  EXPECT_FLOAT_EQ(v->spacing[2], 2.f);
+  const pack::SectionEntry* t = p->find(pack::kKindTiling);
+  EXPECT_EQ(t->dims[0], 16u);
+  EXPECT_EQ(t->dims[1], 10u);
+  const pack::SectionEntry* a = p->find(pack::kKindAtlas);
+  EXPECT_EQ(a->params[pack::kAtlasSlotSize], 4u);
+  EXPECT_EQ(a->params[pack::kAtlasSetCount], 2u);
+  EXPECT_EQ(a->dims[2], 8u);
+  // Colour transfer gave object a colour; object b keeps its greys.
+  const auto ta = set_texels(*p, 0, 4), tb = set_texels(*p, 1, 4);
+  bool a_coloured = false, b_grey = true;
+  for (size_t i = 0; i < ta.size(); i += 4) a_coloured = a_coloured || ta[i] != ta[i + 1] || ta[i + 1] != ta[i + 2];
+  for (size_t i = 0; i < tb.size(); i += 4) b_grey = b_grey && tb[i] == tb[i + 1] && tb[i + 1] == tb[i + 2];
+  EXPECT_TRUE(a_coloured);
+  EXPECT_TRUE(b_grey);
+
+  const json meta = meta_of(*p);
+  EXPECT_EQ(meta["objects"][0]["source"], "baked");
+  EXPECT_EQ(meta["objects"].size(), 2u);
+  EXPECT_FALSE(meta["inputs"].empty());
+  EXPECT_EQ(meta["tool"], "limner-bake");
+}
+
+TEST_F(BakeTest, RefusesToOverwriteWithoutForce) {
+  std::ofstream(path("taken.limner")) << "precious";
+  auto rep = run(recipe(recipe_text()), "taken.limner");
+  ASSERT_FALSE(rep.ok());
+  EXPECT_NE(rep.error().message.find("--force"), std::string::npos);
+  std::ifstream in(path("taken.limner"));
+  std::string s;
+  in >> s;
+  EXPECT_EQ(s, "precious");
+}
+
+TEST_F(BakeTest, RebakeReusesUnchangedObjects) {
+  ASSERT_TRUE(run(recipe(recipe_text()), "iter.limner").ok());
+  auto first = PackReader::open(path("iter.limner"));
+  const auto a_before = set_texels(*first, 0, 4);
+  // b's cube size changes (rebake); a's lighting changes (render parameter only: reuse).
+  const std::string changed = recipe_text(R"(, "ambient": 0.5)", R"(, "cube_size": 5)");
+  auto rep = run(recipe(changed), "iter.limner", true);
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_EQ(rep->objects[0].source, "reused");
+  EXPECT_EQ(rep->objects[1].source, "baked");
+  auto second = PackReader::open(path("iter.limner"));
+  ASSERT_TRUE(second.ok());
+  ASSERT_TRUE(second->validate().ok());
+  const json meta = meta_of(*second);
+  EXPECT_EQ(meta["objects"][0]["source"], "reused");
+  EXPECT_EQ(meta["objects"][0]["reused"], true);
+  EXPECT_EQ(meta["objects"][1]["source"], "baked");
+  EXPECT_EQ(meta["objects"][1]["reused"], false);
+  EXPECT_EQ(objects_of(*second)[0].ambient, 0.5f);
+  EXPECT_EQ(objects_of(*second)[1].cube_size, 5u);
+  EXPECT_EQ(set_texels(*second, 0, 4), a_before);  // slot grew to 5, the cubes did not change
+  // Same recipe again: everything reused.
+  auto again = run(recipe(changed), "iter.limner", true);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->objects[1].source, "reused");
+}
+
+TEST_F(BakeTest, CubesFromCarriesExactlyThoseCubes) {
+  ASSERT_TRUE(run(recipe(recipe_text()), "library.limner").ok());
+  auto lib = PackReader::open(path("library.limner"));
+  const auto b_cubes = set_texels(*lib, 1, 4);
+  const std::string text = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
+      "objects": [{"name": "left", "label": 1, "cubes_from": "library.limner#b"},
+                  {"name": "right", "label": 2, "cube_size": 4}]})";
+  auto rep = run(recipe(text), "borrow.limner");
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_EQ(rep->objects[0].source, "cubes_from");
+  auto p = PackReader::open(path("borrow.limner"));
+  ASSERT_TRUE(p->validate().ok());
+  EXPECT_EQ(set_texels(*p, 0, 4), b_cubes);
+  EXPECT_EQ(objects_of(*p)[0].texture_source, 1u);
+  EXPECT_EQ(meta_of(*p)["objects"][0]["cubes_from"], path("library.limner") + "#b");
+
+  const std::string missing = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
+      "objects": [{"name": "left", "label": 1, "cubes_from": "library.limner#liver"}]})";
+  auto bad = run(recipe(missing), "borrow2.limner");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("has no object \"liver\""), std::string::npos) << bad.error().message;
+  EXPECT_FALSE(fs::exists(path("borrow2.limner")));
+}
+
+TEST_F(BakeTest, InterruptedBakeLeavesNoPack) {
+  std::atomic<bool> cancel{true};
+  auto rep = run(recipe(recipe_text()), "cancelled.limner", false, &cancel);
+  ASSERT_FALSE(rep.ok());
+  EXPECT_EQ(rep.error().code, Errc::cancelled);
+  EXPECT_FALSE(fs::exists(path("cancelled.limner")));
+  // An interrupted rebake keeps the previous pack as it was, and leaves no temporaries.
+  ASSERT_TRUE(run(recipe(recipe_text()), "keep.limner").ok());
+  const auto before = hash_file(path("keep.limner"));
+  auto again = run(recipe(recipe_text("", R"(, "cube_size": 5)")), "keep.limner", true, &cancel);
+  ASSERT_FALSE(again.ok());
+  EXPECT_EQ(*hash_file(path("keep.limner")), *before);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(BakeTest, AbsentLabelsAndSmallRegionsAreNamed) {
+  const std::string absent = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
+      "objects": [{"name": "a", "label": 1, "cube_size": 4}, {"name": "ghost", "labels": [7, 2]}]})";
+  auto r1 = run(recipe(absent), "absent.limner");
+  ASSERT_FALSE(r1.ok());
+  EXPECT_NE(r1.error().message.find("objects[1] (ghost): label 7 is absent from"), std::string::npos)
+      << r1.error().message;
+  const std::string small = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
+      "objects": [{"name": "a", "label": 1, "cube_size": 10}]})";
+  auto r2 = run(recipe(small), "small.limner");
+  ASSERT_FALSE(r2.ok());
+  EXPECT_NE(r2.error().message.find("objects[0] (a): region too small for cube_size 10: the largest box inside it is 16x16x16"),
+            std::string::npos)
+      << r2.error().message;
+  EXPECT_FALSE(fs::exists(path("small.limner")));
+}
+
+}  // namespace
+}  // namespace limner
