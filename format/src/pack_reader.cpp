@@ -90,7 +90,7 @@ Status PackReader::Impl::parse() {
   if (!head_or) return std::move(head_or).error();
   const std::span<const std::byte> head = *head_or;
   const size_t id_len = std::min<uint64_t>(n, sizeof(pack::kIdentifier));
-  if (std::memcmp(head.data(), pack::kIdentifier, id_len) != 0) {
+  if (id_len > 0 && std::memcmp(head.data(), pack::kIdentifier, id_len) != 0) {
     if (n >= 7 && std::memcmp(head.data() + 1, "LIMNER", 6) == 0)
       return make_error(Errc::not_a_pack,
                         "identifier bytes 0..11 are damaged (was the file transferred in text mode?)");
