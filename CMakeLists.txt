@@ -42,6 +42,7 @@ find_package(PkgConfig REQUIRED)
 find_package(zstd CONFIG REQUIRED)            # zstd::libzstd_shared
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)                  # gzip'd NIfTI in the baker and the benches
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)         # CLI11::CLI11
 find_package(TBB REQUIRED)
@@ -67,7 +68,6 @@ if(LIMNER_BUILD_BAKER)
   add_library(limner_teem INTERFACE)
   target_link_libraries(limner_teem INTERFACE ${TEEM_LIBRARY})
   find_package(Boost 1.74 REQUIRED)            # Boost.Graph is header-only for max-flow
-  find_package(ZLIB REQUIRED)
 endif()
 if(LIMNER_BUILD_RUNTIME)
   set(OpenGL_GL_PREFERENCE GLVND)
