@@ -13,6 +13,7 @@ uniform ivec3 u_brick_dims;
 uniform float u_brick;         // voxels per brick edge
 uniform int u_skipping;
 uniform float u_termination;   // stop once accumulated opacity exceeds this
+uniform float u_min_value;     // below this normalised value no shown object has any opacity
 uniform vec4 u_clip[4];        // voxel space: kept where dot(xyz, p) + w <= 0
 uniform int u_clip_count;
 uniform vec3 u_ellipsoid_scale;   // voxel p -> unit sphere space: p * scale - offset
@@ -74,7 +75,7 @@ void main() {
     }
     vec3 uvw = p * u_inv_dims;
     float value = texture(u_volume, uvw).r * u_value_scale_bias.x + u_value_scale_bias.y;
-    int o = object_at(p, value);
+    int o = value >= u_min_value ? object_at(p, value) : 0;
     if (o > 0 && (objects[o - 1].info.x & 1) != 0) {
       int k = o - 1;
 #if LIMNER_TF_2D

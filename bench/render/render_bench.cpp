@@ -31,6 +31,7 @@ struct Args {
   std::string cubes;
   std::string save_pack;  // also write the engine pack here
   int frames = 10, peer_frames = 5;
+  uint32_t brick = 0;  // 0 = the renderer's default
   std::vector<int> sizes{512, 1024};
   bool peers = true, gpu = false;
 };
@@ -96,7 +97,9 @@ bool bench_pack(const std::string& name, const std::vector<std::byte>* memory, c
              "open"))
     return false;
   limner_renderer* r = nullptr;
-  if (!check(limner_renderer_create(pack, nullptr, &r), "renderer")) {
+  limner_renderer_options options{};
+  options.brick_size = a.brick;
+  if (!check(limner_renderer_create(pack, &options, &r), "renderer")) {
     limner_pack_close(pack);
     return false;
   }
@@ -136,7 +139,7 @@ bool bench_pack(const std::string& name, const std::vector<std::byte>* memory, c
     rows.push_back({name, label, s0, t.wall, t.cpu});
   }
   limner_renderer_destroy(r);
-  limner_renderer_options full{};
+  limner_renderer_options full = options;
   full.flags = LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING;
   if (check(limner_renderer_create(pack, &full, &r), "renderer")) {
     const Timing t = time_frames(r, LIMNER_MODE_VOLUME, s0, 2);
@@ -196,6 +199,7 @@ int main(int argc, char** argv) {
     else if (arg == "--frames") a.frames = std::max(1, std::atoi(next().c_str()));
     else if (arg == "--peer-frames") a.peer_frames = std::max(1, std::atoi(next().c_str()));
     else if (arg == "--no-peers") a.peers = false;
+    else if (arg == "--brick") a.brick = uint32_t(std::max(0, std::atoi(next().c_str())));
     else if (arg == "--gpu") a.gpu = true;
     else if (arg == "--sizes") {
       a.sizes.clear();

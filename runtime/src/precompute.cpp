@@ -29,10 +29,11 @@ void parallel_slices(uint32_t n, F&& f) {
 
 std::vector<uint8_t> compute_gradients(const Scene& s, float* max_magnitude) {
   const uint32_t X = s.dims[0], Y = s.dims[1], Z = s.dims[2];
-  const size_t n = s.voxel_count();
-  std::vector<float> g(n * 3);
+  std::vector<uint8_t> out(s.voxel_count() * 4);
   const float inv = 1.0f / 65535.0f;
+  const float wx = 1.0f / s.spacing[0], wy = 1.0f / s.spacing[1], wz = 1.0f / s.spacing[2];
   auto v = [&](uint32_t x, uint32_t y, uint32_t z) { return float(s.volume_norm[s.index(x, y, z)]) * inv; };
+  auto enc = [](float c) { return uint8_t(std::clamp(std::lround((c * 0.5f + 0.5f) * 255.0f), 0l, 255l)); };
   std::vector<float> slice_max(Z, 0.0f);
   parallel_slices(Z, [&](uint32_t z) {
     const uint32_t z0 = z > 0 ? z - 1 : z, z1 = z + 1 < Z ? z + 1 : z;
@@ -40,37 +41,24 @@ std::vector<uint8_t> compute_gradients(const Scene& s, float* max_magnitude) {
       const uint32_t y0 = y > 0 ? y - 1 : y, y1 = y + 1 < Y ? y + 1 : y;
       for (uint32_t x = 0; x < X; ++x) {
         const uint32_t x0 = x > 0 ? x - 1 : x, x1 = x + 1 < X ? x + 1 : x;
-        // Per voxel (the SPEC's gradient-bin unit); the direction below is taken in world space.
+        // Per voxel (the SPEC's gradient-bin unit); the direction is taken in world space.
         const float gx = x1 > x0 ? (v(x1, y, z) - v(x0, y, z)) / float(x1 - x0) : 0.0f;
         const float gy = y1 > y0 ? (v(x, y1, z) - v(x, y0, z)) / float(y1 - y0) : 0.0f;
         const float gz = z1 > z0 ? (v(x, y, z1) - v(x, y, z0)) / float(z1 - z0) : 0.0f;
-        float* out = &g[s.index(x, y, z) * 3];
-        out[0] = gx;
-        out[1] = gy;
-        out[2] = gz;
-        slice_max[z] = std::max(slice_max[z], std::sqrt(gx * gx + gy * gy + gz * gz));
+        const float m = std::sqrt(gx * gx + gy * gy + gz * gz);
+        slice_max[z] = std::max(slice_max[z], m);
+        const float ux = gx * wx, uy = gy * wy, uz = gz * wz;
+        const float wm = std::sqrt(ux * ux + uy * uy + uz * uz);
+        const float im = wm > 0 ? 1.0f / wm : 0.0f;
+        uint8_t* o = &out[s.index(x, y, z) * 4];
+        o[0] = enc(ux * im);
+        o[1] = enc(uy * im);
+        o[2] = enc(uz * im);
+        o[3] = uint8_t(std::clamp(std::lround(std::min(m, 1.0f) * 255.0f), 0l, 255l));
       }
     }
   });
-  float gmax = 0;
-  for (float m : slice_max) gmax = std::max(gmax, m);
-  if (max_magnitude) *max_magnitude = gmax;
-  const float wx = 1.0f / s.spacing[0], wy = 1.0f / s.spacing[1], wz = 1.0f / s.spacing[2];
-  std::vector<uint8_t> out(n * 4);
-  parallel_slices(Z, [&](uint32_t z) {
-    const size_t begin = size_t(z) * X * Y, end = begin + size_t(X) * Y;
-    for (size_t i = begin; i < end; ++i) {
-      const float m = std::sqrt(g[i * 3] * g[i * 3] + g[i * 3 + 1] * g[i * 3 + 1] + g[i * 3 + 2] * g[i * 3 + 2]);
-      const float gx = g[i * 3] * wx, gy = g[i * 3 + 1] * wy, gz = g[i * 3 + 2] * wz;
-      const float wm = std::sqrt(gx * gx + gy * gy + gz * gz);
-      const float im = wm > 0 ? 1.0f / wm : 0.0f;
-      auto enc = [](float c) { return uint8_t(std::clamp(std::lround((c * 0.5f + 0.5f) * 255.0f), 0l, 255l)); };
-      out[i * 4 + 0] = enc(gx * im);
-      out[i * 4 + 1] = enc(gy * im);
-      out[i * 4 + 2] = enc(gz * im);
-      out[i * 4 + 3] = uint8_t(std::clamp(std::lround(std::min(m, 1.0f) * 255.0f), 0l, 255l));
-    }
-  });
+  if (max_magnitude) *max_magnitude = *std::max_element(slice_max.begin(), slice_max.end());
   return out;
 }
 

@@ -255,6 +255,29 @@ void Renderer::update_objects() {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kValueLutSize, 1, GL_RED_INTEGER, GL_UNSIGNED_BYTE, scene_.value_lut.data());
   }
+  // The lowest normalised value any shown object can be opaque at: samples below it are skipped
+  // before the object and opacity lookups.
+  min_value_ = 1.0f;
+  const uint32_t N = scene_.tf_entries, G = scene_.tf_gradient_bins;
+  const double range = double(scene_.value_max) - scene_.value_min;
+  for (size_t i = 0; i < scene_.objects.size(); ++i) {
+    if (!activity[i].active) continue;
+    const auto& o = scene_.objects[i];
+    float lowest = 0.0f;
+    if (o.flags & pack::kObjectByValueRange) lowest = float(std::clamp((o.value_min - scene_.value_min) / range, 0.0, 1.0));
+    for (uint32_t n = 0; n < N; ++n) {
+      bool any = false;
+      for (uint32_t g = 0; g < G && !any; ++g) any = scene_.tf[(size_t(o.opacity_tf) * G + g) * N + n] > 0;
+      if (any) {
+        // Linear filtering reaches one entry below the first non-zero one.
+        lowest = std::max(lowest, n > 0 ? float(n - 1) / float(N - 1) : 0.0f);
+        break;
+      }
+      if (n + 1 == N) lowest = 1.0f;
+    }
+    min_value_ = std::min(min_value_, lowest);
+  }
+  min_value_ = std::max(0.0f, min_value_ - 1.0f / 512.0f);  // margin for value quantisation
   std::vector<uint8_t> skip = compute_skip_distances(scene_, bricks_, activity, scene_.tf);
   if (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) std::fill(skip.begin(), skip.end(), uint8_t(0));
   glBindTexture(GL_TEXTURE_3D, tex_skip_);
@@ -384,6 +407,7 @@ Status Renderer::render(int width, int height) {
     glUniform1f(volume_.uniform("u_brick"), float(bricks_.brick));
     glUniform1i(volume_.uniform("u_skipping"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0 : 1);
     glUniform1f(volume_.uniform("u_termination"), (flags_ & LIMNER_RENDERER_NO_EARLY_TERMINATION) ? 2.0f : 0.98f);
+    glUniform1f(volume_.uniform("u_min_value"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0.0f : min_value_);
     float planes[LIMNER_MAX_CLIP_PLANES * 4] = {};
     int count = 0;
     const Vec3 sp{scene_.spacing[0], scene_.spacing[1], scene_.spacing[2]};

@@ -74,6 +74,7 @@ class Renderer {
   bool objects_dirty_ = true;
   bool has_labels_ = false;
   float value_scale_ = 1, value_bias_ = 0;
+  float min_value_ = 0;
 
   Program slice_, volume_;
   GLuint vao_ = 0, ubo_ = 0;
