@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct Args {
-  std::string brain = "samples/brain/brain.limner";
+  std::string brain = "out/brain.limner";  // scripts/demo bakes it there
   std::string engine = std::string(LIMNER_SHARED_DATA) + "/volumes/engine_ct_256x256x128_u8.nii.gz";
   std::string cubes;
   std::string save_pack;  // also write the engine pack here
@@ -66,7 +66,7 @@ Timing time_frames(limner_renderer* r, limner_mode mode, int size, int frames) {
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
   for (int f = 0; f < frames; ++f) {
-    if (mode == LIMNER_MODE_VOLUME) limner_set_orbit(r, -60.0f + 360.0f * float(f + 1) / float(frames + 1), 25.0f, 1.0f);
+    if (mode == LIMNER_MODE_VOLUME) limner_set_orbit(r, 60.0f + 360.0f * float(f + 1) / float(frames + 1), 25.0f, 1.0f);
     else limner_set_plane_axis(r, 2, 0.2f + 0.6f * float(f + 1) / float(frames + 1));
     limner_render(r, size, size);
     glFinish();
@@ -229,7 +229,7 @@ int main(int argc, char** argv) {
     std::fclose(brain);
     bench_pack("brain", nullptr, a.brain, a, h, rows);
   } else {
-    std::printf("\n== brain: %s not found (make it with limner-bake bake samples/brain/recipe.json; or --brain PACK)\n",
+    std::printf("\n== brain: %s not found (make it with scripts/demo or limner-bake bake samples/brain/brain.json --out out/brain.limner; or --brain PACK)\n",
                 a.brain.c_str());
   }
   limner::bench::EnginePackOptions eo;

@@ -70,7 +70,7 @@ def main():
             win.AddRenderer(ren)
             cam = ren.GetActiveCamera()
             cx, cy, cz = image.GetCenter()
-            yaw, pitch = math.radians(-60), math.radians(25)
+            yaw, pitch = math.radians(60), math.radians(25)
             cam.SetFocalPoint(cx, cy, cz)
             cam.SetPosition(cx + math.cos(pitch) * math.cos(yaw), cy + math.cos(pitch) * math.sin(yaw), cz + math.sin(pitch))
             cam.SetViewUp(0, 0, 1)

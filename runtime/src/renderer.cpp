@@ -59,7 +59,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Scene scene, const limner_ren
     p.cutaway = 1;
     r->params.push_back(p);
   }
-  r->set_orbit(-60.0f, 25.0f, 1.0f);
+  r->set_orbit(60.0f, 25.0f, 1.0f);  // three-quarter view from +x, +y (front right in RAS data)
   r->set_plane_axis(2, 0.5f);
   if (auto st = r->upload(options); !st) return st.error();
   // The voxel arrays live on the GPU now; keep only what updates need.

@@ -42,7 +42,7 @@ struct Ramp {
 struct App {
   limner_pack* pack = nullptr;
   limner_renderer* r = nullptr;
-  float yaw = -60, pitch = 25, distance = 1;
+  float yaw = 60, pitch = 25, distance = 1;
   float pan[2] = {0, 0};        // volume: target offset along the camera's right/up (mm)
   int mode = LIMNER_MODE_VOLUME;
   int axis = 2;

@@ -23,7 +23,7 @@ bool parse_floats(const std::string& text, std::vector<float>& out, size_t min_n
 
 void add_scene_options(CLI::App& cmd, SceneOptions& o) {
   cmd.add_option("--mode", o.mode, "slice or volume")->check(CLI::IsMember({"slice", "volume"}));
-  cmd.add_option("--camera", o.camera, "orbit YAW,PITCH[,DISTANCE] in degrees (default -60,25,1: three-quarter view)");
+  cmd.add_option("--camera", o.camera, "orbit YAW,PITCH[,DISTANCE] in degrees (default 60,25,1: three-quarter view; yaw 0 looks from +x, 90 from +y)");
   cmd.add_option("--eye", o.eye, "camera position X,Y,Z in mm (overrides --camera)");
   cmd.add_option("--target", o.target, "camera target X,Y,Z in mm (default: volume centre)");
   cmd.add_option("--up", o.up, "camera up X,Y,Z (default 0,0,1)");
@@ -63,7 +63,7 @@ bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_render
   if (!check(limner_set_mode(r, o.mode == "slice" ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME))) return false;
   if (!check(limner_set_sample_distance(r, o.sample_distance))) return false;
 
-  yaw = -60;
+  yaw = 60;
   pitch = 25;
   distance = 1;
   if (!o.camera.empty()) {
