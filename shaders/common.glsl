@@ -58,25 +58,25 @@ int object_at(vec3 p, float value) {
 
 // Paper 5.2: the cube from the tiling at p scaled by the render scale, then the texel inside
 // that cube's atlas slot, kept half a texel from the slot's faces so filtering never bleeds.
-vec3 cube_colour(vec3 p, int k) {
-  vec3 q = p * objects[k].extra.x;
+vec3 cube_colour(vec3 p, ObjectGpu ob) {
+  vec3 q = p * ob.extra.x;
   ivec3 cell = clamp(ivec3(floor(q)), ivec3(0), u_tiling_dims - 1);
   int cube = int(texelFetch(u_tiling, cell, 0).r);
-  float c = objects[k].extra.z;
+  float c = ob.extra.z;
   vec3 local = clamp(fract(q) * c, vec3(0.5), vec3(c - 0.5));
-  int layer = objects[k].info.y * u_layers_per_set + cube / 16;
+  int layer = ob.info.y * u_layers_per_set + cube / 16;
   vec3 origin = vec3(float(cube % 4), float((cube / 4) % 4), float(layer)) * u_slot_size;
   return texture(u_atlas, (origin + local) * u_inv_atlas_dims).rgb;
 }
 
-float opacity_at(int k, float value, float gradient_magnitude) {
+float opacity_at(ObjectGpu ob, float value, float gradient_magnitude) {
 #if LIMNER_TF_2D
   vec3 coord = vec3(value * u_tf_scale_bias.x + u_tf_scale_bias.y,
-                    gradient_magnitude * u_grad_scale_bias.x + u_grad_scale_bias.y, objects[k].extra.y);
+                    gradient_magnitude * u_grad_scale_bias.x + u_grad_scale_bias.y, ob.extra.y);
 #else
-  vec2 coord = vec2(value * u_tf_scale_bias.x + u_tf_scale_bias.y, objects[k].extra.y);
+  vec2 coord = vec2(value * u_tf_scale_bias.x + u_tf_scale_bias.y, ob.extra.y);
 #endif
-  return texture(u_tf, coord).r * objects[k].shading.z;
+  return texture(u_tf, coord).r * ob.shading.z;
 }
 
 // Gradient weight: homogeneous regions (tiny gradients) get no directional shading.

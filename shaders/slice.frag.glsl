@@ -23,7 +23,7 @@ void main() {
   float diffuse = 0.6;
   if (o > 0 && (objects[o - 1].info.x & 1) != 0) {
     int k = o - 1;
-    if ((objects[k].info.x & 2) != 0) colour = cube_colour(p, k);
+    if ((objects[k].info.x & 2) != 0) colour = cube_colour(p, objects[k]);
     ambient = objects[k].shading.x;
     diffuse = objects[k].shading.y;
   }

@@ -55,6 +55,8 @@ void main() {
   vec4 acc = vec4(0.0);
   float t = t_near;
   ivec3 active_brick = ivec3(-1);  // the brick last found active: no refetch while inside it
+  int cached = -1;                 // the object whose parameters `ob` holds (rays rarely change object)
+  ObjectGpu ob = objects[0];
   for (int steps = 0; steps < 16384; ++steps) {
     if (t >= t_far) break;
     vec3 p = ro + rd * t;
@@ -76,15 +78,18 @@ void main() {
     vec3 uvw = p * u_inv_dims;
     float value = texture(u_volume, uvw).r * u_value_scale_bias.x + u_value_scale_bias.y;
     int o = value >= u_min_value ? object_at(p, value) : 0;
-    if (o > 0 && (objects[o - 1].info.x & 1) != 0) {
-      int k = o - 1;
+    if (o > 0 && o - 1 != cached) {
+      cached = o - 1;
+      ob = objects[cached];
+    }
+    if (o > 0 && (ob.info.x & 1) != 0) {
 #if LIMNER_TF_2D
       vec4 g = texture(u_gradient, uvw);  // the 2D table needs the gradient first
 #else
       vec4 g = vec4(0.5, 0.5, 0.5, 0.0);
 #endif
-      float alpha = opacity_at(k, value, g.a);
-      if (u_ellipsoid != 0 && (objects[k].info.x & 4) != 0) {
+      float alpha = opacity_at(ob, value, g.a);
+      if (u_ellipsoid != 0 && (ob.info.x & 4) != 0) {
         float e = length(p * u_ellipsoid_scale - u_ellipsoid_offset);
         alpha *= smoothstep(1.0, 1.0 + u_ellipsoid_falloff, e);
       }
@@ -94,12 +99,12 @@ void main() {
 #endif
         vec3 n = g.rgb * 2.0 - 1.0;
         float w = gradient_weight(g.a);
-        vec3 colour = (objects[k].info.x & 2) != 0 ? cube_colour(p, k) : vec3(value);
-        float lit = objects[k].shading.x + objects[k].shading.y * mix(1.0, abs(dot(n, u_light)), w);
+        vec3 colour = (ob.info.x & 2) != 0 ? cube_colour(p, ob) : vec3(value);
+        float lit = ob.shading.x + ob.shading.y * mix(1.0, abs(dot(n, u_light)), w);
         colour *= lit;
         float edge = 1.0 - abs(dot(n, view_w));
-        float s = objects[k].silhouette.w * w * edge * edge;
-        colour = mix(colour, objects[k].silhouette.rgb, s);
+        float s = ob.silhouette.w * w * edge * edge;
+        colour = mix(colour, ob.silhouette.rgb, s);
         alpha = mix(alpha, min(1.0, alpha * 4.0), s);
         alpha = 1.0 - pow(max(1.0 - alpha, 0.0), u_step);  // opacity per voxel -> per step
         acc.rgb += (1.0 - acc.a) * alpha * clamp(colour, 0.0, 1.0);

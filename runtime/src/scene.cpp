@@ -86,7 +86,19 @@ Status load_volume(const PackReader& reader, Scene& s) {
 
 Status load_objects(const PackReader& reader, Scene& s) {
   const auto* e = reader.find(pack::kKindObjects);
-  if (!e) return make_error(Errc::not_found, "pack has no OBJS (object parameters) section");
+  if (!e) {  // a bare volume: one grey object over the whole value range, shaped by the opacity ramp
+    pack::ObjectParams o{};
+    o.flags = pack::kObjectVisible | pack::kObjectByValueRange;
+    std::strncpy(o.name, "volume", sizeof o.name - 1);
+    o.value_min = s.value_min;
+    o.value_max = s.value_max;
+    o.render_scale = 1;
+    o.ambient = 0.3f;
+    o.diffuse = 0.7f;
+    o.opacity = 1;
+    s.objects = {o};
+    return {};
+  }
   const uint32_t count = e->dims[0];
   if (count == 0 || count > kMaxObjects)
     return section_error(Errc::corrupt, e->kind, "object count " + std::to_string(count) + " outside 1.." +
