@@ -23,6 +23,8 @@ inline constexpr float kLmsEpsilon = 1.0f / 255.0f;
 using Lab = std::array<float, 3>;  // l, alpha, beta
 Lab rgb_to_lab(const std::array<float, 3>& rgb);
 std::array<float, 3> lab_to_rgb(const Lab& lab);  // not clamped; callers clamp to [0,1]
+// The LMS -> RGB matrix used by lab_to_rgb: the exact inverse of the published RGB -> LMS matrix.
+std::array<std::array<float, 3>, 3> lms_to_rgb_matrix();
 
 // ---- clusters ----
 // One Gaussian cluster: per-channel mean and sigma in l-alpha-beta, and its area (weight),
@@ -48,7 +50,8 @@ struct ColorFit {
 
 // Fitting: expectation-maximisation of a diagonal-covariance Gaussian mixture on the samples
 // (which gives each cluster one weight shared by the three channel histograms), starting from one
-// cluster and splitting the widest cluster to add the next. fit_error is the largest difference
+// cluster and adding the split (of one cluster along its widest channel) that raises the likelihood
+// most in a short trial fit. fit_error is the largest difference
 // between the cumulative channel histogram and the cumulative quantized mixture, over channels
 // and bins (a Kolmogorov-Smirnov distance, in [0,1]).
 struct FitOptions {
@@ -56,8 +59,8 @@ struct FitOptions {
   int min_clusters = 1;     // the source fit uses the example's cluster count here
   int max_clusters = 12;
   int histogram_bins = 128;
-  int max_em_iterations = 60;
-  int max_fit_samples = 200000;  // EM runs on a deterministic strided subset beyond this
+  int max_em_iterations = 50;
+  int max_fit_samples = 60000;  // EM runs on a deterministic strided subset beyond this
 };
 
 // samples: n * channels floats (l-alpha-beta, or luminance only when channels == 1).

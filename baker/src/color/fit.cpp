@@ -1,8 +1,9 @@
 // Cluster fitting (paper 3.2): Gaussians whose area is shared by the three channel histograms.
 // A diagonal-covariance Gaussian mixture fitted by EM on the samples has exactly that property
 // (one weight per cluster, a mean and sigma per channel). Start with one cluster; to add one,
-// split the widest cluster along its widest channel and refit; stop when the fit error is under
-// the threshold (and at least min_clusters are used). Deterministic: fixed chunking, ordered sums.
+// split one cluster along its widest channel and refit; stop when the fit error is under
+// the threshold (and at least min_clusters are used). The cluster to split is the one whose split
+// raises the likelihood most in a short trial fit. Deterministic: fixed chunking, ordered sums.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -106,30 +107,43 @@ double run_em(const std::vector<float>& x, int ch, Mixture& m, const std::array<
   return log_likelihood;
 }
 
-// Splits the cluster with the largest area-weighted width along its widest channel (relative to
-// the channel range).
-void split_widest(Mixture& m, const std::array<double, 3>& range) {
+// Splits cluster k in two along its widest channel (relative to the channel range).
+void split_cluster(Mixture& m, int k, const std::array<double, 3>& range) {
   const int ch = m.channels;
-  int best_k = 0, best_j = 0;
-  double best = -1;
-  for (int k = 0; k < m.size(); ++k)
-    for (int j = 0; j < ch; ++j) {
-      const double score = m.weight[k] * m.sigma[k * ch + j] / range[j];
-      if (score > best) best = score, best_k = k, best_j = j;
-    }
-  m.weight[best_k] *= 0.5;
-  m.weight.push_back(m.weight[best_k]);
+  int best_j = 0;
+  for (int j = 1; j < ch; ++j)
+    if (m.sigma[k * ch + j] / range[j] > m.sigma[k * ch + best_j] / range[best_j]) best_j = j;
+  m.weight[k] *= 0.5;
+  m.weight.push_back(m.weight[k]);
   for (int j = 0; j < ch; ++j) {
-    double mu = m.mean[best_k * ch + j], sd = m.sigma[best_k * ch + j];
+    double mu = m.mean[k * ch + j], sd = m.sigma[k * ch + j];
     if (j == best_j) {
-      m.mean[best_k * ch + j] = mu - 0.6 * sd;
-      m.sigma[best_k * ch + j] = 0.6 * sd;
+      m.mean[k * ch + j] = mu - 0.6 * sd;
+      m.sigma[k * ch + j] = 0.6 * sd;
       mu += 0.6 * sd;
       sd *= 0.6;
     }
     m.mean.push_back(mu);
     m.sigma.push_back(sd);
   }
+}
+
+// Adds one cluster: tries splitting each cluster, refits each candidate briefly on a small subset
+// and keeps the candidate with the highest likelihood (a split that does not help, such as one
+// of a narrow spike, gains nothing and loses to a split that does).
+void split_best(Mixture& m, const std::vector<float>& probe, const std::array<double, 3>& range,
+                const std::array<double, 3>& min_sigma) {
+  constexpr int kProbeIterations = 8;
+  Mixture best;
+  double best_ll = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < m.size(); ++k) {
+    Mixture candidate = m;
+    split_cluster(candidate, k, range);
+    const double ll = run_em(probe, m.channels, candidate, min_sigma, kProbeIterations);
+    if (candidate.size() > m.size() && ll > best_ll + 1e-12) best_ll = ll, best = std::move(candidate);
+  }
+  if (best.size() > m.size()) m = std::move(best);
+  else split_cluster(m, 0, range);
 }
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z * 0.7071067811865476); }
@@ -180,7 +194,9 @@ Result<ColorFit> fit_clusters(std::span<const float> samples, int channels, cons
     if (hi - lo < 1e-6f) hi = lo + 1e-6f;  // a constant channel still gets a valid range
     fit.range_min[j] = lo, fit.range_max[j] = hi;
     range[j] = hi - lo;
-    min_sigma[j] = 0.5 * range[j] / options.histogram_bins;  // half a bin: quantized data cannot collapse
+    // A twentieth of a bin: far below what the fit error resolves, but EM cannot collapse onto a
+    // single value (callers dither quantized data, see transfer.cpp).
+    min_sigma[j] = 0.05 * range[j] / options.histogram_bins;
     auto& h = fit.histogram[j];
     h.assign(options.histogram_bins, 0.0f);
     std::vector<int64_t> counts(options.histogram_bins, 0);
@@ -201,6 +217,15 @@ Result<ColorFit> fit_clusters(std::span<const float> samples, int channels, cons
     for (int j = 0; j < channels; ++j) subset[static_cast<size_t>(i) * channels + j] = samples[static_cast<size_t>(src) * channels + j];
   }
 
+  // A smaller evenly strided probe set for choosing which cluster to split.
+  constexpr int64_t kProbeSamples = 20000;
+  const int64_t probe_count = std::min<int64_t>(m_count, kProbeSamples);
+  std::vector<float> probe(static_cast<size_t>(probe_count) * channels);
+  for (int64_t i = 0; i < probe_count; ++i) {
+    const int64_t src = static_cast<int64_t>((static_cast<double>(i) + 0.5) * static_cast<double>(m_count) / probe_count);
+    for (int j = 0; j < channels; ++j) probe[static_cast<size_t>(i) * channels + j] = subset[static_cast<size_t>(src) * channels + j];
+  }
+
   Mixture mixture;
   mixture.channels = channels;
   mixture.weight = {1.0};
@@ -217,7 +242,7 @@ Result<ColorFit> fit_clusters(std::span<const float> samples, int channels, cons
     const int K = mixture.size();
     if ((K >= min_clusters && error < options.threshold) || K >= options.max_clusters) break;
     if (K >= static_cast<int>(m_count)) break;
-    split_widest(mixture, range);
+    split_best(mixture, probe, range, min_sigma);
   }
   fit.fit_error = static_cast<float>(error);
   fit.reached_threshold = error < options.threshold;

@@ -8,8 +8,29 @@ namespace limner {
 namespace {
 
 constexpr float kRgbToLms[3][3] = {{0.3811f, 0.5783f, 0.0402f}, {0.1967f, 0.7244f, 0.0782f}, {0.0241f, 0.1288f, 0.8444f}};
-// The inverse as published (4 digits); round trips agree to about 1e-4.
-constexpr float kLmsToRgb[3][3] = {{4.4679f, -3.5873f, 0.1193f}, {-1.2186f, 2.3809f, -0.1624f}, {0.0497f, -0.2439f, 1.2045f}};
+// The inverse of kRgbToLms, computed (double cofactors). Reinhard et al. print
+// [4.4679 -3.5873 0.1193; -1.2186 2.3809 -0.1624; 0.0497 -0.2439 1.2045], which is not quite the
+// inverse of their forward matrix (bottom row off by up to 0.018): it round-trips RGB only to about
+// 0.007, the computed inverse [4.4687 -3.5887 0.1196; -1.2197 2.3831 -0.1626; 0.0585 -0.2611 1.2057]
+// to float precision.
+struct Matrix3 {
+  float m[3][3];
+};
+Matrix3 invert(const float a[3][3]) {
+  double c[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) {
+      const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      c[k][r] = double(a[r1][k1]) * a[r2][k2] - double(a[r1][k2]) * a[r2][k1];  // adjugate (transposed)
+    }
+  const double det = a[0][0] * c[0][0] + a[0][1] * c[1][0] + a[0][2] * c[2][0];
+  Matrix3 inv;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) inv.m[r][k] = static_cast<float>(c[r][k] / det);
+  return inv;
+}
+const Matrix3 kLmsToRgbMatrix = invert(kRgbToLms);
+const auto& kLmsToRgb = kLmsToRgbMatrix.m;
 const float kInvSqrt3 = 1.0f / std::sqrt(3.0f), kInvSqrt6 = 1.0f / std::sqrt(6.0f), kInvSqrt2 = 1.0f / std::sqrt(2.0f);
 
 }  // namespace
@@ -23,6 +44,13 @@ Lab rgb_to_lab(const std::array<float, 3>& rgb) {
   }
   const float L = log_lms[0], M = log_lms[1], S = log_lms[2];
   return {kInvSqrt3 * (L + M + S), kInvSqrt6 * (L + M - 2.0f * S), kInvSqrt2 * (L - M)};
+}
+
+std::array<std::array<float, 3>, 3> lms_to_rgb_matrix() {
+  std::array<std::array<float, 3>, 3> out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out[r][c] = kLmsToRgb[r][c];
+  return out;
 }
 
 std::array<float, 3> lab_to_rgb(const Lab& lab) {

@@ -78,6 +78,36 @@ inline std::array<float, 3> to_display(const Lab& lab) {
 
 inline float grey_luminance(float c) { return rgb_to_lab({c, c, c})[0]; }
 
+// Deterministic uniform value in [-0.5, 0.5) from an index (splitmix64).
+inline float dither(uint64_t index) {
+  uint64_t z = index + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  z ^= z >> 31;
+  return static_cast<float>(z >> 40) * (1.0f / 16777216.0f) - 0.5f;
+}
+
+bool is_integer_type(VoxelType t) {
+  return t == VoxelType::u8 || t == VoxelType::i8 || t == VoxelType::u16 || t == VoxelType::i16 ||
+         t == VoxelType::u32 || t == VoxelType::i32;
+}
+
+// Quantization step of integer-stored scalar data (after scl_slope): the smallest gap between
+// distinct values in an evenly strided sample of the region. 0 for float data.
+float quantization_step(const Volume& v, const std::vector<int64_t>& region_index) {
+  if (!is_integer_type(v.stored_type) || region_index.empty()) return 0.0f;
+  const size_t n = region_index.size(), m = std::min<size_t>(n, 1 << 20);
+  std::vector<float> values(m);
+  for (size_t i = 0; i < m; ++i) values[i] = v.data[static_cast<size_t>(region_index[i * n / m])];
+  std::sort(values.begin(), values.end());
+  float step = 0;
+  for (size_t i = 1; i < m; ++i) {
+    const float gap = values[i] - values[i - 1];
+    if (gap > 0 && (step == 0 || gap < step)) step = gap;
+  }
+  return step;
+}
+
 TransferModel build_model(const ColorFit& source, const ColorFit& example, const std::vector<int>& to_example,
                           const TransferOptions& options, bool luminance_only) {
   TransferModel m;
@@ -157,20 +187,23 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
     if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]))
       return make_error(Errc::bad_input, "example has a NaN or infinite pixel at (" +
                                              std::to_string(p % example.width) + "," + std::to_string(p / example.width) + ")");
-    const Lab lab = rgb_to_lab({c[0], c[1], c[2]});
+    // Dithered by one 8-bit step so flat colours fit as narrow Gaussians, not deltas.
+    const uint64_t key = static_cast<uint64_t>(p) * 3;
+    const Lab lab = rgb_to_lab({c[0] + dither(key) / 255.0f, c[1] + dither(key + 1) / 255.0f, c[2] + dither(key + 2) / 255.0f});
     example_lab.insert(example_lab.end(), lab.begin(), lab.end());
   }
   const int64_t example_count = static_cast<int64_t>(example_lab.size() / 3);
   if (example_count == 0) return make_error(Errc::bad_input, "example region is empty (mask selects no pixels)");
   {
-    double max_sigma = 0;
-    for (int j = 0; j < 3; ++j) {
-      double s = 0, s2 = 0;
-      for (int64_t i = 0; i < example_count; ++i) s += example_lab[i * 3 + j], s2 += double(example_lab[i * 3 + j]) * example_lab[i * 3 + j];
-      const double mean = s / example_count;
-      max_sigma = std::max(max_sigma, std::sqrt(std::max(0.0, s2 / example_count - mean * mean)));
+    // Flat: every channel spans less than half an 8-bit step over the example region.
+    float lo_rgb[3] = {1e30f, 1e30f, 1e30f}, hi_rgb[3] = {-1e30f, -1e30f, -1e30f};
+    for (size_t p = 0; p < pixels; ++p) {
+      if (!example.mask.empty() && example.mask[p] == 0) continue;
+      for (int j = 0; j < 3; ++j) lo_rgb[j] = std::min(lo_rgb[j], example.rgb[p * 3 + j]), hi_rgb[j] = std::max(hi_rgb[j], example.rgb[p * 3 + j]);
     }
-    if (max_sigma < 1e-4) return make_error(Errc::bad_input, "example has no colour variance (its region is one flat colour)");
+    float spread = 0;
+    for (int j = 0; j < 3; ++j) spread = std::max(spread, hi_rgb[j] - lo_rgb[j]);
+    if (spread < 0.5f / 255.0f) return make_error(Errc::bad_input, "example has no colour variance (its region is one flat colour)");
   }
 
   // Source samples: luminance of normalised grey for scalars, l-alpha-beta for colour.
@@ -182,15 +215,22 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
   region_index.reserve(static_cast<size_t>(region_voxels));
   for (int64_t i = 0; i < voxels; ++i)
     if (inside(i)) region_index.push_back(i);
+  // Fit samples are dithered by one quantization step (integer scalars, 8-bit colour) so that
+  // discrete levels fit as narrow Gaussians rather than deltas; the transfer uses exact values.
+  const float step = scalar ? quantization_step(source, region_index) : 0.0f;
+  const float rgb_step = !scalar && source.stored_type == VoxelType::rgb8 ? 1.0f / 255.0f : 0.0f;
   std::vector<float> source_samples(static_cast<size_t>(region_voxels) * sample_ch);
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, region_voxels, 8192), [&](const tbb::blocked_range<int64_t>& r) {
     for (int64_t k = r.begin(); k != r.end(); ++k) {
       const int64_t i = region_index[static_cast<size_t>(k)];
+      const uint64_t key = static_cast<uint64_t>(k) * 3;
       if (scalar) {
-        source_samples[static_cast<size_t>(k)] = grey_luminance(normalised(source.data[static_cast<size_t>(i)]));
+        const float v = source.data[static_cast<size_t>(i)] + step * dither(key);
+        source_samples[static_cast<size_t>(k)] = grey_luminance(normalised(v));
       } else {
         const float* c = &source.data[static_cast<size_t>(i * 3)];
-        const Lab lab = rgb_to_lab({c[0], c[1], c[2]});
+        const Lab lab = rgb_to_lab({c[0] + rgb_step * dither(key), c[1] + rgb_step * dither(key + 1),
+                                    c[2] + rgb_step * dither(key + 2)});
         for (int j = 0; j < 3; ++j) source_samples[static_cast<size_t>(k * 3 + j)] = lab[j];
       }
     }

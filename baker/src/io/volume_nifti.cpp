@@ -1,5 +1,6 @@
 // NIfTI-1 (.nii, .nii.gz) through nifticlib: the only file that includes nifti1_io.h.
 #include <nifti1_io.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -61,6 +62,13 @@ Status write_nifti_image(const std::string& path, const VolumeGrid& grid, int da
   if (Status s = check_dims(path, grid.dims); !s.ok()) return s;
   for (int64_t d : grid.dims)
     if (d > 32767) return make_error(Errc::invalid_argument, file_name(path) + ": NIfTI-1 dims are limited to 32767");
+  // nifticlib reports failures only on stderr: check the directory first for a clean message.
+  const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(parent, ec) || access(parent.c_str(), W_OK) != 0)
+    return make_error(Errc::io_error, file_name(path) + ": cannot write (directory " + parent.string() +
+                                          " missing or not writable)");
+  nifti_set_debug_level(0);
   return write_atomically(path, [&](const std::string& temporary) -> Status {
     int dims[8] = {3, static_cast<int>(grid.dims[0]), static_cast<int>(grid.dims[1]), static_cast<int>(grid.dims[2]),
                    1, 1, 1, 1};
@@ -77,7 +85,8 @@ Status write_nifti_image(const std::string& path, const VolumeGrid& grid, int da
       return make_error(Errc::io_error, file_name(path) + ": cannot name NIfTI output");
     nifti_image_write(nim.get());
     std::error_code ec;
-    if (!std::filesystem::exists(temporary, ec) || std::filesystem::file_size(temporary, ec) < 348)
+    const uintmax_t minimum = ends_with(path, ".gz") ? 1 : 352;  // gzip shrinks even the header
+    if (!std::filesystem::exists(temporary, ec) || std::filesystem::file_size(temporary, ec) < minimum)
       return make_error(Errc::io_error, file_name(path) + ": cannot write (directory missing or not writable?)");
     return {};
   });
