@@ -74,7 +74,8 @@ struct ObjectReport {
   std::string source;                  // "baked", "reused", "cubes_from"
   Box sample;                          // the sample box used (baked objects)
   int64_t region_voxels = 0;
-  double seconds = 0;
+  double seconds = 0;                  // all of it; split below
+  double select_seconds = 0, example_seconds = 0, transfer_seconds = 0, cubes_seconds = 0;
 };
 
 struct BakeReport {

@@ -63,6 +63,8 @@ struct RecipeSettings {
   uint64_t seed = 1;
   std::string edges = "volumes";      // Wang cube edge handling (paper 4.2): "volumes", "factor" or "none"
   float threshold = 0.05f;            // colour cluster fit threshold, in (0,1)
+  int max_clusters = 6;               // colour clusters per fit, 1..12 (bake time grows fast with it)
+  int example_pixels = 65536;         // examples are box-filtered down to at most this many pixels
   pack::Codec compression = pack::kCodecZstd;
 };
 

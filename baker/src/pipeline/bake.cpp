@@ -197,7 +197,42 @@ std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inp
   return region;
 }
 
-Result<Image> load_example(const ExampleSpec& e) {
+Result<Image> load_example_full(const ExampleSpec& e);
+
+// Box-filters an image (and its mask, by majority) by an integer factor so it has at most
+// `max_pixels` pixels: colour statistics stay, the cluster fit gets faster.
+Image shrink(Image img, int max_pixels) {
+  const int64_t px = int64_t(img.width) * img.height;
+  const int f = int(std::ceil(std::sqrt(double(px) / double(max_pixels))));
+  if (f <= 1) return img;
+  Image s;
+  s.width = img.width / f, s.height = img.height / f;
+  s.rgb.assign(size_t(s.width) * size_t(s.height) * 3, 0.f);
+  if (!img.mask.empty()) s.mask.assign(size_t(s.width) * size_t(s.height), 0);
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      float acc[3] = {0, 0, 0};
+      int inside = 0;
+      for (int dy = 0; dy < f; ++dy)
+        for (int dx = 0; dx < f; ++dx) {
+          const size_t i = size_t(y * f + dy) * size_t(img.width) + size_t(x * f + dx);
+          for (int c = 0; c < 3; ++c) acc[c] += img.rgb[3 * i + size_t(c)];
+          if (!img.mask.empty()) inside += img.mask[i] != 0;
+        }
+      const size_t o = size_t(y) * size_t(s.width) + size_t(x);
+      for (int c = 0; c < 3; ++c) s.rgb[3 * o + size_t(c)] = acc[c] / float(f * f);
+      if (!img.mask.empty()) s.mask[o] = uint8_t(2 * inside > f * f);
+    }
+  return s;
+}
+
+Result<Image> load_example(const ExampleSpec& e, int max_pixels) {
+  auto loaded = load_example_full(e);
+  if (!loaded.ok()) return loaded;
+  return shrink(std::move(*loaded), max_pixels);
+}
+
+Result<Image> load_example_full(const ExampleSpec& e) {
   auto img = read_image(e.image);
   if (!img.ok()) return img.error();
   if (e.crop) {
@@ -263,12 +298,15 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   float slo = in.vmin, shi = in.vmax;
   if (!o.sample.volume.empty()) minmax(sv, slo, shi);
 
+  auto t = Clock::now();
   std::optional<Image> example;
   if (o.example) {
-    auto img = load_example(*o.example);
+    auto img = load_example(*o.example, recipe.settings.example_pixels);
     if (!img.ok()) return make_error(img.error().code, tag + ".example: " + img.error().message);
     example = std::move(*img);
   }
+  w.report.example_seconds = seconds_since(t);
+  t = Clock::now();
 
   const int64_t C = o.cube_size;
   Box box;
@@ -297,18 +335,23 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
     box = candidates[pick_box_by_stats(sv, candidates, slo, shi, example ? &target : nullptr)];
   }
   w.report.sample = box;
+  w.report.select_seconds = seconds_since(t);
+  t = Clock::now();
   w.sample_volume = o.sample.volume.empty() ? recipe.volume : o.sample.volume;
 
   Volume sample = crop(sv, box);
   if (example) {
     TransferOptions to;
     to.threshold = recipe.settings.threshold;
+    to.max_clusters = recipe.settings.max_clusters;
     TransferReport tr;
     auto rgb = transfer_colors(sample, {}, *example, to, &tr);
     if (!rgb.ok()) return make_error(rgb.error().code, tag + ": colour transfer: " + rgb.error().message);
     w.transfer_clusters = int(tr.example.clusters.size());
     sample = std::move(*rgb);
   }
+  w.report.transfer_seconds = seconds_since(t);
+  t = Clock::now();
   CubeSynthesisOptions co;
   co.cube_size = int(C);
   co.seed = derive_seed(recipe.settings.seed, xxhash64(o.name.data(), o.name.size()));
@@ -321,6 +364,7 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   auto block = detail::cube_block_from_set(*set);
   if (!block.ok()) return make_error(block.error().code, tag + ": " + block.error().message);
   w.cubes = std::move(*block);
+  w.report.cubes_seconds = seconds_since(t);
   w.report.source = "baked";
   return {};
 }
@@ -607,7 +651,9 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
               {"atlas_set", i},
               {"cube_size", work[i].cubes.cube_size},
               {"region_voxels", r.region_voxels},
-              {"seconds", r.seconds}};
+              {"seconds", r.seconds},
+              {"seconds_by_step", {{"example", r.example_seconds}, {"select", r.select_seconds},
+                                   {"transfer", r.transfer_seconds}, {"cubes", r.cubes_seconds}}}};
     if (r.source == "baked") {
       j["sample"] = {{"volume", work[i].sample_volume},
                      {"box", {r.sample.origin[0], r.sample.origin[1], r.sample.origin[2], r.sample.size[0],

@@ -244,7 +244,12 @@ void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec
 
 void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
   if (!v.is_object()) return c.problem("settings", "expected an object");
-  c.known_keys(v, "settings", {"seed", "edges", "threshold", "compression"});
+  c.known_keys(v, "settings", {"seed", "edges", "threshold", "compression", "max_clusters", "example_pixels"});
+  int64_t count = 0;
+  if (v.contains("max_clusters") && c.integer(v["max_clusters"], "settings.max_clusters", 1, 12, count))
+    s.max_clusters = int(count);
+  if (v.contains("example_pixels") && c.integer(v["example_pixels"], "settings.example_pixels", 1024, 1 << 26, count))
+    s.example_pixels = int(count);
   int64_t seed = 0;
   if (v.contains("seed") && c.integer(v["seed"], "settings.seed", 0, INT64_MAX, seed)) s.seed = uint64_t(seed);
   if (v.contains("edges")) {
@@ -311,6 +316,7 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
     return make_error(Errc::bad_input, msg);
   }
   json settings = {{"seed", r.settings.seed}, {"edges", r.settings.edges}, {"threshold", r.settings.threshold},
+                   {"max_clusters", r.settings.max_clusters}, {"example_pixels", r.settings.example_pixels},
                    {"compression", r.settings.compression == pack::kCodecZstd ? "zstd" : "none"}};
   r.settings_json = settings.dump();
   r.canonical_json = root.dump();
