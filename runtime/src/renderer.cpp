@@ -126,8 +126,9 @@ Status Renderer::upload(const limner_renderer_options& options) {
   GLint max3d = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
   auto fits = [&](const std::array<uint32_t, 3>& d) { return d[0] <= uint32_t(max3d) && d[1] <= uint32_t(max3d) && d[2] <= uint32_t(max3d); };
-  if (!fits(s.dims) || (!s.atlas.empty() && !fits(s.atlas_dims)))
-    return make_error(Errc::gl_error, "a volume or atlas dimension exceeds GL_MAX_3D_TEXTURE_SIZE " + std::to_string(max3d));
+  if (!fits(s.dims) || (!s.atlas.empty() && (!fits(s.atlas_dims) || !fits(s.tiling_dims))))
+    return make_error(Errc::gl_error, "a volume, tiling or atlas dimension exceeds this GL's GL_MAX_3D_TEXTURE_SIZE " +
+                                          std::to_string(max3d));
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   const uint64_t voxels = s.voxel_count();
   const std::array<uint32_t, 3> one{1, 1, 1};
