@@ -11,6 +11,7 @@ uniform vec4 u_background;
 uniform usampler3D u_skip;     // per brick: 0 active, d = Chebyshev distance to an active brick
 uniform ivec3 u_brick_dims;
 uniform float u_brick;         // voxels per brick edge
+uniform float u_inv_brick;
 uniform int u_skipping;
 uniform float u_termination;   // stop once accumulated opacity exceeds this
 uniform float u_min_value;     // below this normalised value no shown object has any opacity
@@ -60,7 +61,7 @@ void main() {
   for (int steps = 0; steps < 16384; ++steps) {
     if (t >= t_far) break;
     vec3 p = ro + rd * t;
-    ivec3 b = clamp(ivec3(p / u_brick), ivec3(0), u_brick_dims - 1);
+    ivec3 b = clamp(ivec3(p * u_inv_brick), ivec3(0), u_brick_dims - 1);
     if (u_skipping != 0 && b != active_brick) {
       int d = int(texelFetch(u_skip, b, 0).r);
       if (d == 0) {

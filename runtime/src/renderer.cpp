@@ -406,6 +406,7 @@ Status Renderer::render(int width, int height) {
     glUniform1f(volume_.uniform("u_step"), view.sample_distance);
     glUniform3i(volume_.uniform("u_brick_dims"), GLint(bricks_.dims[0]), GLint(bricks_.dims[1]), GLint(bricks_.dims[2]));
     glUniform1f(volume_.uniform("u_brick"), float(bricks_.brick));
+    glUniform1f(volume_.uniform("u_inv_brick"), 1.0f / float(bricks_.brick));
     glUniform1i(volume_.uniform("u_skipping"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0 : 1);
     glUniform1f(volume_.uniform("u_termination"), (flags_ & LIMNER_RENDERER_NO_EARLY_TERMINATION) ? 2.0f : 0.98f);
     glUniform1f(volume_.uniform("u_min_value"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0.0f : min_value_);
