@@ -3,3 +3,8 @@ target_link_libraries(test_pipeline PRIVATE limner_baker limner_format limner_wa
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(test_pipeline PRIVATE LIMNER_SHARED_DATA="${LIMNER_SHARED_DATA}")
 gtest_discover_tests(test_pipeline DISCOVERY_TIMEOUT 60)
+# The CLI answers --help and --version, and refuses a missing recipe without a crash.
+add_test(NAME pipeline_cli_help COMMAND limner-bake bake --help)
+add_test(NAME pipeline_cli_version COMMAND limner-bake --version)
+add_test(NAME pipeline_cli_missing_recipe COMMAND limner-bake bake no_such_recipe.json --out x.limner)
+set_tests_properties(pipeline_cli_missing_recipe PROPERTIES WILL_FAIL TRUE)

@@ -262,6 +262,31 @@ TEST_F(BakeTest, InterruptedBakeLeavesNoPack) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
+TEST_F(BakeTest, UnsegmentedRecipeUsesValueRanges) {
+  const std::string text = R"({"volume": "vol.nii.gz", "settings": {"compression": "none"},
+      "objects": [{"name": "dark", "value_range": [50, 125], "cube_size": 4},
+                  {"name": "bright", "value_range": [140, 230], "cube_size": 4, "opacity": 0.7}]})";
+  auto rep = run(recipe(text), "unsegmented.limner");
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  auto p = PackReader::open(path("unsegmented.limner"));
+  ASSERT_TRUE(p.ok());
+  ASSERT_TRUE(p->validate().ok()) << p->validate().error().message;
+  EXPECT_EQ(p->find(pack::kKindMask), nullptr);  // no labels: objects are value ranges
+  const auto objs = objects_of(*p);
+  ASSERT_EQ(objs.size(), 2u);
+  EXPECT_TRUE(objs[1].flags & pack::kObjectByValueRange);
+  EXPECT_FLOAT_EQ(objs[1].value_min, 140.f);
+  EXPECT_FLOAT_EQ(objs[1].value_max, 230.f);
+  // The opacity ramp of "bright" is 0 below its range and reaches its opacity inside it.
+  const pack::SectionEntry* t = p->find(pack::kKindOpacity);
+  auto tf = p->read(*t);
+  const auto f = tf->as<float>();
+  const float lo = t->value_range[0], hi = t->value_range[1];
+  auto entry = [&](float v) { return f[256 + size_t(std::lround((v - lo) / (hi - lo) * 255.f))]; };
+  EXPECT_FLOAT_EQ(entry(lo), 0.f);
+  EXPECT_NEAR(entry(185.f), 0.7f, 1e-5);
+}
+
 TEST_F(BakeTest, AbsentLabelsAndSmallRegionsAreNamed) {
   const std::string absent = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
       "objects": [{"name": "a", "label": 1, "cube_size": 4}, {"name": "ghost", "labels": [7, 2]}]})";
