@@ -163,29 +163,54 @@ int main(int argc, char** argv) {
 
   // Composition throughput: 256x256x128 from 16 cubes of 16^3 (render scale 16) and scale 24.
   auto set = synthesize_cubes(samples[0].volume, CubeSynthesisOptions{});
-  std::printf("\n| composition | size | seconds (best of 5) | voxels/s |\n|---|---|---:|---:|\n");
+  std::printf("\n| composition | size | wall s (best of 5) | CPU s | voxels/s (wall) |\n|---|---|---:|---:|---:|\n");
   for (float scale : {16.0f, 24.0f}) {
     auto tiling = tiling_for({256, 256, 128}, scale, 2, 5);
-    double best = 1e9;
+    double best = 1e9, best_cpu = 1e9;
     for (int i = 0; i < 5; ++i) {
-      const double t0 = now_s();
+      const double t0 = now_s(), c0 = cpu_s();
       auto tex = compose(*set, *tiling, {256, 256, 128}, scale);
       best = std::min(best, now_s() - t0);
+      best_cpu = std::min(best_cpu, cpu_s() - c0);
       if (!tex) return 1;
     }
-    std::printf("| scalar, render scale %.0f%s | 256x256x128 | %.4f | %.3g |\n", double(scale),
-                scale == 16.0f ? " (exact copy)" : " (trilinear)", best, 256.0 * 256 * 128 / best);
+    std::printf("| scalar, render scale %.0f%s, fresh output | 256x256x128 | %.4f | %.4f | %.3g |\n", double(scale),
+                scale == 16.0f ? " (exact copy)" : " (trilinear)", best, best_cpu, 256.0 * 256 * 128 / best);
+    Volume reused;
+    best = best_cpu = 1e9;
+    for (int i = 0; i < 6; ++i) {
+      const double t0 = now_s(), c0 = cpu_s();
+      if (!compose_into(*set, *tiling, {256, 256, 128}, scale, reused)) return 1;
+      if (i == 0) continue;  // the first call allocates
+      best = std::min(best, now_s() - t0);
+      best_cpu = std::min(best_cpu, cpu_s() - c0);
+    }
+    std::printf("| scalar, render scale %.0f%s, reused output | 256x256x128 | %.4f | %.4f | %.3g |\n", double(scale),
+                scale == 16.0f ? " (exact copy)" : " (trilinear)", best, best_cpu, 256.0 * 256 * 128 / best);
   }
   if (samples.back().volume.channels == 3) {
     auto rgb = synthesize_cubes(samples.back().volume, CubeSynthesisOptions{});
     auto tiling = tiling_for({256, 256, 128}, 16.0f, 2, 5);
-    double best = 1e9;
+    double best = 1e9, best_cpu = 1e9;
     for (int i = 0; i < 5; ++i) {
-      const double t0 = now_s();
+      const double t0 = now_s(), c0 = cpu_s();
       auto tex = compose(*rgb, *tiling, {256, 256, 128}, 16.0f);
       best = std::min(best, now_s() - t0);
+      best_cpu = std::min(best_cpu, cpu_s() - c0);
     }
-    std::printf("| RGB, render scale 16 (exact copy) | 256x256x128 | %.4f | %.3g |\n", best, 256.0 * 256 * 128 / best);
+    std::printf("| RGB, render scale 16 (exact copy), fresh output | 256x256x128 | %.4f | %.4f | %.3g |\n", best, best_cpu,
+                256.0 * 256 * 128 / best);
+    Volume reused;
+    best = best_cpu = 1e9;
+    for (int i = 0; i < 6; ++i) {
+      const double t0 = now_s(), c0 = cpu_s();
+      if (!compose_into(*rgb, *tiling, {256, 256, 128}, 16.0f, reused)) return 1;
+      if (i == 0) continue;
+      best = std::min(best, now_s() - t0);
+      best_cpu = std::min(best_cpu, cpu_s() - c0);
+    }
+    std::printf("| RGB, render scale 16 (exact copy), reused output | 256x256x128 | %.4f | %.4f | %.3g |\n", best,
+                best_cpu, 256.0 * 256 * 128 / best);
   }
   return 0;
 }

@@ -86,6 +86,9 @@ Result<Tiling> tiling_for(std::array<int64_t, 3> size, float scale, uint32_t col
 // trilinearly (clamped to the cube), so scale == cube_size copies texels exactly.
 // Errors: size or scale not positive, tiling too small or of another colour count.
 Result<Volume> compose(const CubeSet& set, const Tiling& tiling, std::array<int64_t, 3> size, float scale);
+// The same into `out`, reusing its buffer when it already has the right size: repeated
+// composition then costs no fresh pages (on this VM, first-touching 32 MiB alone takes ~0.14 s).
+Status compose_into(const CubeSet& set, const Tiling& tiling, std::array<int64_t, 3> size, float scale, Volume& out);
 
 // Seam ratios of a composed texture with cubes of `cube_voxels` voxels (1.0 = invisible seams).
 // face: mean |difference| (summed over channels) of neighbouring voxels across cube boundary

@@ -27,6 +27,12 @@ Result<Tiling> tiling_for(std::array<int64_t, 3> size, float scale, uint32_t col
 }
 
 Result<Volume> compose(const CubeSet& set, const Tiling& tiling, std::array<int64_t, 3> size, float scale) {
+  Volume out;
+  if (Status st = compose_into(set, tiling, size, scale, out); !st) return std::move(st).error();
+  return out;
+}
+
+Status compose_into(const CubeSet& set, const Tiling& tiling, std::array<int64_t, 3> size, float scale, Volume& out) {
   if (!(scale > 0.0f) || !std::isfinite(scale))
     return make_error(Errc::invalid_argument, "render scale must be positive, got " + std::to_string(scale));
   const int C = set.cube_size, ch = set.channels;
@@ -48,15 +54,36 @@ Result<Volume> compose(const CubeSet& set, const Tiling& tiling, std::array<int6
   for (uint16_t c : tiling.cells)
     if (c >= ncubes) return make_error(Errc::invalid_argument, "tiling refers to cube " + std::to_string(c));
 
-  Volume out;
+  out.grid = VolumeGrid{};
   out.grid.dims = size;
   out.channels = ch;
   out.stored_type = ch == 3 ? VoxelType::rgb8 : VoxelType::f32;
-  out.data.resize(size_t(size[0]) * size_t(size[1]) * size_t(size[2]) * size_t(ch));
+  const size_t count = size_t(size[0]) * size_t(size[1]) * size_t(size[2]) * size_t(ch);
+  if (out.data.size() != count) out.data.resize(count);  // every voxel is written below
   const int64_t X = size[0], Y = size[1];
   const size_t cv = set.cube_voxels();
   const bool exact = double(scale) == double(C);
 
+  // Per axis and coordinate: cell, the two texels and the weight (voxel centres at +0.5).
+  struct Axis {
+    uint32_t cell;
+    int i0, i1;
+    float f;
+  };
+  std::array<std::vector<Axis>, 3> axes;
+  if (!exact)
+    for (size_t a = 0; a < 3; ++a) {
+      axes[a].resize(size_t(size[a]));
+      for (int64_t p = 0; p < size[a]; ++p) {
+        const double q = (double(p) + 0.5) / double(scale);
+        Axis& e = axes[a][size_t(p)];
+        e.cell = uint32_t(std::floor(q));
+        const double u = std::clamp((q - e.cell) * C - 0.5, 0.0, double(C - 1));
+        e.i0 = int(u);
+        e.i1 = std::min(e.i0 + 1, C - 1);
+        e.f = float(u - e.i0);
+      }
+    }
   tbb::parallel_for(int64_t(0), size[2], [&](int64_t z) {
     for (int64_t y = 0; y < Y; ++y) {
       float* row = out.data.data() + size_t((z * Y + y) * X) * ch;
@@ -73,40 +100,28 @@ Result<Volume> compose(const CubeSet& set, const Tiling& tiling, std::array<int6
         }
         continue;
       }
-      // Scaled: position inside the cell in texels, trilinear within the cube (clamped to it).
-      auto locate = [&](int64_t p, uint32_t& cell, int& i0, int& i1, float& f) {
-        const double q = (double(p) + 0.5) / double(scale);
-        cell = uint32_t(std::floor(q));
-        double u = (q - cell) * C - 0.5;
-        u = std::clamp(u, 0.0, double(C - 1));
-        i0 = int(u);
-        i1 = std::min(i0 + 1, C - 1);
-        f = float(u - i0);
-      };
-      uint32_t cy, cz;
-      int y0, y1, z0, z1;
-      float fy, fz;
-      locate(y, cy, y0, y1, fy);
-      locate(z, cz, z0, z1, fz);
+      // Scaled: trilinear within the cube (clamped to it), x lookups precomputed per texture.
+      const Axis& ay = axes[1][size_t(y)];
+      const Axis& az = axes[2][size_t(z)];
       for (int64_t x = 0; x < X; ++x) {
-        uint32_t cx;
-        int x0, x1;
-        float fx;
-        locate(x, cx, x0, x1, fx);
-        const float* cube = set.cube(tiling.at(cx, cy, cz));
-        auto at = [&](int xx, int yy, int zz, int k) { return cube[size_t((zz * C + yy) * C + xx) * ch + k]; };
+        const Axis& ax = axes[0][size_t(x)];
+        const float* cube = set.cube(tiling.at(ax.cell, ay.cell, az.cell));
+        const size_t r00 = size_t((az.i0 * C + ay.i0) * C), r10 = size_t((az.i0 * C + ay.i1) * C),
+                     r01 = size_t((az.i1 * C + ay.i0) * C), r11 = size_t((az.i1 * C + ay.i1) * C);
+        const float fx = ax.f, fy = ay.f, fz = az.f;
         for (int k = 0; k < ch; ++k) {
-          const float c00 = at(x0, y0, z0, k) * (1 - fx) + at(x1, y0, z0, k) * fx;
-          const float c10 = at(x0, y1, z0, k) * (1 - fx) + at(x1, y1, z0, k) * fx;
-          const float c01 = at(x0, y0, z1, k) * (1 - fx) + at(x1, y0, z1, k) * fx;
-          const float c11 = at(x0, y1, z1, k) * (1 - fx) + at(x1, y1, z1, k) * fx;
-          const float c0 = c00 * (1 - fy) + c10 * fy, c1 = c01 * (1 - fy) + c11 * fy;
-          row[size_t(x) * ch + k] = c0 * (1 - fz) + c1 * fz;
+          auto at = [&](size_t row, int xx) { return cube[(row + size_t(xx)) * ch + k]; };
+          const float c00 = at(r00, ax.i0) + (at(r00, ax.i1) - at(r00, ax.i0)) * fx;
+          const float c10 = at(r10, ax.i0) + (at(r10, ax.i1) - at(r10, ax.i0)) * fx;
+          const float c01 = at(r01, ax.i0) + (at(r01, ax.i1) - at(r01, ax.i0)) * fx;
+          const float c11 = at(r11, ax.i0) + (at(r11, ax.i1) - at(r11, ax.i0)) * fx;
+          const float c0 = c00 + (c10 - c00) * fy, c1 = c01 + (c11 - c01) * fy;
+          row[size_t(x) * ch + k] = c0 + (c1 - c0) * fz;
         }
       }
     }
   });
-  return out;
+  return {};
 }
 
 SeamRatios measure_seams(const Volume& v, int cv) {
