@@ -10,6 +10,8 @@
 
 #include "limner/cubes.h"
 #include "limner/pack_format.h"
+#include "limner/pipeline.h"
+#include "limner/recipe.h"
 #include "limner/result.h"
 #include "limner/volume.h"
 
@@ -48,5 +50,38 @@ struct EncodedVolume {
 EncodedVolume encode_volume(const Volume& volume);
 
 std::string hex64(uint64_t v);
+
+// ---- bake stages (bake_stages.cpp) ----
+// Everything loaded once and shared read-only by the object tasks.
+struct Inputs {
+  Volume volume;
+  LabelVolume labels;                       // empty labels = unsegmented
+  std::vector<uint16_t> object_of_voxel;    // 0 = background, i + 1 = object i (segmented)
+  std::map<std::string, uint64_t> file_hashes;
+  std::map<std::string, Volume> other_volumes;        // sample volumes other than the recipe's
+  std::map<std::string, LabelVolume> other_labels;
+  float vmin = 0, vmax = 0;
+};
+
+struct ObjectWork {
+  ObjectReport report;
+  pack::ObjectParams params{};
+  CubeBlock cubes;
+  int transfer_clusters = 0;  // example clusters (0 = no colour transfer)
+  std::string sample_volume;
+  std::array<float, 256> opacity{};
+};
+
+std::string object_tag(const Recipe& r, size_t i);
+void minmax(const Volume& v, float& lo, float& hi);
+// Reads the volumes and labels; every recipe label must occur (all missing ones are listed).
+Status load_inputs(const Recipe& recipe, Inputs& in);
+Status hash_inputs(const Recipe& recipe, Inputs& in);
+// Hash of what determines an object's cubes: its input files, cube settings, shared settings.
+uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inputs& in);
+std::array<float, 256> opacity_ramp(const ObjectSpec& o, std::span<const float> region_values, float vmin, float vmax,
+                                    float& p_lo, float& p_hi);
+// Example, sample selection, colour transfer and cube synthesis of object `index`.
+Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w);
 
 }  // namespace limner::detail
