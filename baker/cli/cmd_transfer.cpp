@@ -18,7 +18,7 @@ struct TransferArgs {
   std::string source, labels, box, example, example_mask, out, report, plot, method = "clusters";
   int label = -1;
   bool label_given = false, example_alpha = false;
-  float threshold = 0.05f, power = 4.0f;
+  float threshold = 0.05f, power = 8.0f;
   int max_clusters = 12;
 };
 
@@ -186,7 +186,7 @@ void register_transfer(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("--method", args->method, "clusters (the paper) or reinhard (global baseline)")
       ->check(CLI::IsMember({"clusters", "reinhard"}))
       ->capture_default_str();
-  cmd->add_option("--power", args->power, "Exponent p of the blend weight q(D) = 1/(D^p + 1e-6)")->capture_default_str();
+  cmd->add_option("--power", args->power, "Exponent p of the blend weight q(D) = 1/D^p")->capture_default_str();
   cmd->add_option("--max-clusters", args->max_clusters, "Most clusters per fit (1..32)")
       ->check(CLI::Range(1, 32))
       ->capture_default_str();

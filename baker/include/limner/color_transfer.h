@@ -57,6 +57,10 @@ struct ColorFit {
 struct FitOptions {
   float threshold = 0.05f;  // stop when fit_error < threshold, in (0,1)
   int min_clusters = 1;     // the source fit uses the example's cluster count here
+  // Clusters smaller than this share of the samples do not count toward min_clusters: outliers
+  // (a few black voxels at a mask border) must not take the place of a real region. The mapping
+  // step merges them into a neighbour group.
+  float min_counted_area = 0.01f;
   int max_clusters = 12;
   int histogram_bins = 128;
   int max_em_iterations = 50;
@@ -84,8 +88,11 @@ struct TransferOptions {
   Method method = Method::clusters;
   float threshold = 0.05f;    // fit error threshold, in (0,1)
   int max_clusters = 12;
-  float weight_power = 4.0f;  // q(D) = 1 / (D^p + weight_epsilon); p = 2, 4, 8 are fast paths
-  float weight_epsilon = 1e-6f;
+  // q(D) = 1 / D^p, evaluated as (D_min / D)^p so it is scale free; weight_epsilon is added to
+  // D^2 (normalised units) so a voxel exactly on a centre stays finite. p = 2, 4, 8, 16 are fast
+  // paths; 8 is the default (measured in bench/color_transfer, docs/color.md).
+  float weight_power = 8.0f;
+  float weight_epsilon = 1e-12f;
   bool progress = false;      // progress bar on stderr when it is a terminal
   // Scalar sources: the output colour is a function of the scalar alone, so it is tabulated at
   // kScalarLookupSize values and interpolated linearly (false = evaluate Eq. 2/3 per voxel).
@@ -103,7 +110,8 @@ struct TransferReport {
   int64_t region_voxels = 0;
   int64_t example_pixels = 0;
   double fit_seconds = 0;       // clustering of example and source (and mapping)
-  double transfer_seconds = 0;  // per-voxel recolouring
+  double transfer_seconds = 0;  // per-voxel recolouring (wall clock)
+  double transfer_cpu_seconds = 0;  // the same step in process CPU time, all threads together
 };
 
 // Recolours `source` (1 channel scalar, or 3 channel RGB in [0,1]) from `example`.
@@ -123,7 +131,9 @@ std::string transfer_plot_svg(const TransferReport& report);
 
 // Colour-distribution distance in l-alpha-beta: sliced Wasserstein-1 distance over a fixed set
 // of `directions` unit directions (deterministic), between two sets of RGB samples (n * 3 floats).
+// Raw l-alpha-beta is dominated by l (its spread is ~10x that of alpha and beta); `standardise`
+// divides each channel by rgb_a's standard deviation first so chroma counts equally.
 double sliced_wasserstein_lab(std::span<const float> rgb_a, std::span<const float> rgb_b,
-                              int directions = 64, int max_samples = 100000);
+                              int directions = 64, int max_samples = 100000, bool standardise = false);
 
 }  // namespace limner

@@ -1,5 +1,6 @@
 // Sliced Wasserstein-1 distance between two colour distributions in l-alpha-beta.
 // Directions: a Fibonacci lattice on the unit sphere (fixed, so the figure is reproducible).
+// With `standardise`, each channel is first divided by rgb_a's standard deviation in it.
 // Each 1D distance integrates |F_a^-1(t) - F_b^-1(t)| over 1024 quantile levels.
 #include <tbb/parallel_for.h>
 
@@ -11,7 +12,7 @@
 namespace limner {
 
 double sliced_wasserstein_lab(std::span<const float> rgb_a, std::span<const float> rgb_b, int directions,
-                              int max_samples) {
+                              int max_samples, bool standardise) {
   auto to_lab = [max_samples](std::span<const float> rgb) {
     const size_t n = rgb.size() / 3, m = std::min<size_t>(n, static_cast<size_t>(std::max(1, max_samples)));
     std::vector<float> lab(m * 3);
@@ -23,7 +24,18 @@ double sliced_wasserstein_lab(std::span<const float> rgb_a, std::span<const floa
     return lab;
   };
   if (rgb_a.size() < 3 || rgb_b.size() < 3 || directions < 1) return 0;
-  const std::vector<float> a = to_lab(rgb_a), b = to_lab(rgb_b);
+  std::vector<float> a = to_lab(rgb_a), b = to_lab(rgb_b);
+  if (standardise) {
+    // Divide each channel by the first set's standard deviation, so chroma counts as much as l.
+    for (int j = 0; j < 3; ++j) {
+      double s = 0, s2 = 0;
+      const size_t n = a.size() / 3;
+      for (size_t i = 0; i < n; ++i) s += a[i * 3 + j], s2 += double(a[i * 3 + j]) * a[i * 3 + j];
+      const double mean = s / n, sd = std::sqrt(std::max(1e-24, s2 / n - mean * mean));
+      for (auto* v : {&a, &b})
+        for (size_t i = 0; i < v->size() / 3; ++i) (*v)[i * 3 + j] = static_cast<float>((*v)[i * 3 + j] / sd);
+    }
+  }
   constexpr int kLevels = 1024;
   std::vector<double> per_direction(directions, 0.0);
   tbb::parallel_for(0, directions, [&](int d) {

@@ -240,7 +240,9 @@ Result<ColorFit> fit_clusters(std::span<const float> samples, int channels, cons
     run_em(subset, channels, mixture, min_sigma, options.max_em_iterations);
     error = fit_error(fit, mixture);
     const int K = mixture.size();
-    if ((K >= min_clusters && error < options.threshold) || K >= options.max_clusters) break;
+    const int counted = static_cast<int>(std::count_if(mixture.weight.begin(), mixture.weight.end(),
+                                                       [&](double w) { return w >= options.min_counted_area; }));
+    if ((counted >= min_clusters && error < options.threshold) || K >= options.max_clusters) break;
     if (K >= static_cast<int>(m_count)) break;
     split_best(mixture, probe, range, min_sigma);
   }

@@ -4,11 +4,13 @@
 // distance to the cluster centre with each channel divided by the source's value range.
 // Scalar sources are luminance-only: c_v = [l, l, l] with l the l-alpha-beta luminance of the grey
 // [c, c, c], c normalised to [0,1] over the region; D_i = |l - mean_i| / V_l (paper 3.2).
+#include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -21,6 +23,24 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+// Zeroed output of n floats. Large outputs ask for transparent huge pages first: zero-filling
+// fresh 4 KiB pages one fault at a time cost ten times the transfer itself on the test machine.
+void allocate_zeroed(std::vector<float>& v, size_t n) {
+  v.clear();
+  v.reserve(n);
+  constexpr uintptr_t kPage = 4096;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + kPage - 1) & ~(kPage - 1);
+  const uintptr_t end = reinterpret_cast<uintptr_t>(v.data() + n) & ~(kPage - 1);
+  if (n * sizeof(float) >= (size_t(8) << 20) && end > begin)
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advisory; failure is harmless
+  v.resize(n);
+}
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 struct ClusterTransform {
   float mean[3];
@@ -31,19 +51,24 @@ struct TransferModel {
   std::vector<ClusterTransform> clusters;
   float inv_range[3] = {1, 1, 1};
   bool luminance_only = false;
-  int power_kind = 0;  // 1: p=2, 2: p=4, 3: p=8, 0: general pow
+  int power_kind = 0;  // 1: p=2, 2: p=4, 3: p=8, 4: p=16, 0: general pow
   float half_power = 2;
   float epsilon = 1e-6f;
 };
 
-inline float weight_of(const TransferModel& m, float d2) {
+// q(D) = 1 / D^p, normalised by the nearest cluster: q_i = (D_min^2 / D_i^2)^(p/2), so the weights
+// do not depend on the scale of D (a fixed epsilon added to D^p would swamp small distances).
+inline float relative_weight(const TransferModel& m, float ratio) {
   switch (m.power_kind) {
-    case 1: return 1.0f / (d2 + m.epsilon);
-    case 2: return 1.0f / (d2 * d2 + m.epsilon);
-    case 3: { const float d4 = d2 * d2; return 1.0f / (d4 * d4 + m.epsilon); }
-    default: return 1.0f / (std::pow(d2, m.half_power) + m.epsilon);
+    case 1: return ratio;
+    case 2: return ratio * ratio;
+    case 3: { const float r2 = ratio * ratio; return r2 * r2; }
+    case 4: { const float r2 = ratio * ratio, r4 = r2 * r2; return r4 * r4; }
+    default: return std::pow(ratio, m.half_power);
   }
 }
+
+constexpr int kMaxModelClusters = 64;
 
 // Eq. 2 and 3 for one l-alpha-beta colour.
 inline Lab apply_model(const TransferModel& m, const float c[3]) {
@@ -51,18 +76,24 @@ inline Lab apply_model(const TransferModel& m, const float c[3]) {
     const auto& t = m.clusters[0];
     return {t.a[0] * c[0] + t.b[0], t.a[1] * c[1] + t.b[1], t.a[2] * c[2] + t.b[2]};
   }
-  float total = 0, acc[3] = {0, 0, 0};
-  for (const auto& t : m.clusters) {
-    float d2;
-    if (m.luminance_only) {
-      const float d = (c[0] - t.mean[0]) * m.inv_range[0];
-      d2 = d * d;
-    } else {
-      const float d0 = (c[0] - t.mean[0]) * m.inv_range[0], d1 = (c[1] - t.mean[1]) * m.inv_range[1],
-                  d2c = (c[2] - t.mean[2]) * m.inv_range[2];
-      d2 = d0 * d0 + d1 * d1 + d2c * d2c;
+  float d2[kMaxModelClusters];
+  float nearest = std::numeric_limits<float>::infinity();
+  const size_t n = m.clusters.size();
+  for (size_t i = 0; i < n; ++i) {
+    const auto& t = m.clusters[i];
+    const float d0 = (c[0] - t.mean[0]) * m.inv_range[0];
+    float d = d0 * d0;
+    if (!m.luminance_only) {
+      const float d1 = (c[1] - t.mean[1]) * m.inv_range[1], d2c = (c[2] - t.mean[2]) * m.inv_range[2];
+      d += d1 * d1 + d2c * d2c;
     }
-    const float q = weight_of(m, d2);
+    d2[i] = d + m.epsilon;
+    nearest = std::min(nearest, d2[i]);
+  }
+  float total = 0, acc[3] = {0, 0, 0};
+  for (size_t i = 0; i < n; ++i) {
+    const auto& t = m.clusters[i];
+    const float q = relative_weight(m, nearest / d2[i]);
     total += q;
     for (int j = 0; j < 3; ++j) acc[j] += q * (t.a[j] * c[j] + t.b[j]);
   }
@@ -114,7 +145,7 @@ TransferModel build_model(const ColorFit& source, const ColorFit& example, const
   m.luminance_only = luminance_only;
   for (int j = 0; j < 3; ++j) m.inv_range[j] = 1.0f / std::max(source.range_max[j] - source.range_min[j], 1e-6f);
   const float p = options.weight_power;
-  m.power_kind = p == 2.0f ? 1 : p == 4.0f ? 2 : p == 8.0f ? 3 : 0;
+  m.power_kind = p == 2.0f ? 1 : p == 4.0f ? 2 : p == 8.0f ? 3 : p == 16.0f ? 4 : 0;
   m.half_power = 0.5f * p;
   m.epsilon = options.weight_epsilon;
   for (size_t i = 0; i < source.clusters.size(); ++i) {
@@ -258,11 +289,12 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
 
   // Transfer.
   const auto transfer_start = Clock::now();
+  const double transfer_cpu_start = process_cpu_seconds();
   Volume out;
   out.grid = source.grid;
   out.channels = 3;
   out.stored_type = VoxelType::rgb8;
-  out.data.assign(static_cast<size_t>(voxels) * 3, 0.0f);
+  allocate_zeroed(out.data, static_cast<size_t>(voxels) * 3);
   std::vector<float> table;
   const bool use_table = scalar && options.scalar_lookup_table;
   if (use_table) {
@@ -314,6 +346,7 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
     report->example_pixels = example_count;
     report->fit_seconds = fit_seconds;
     report->transfer_seconds = seconds_since(transfer_start);
+    report->transfer_cpu_seconds = process_cpu_seconds() - transfer_cpu_start;
   }
   return out;
 }
