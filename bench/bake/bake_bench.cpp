@@ -54,6 +54,11 @@ int main(int argc, char** argv) {
     for (const auto& obj : rep->objects)
       std::printf("    %-12s box %3lldx%3lldx%3lld  %6.2f s\n", obj.name.c_str(), (long long)obj.sample.size[0],
                   (long long)obj.sample.size[1], (long long)obj.sample.size[2], obj.seconds);
+    double ex = 0, sel = 0, tr = 0, cu = 0;
+    for (const auto& obj : rep->objects)
+      ex += obj.example_seconds, sel += obj.select_seconds, tr += obj.transfer_seconds, cu += obj.cubes_seconds;
+    std::printf("  summed over objects: example %.2f s, sample search %.2f s, colour transfer %.2f s, cubes %.2f s\n",
+                ex, sel, tr, cu);
     last = *rep;
   }
   // Rebake with nothing changed: every object's cubes come from the previous pack.

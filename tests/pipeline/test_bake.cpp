@@ -184,6 +184,27 @@ TEST_F(BakeTest, TwoObjectPackMatchesTheRecipe) {
   EXPECT_EQ(meta["tool"], "limner-bake");
 }
 
+TEST_F(BakeTest, SameSeedSamePackWhateverTheThreads) {
+  const Recipe r = recipe(recipe_text());
+  BakeOptions o;
+  o.quiet = true;
+  o.out = path("one_thread.limner");
+  o.threads = 1;
+  ASSERT_TRUE(bake(r, o).ok());
+  o.out = path("two_threads.limner");
+  o.threads = 2;
+  ASSERT_TRUE(bake(r, o).ok());
+  auto a = PackReader::open(path("one_thread.limner")), b = PackReader::open(path("two_threads.limner"));
+  for (uint32_t kind : {pack::kKindAtlas, pack::kKindTiling, pack::kKindObjects, pack::kKindOpacity}) {
+    auto da = a->read(*a->find(kind)), db = b->read(*b->find(kind));
+    ASSERT_EQ(da->size(), db->size()) << fourcc_string(kind);
+    EXPECT_EQ(std::memcmp(da->data(), db->data(), da->size()), 0) << fourcc_string(kind);
+  }
+  // A VDB stream carries a fresh archive UUID, so the mask is compared decoded.
+  auto ma = a->read(*a->find(pack::kKindMask)), mb = b->read(*b->find(pack::kKindMask));
+  EXPECT_EQ(*decode_label_mask(ma->bytes(), {kX, kY, kZ}), *decode_label_mask(mb->bytes(), {kX, kY, kZ}));
+}
+
 TEST_F(BakeTest, RefusesToOverwriteWithoutForce) {
   std::ofstream(path("taken.limner")) << "precious";
   auto rep = run(recipe(recipe_text()), "taken.limner");
