@@ -33,7 +33,8 @@ endif()
 add_subdirectory(${PROJECT_SOURCE_DIR}/samples/embed ${PROJECT_BINARY_DIR}/samples/embed)
 if(XVFB_RUN)
   add_test(NAME runtime_embed_sample_xvfb
-           COMMAND ${CMAKE_COMMAND} -E env LIBGL_ALWAYS_SOFTWARE=1 ${XVFB_RUN} -a -s "-screen 0 800x600x24 -noreset"
-                   $<TARGET_FILE:limner_embed_sample> ${CMAKE_CURRENT_BINARY_DIR}/view_work/fixture.limner --frames 3)
-  set_tests_properties(runtime_embed_sample_xvfb PROPERTIES DEPENDS runtime_cli_view_xvfb)
+           COMMAND sh -c "\"$1\" \"$2\" && \"$3\" -a -s '-screen 0 800x600x24 -noreset' \"$4\" \"$2\" --frames 3" embed
+                   $<TARGET_FILE:make_runtime_fixture> ${CMAKE_CURRENT_BINARY_DIR}/embed_fixture.limner ${XVFB_RUN}
+                   $<TARGET_FILE:limner_embed_sample>)
+  set_tests_properties(runtime_embed_sample_xvfb PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 endif()
