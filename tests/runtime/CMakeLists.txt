@@ -29,8 +29,7 @@ if(XVFB_RUN)
                    -DXVFB_RUN=${XVFB_RUN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/view_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.cmake)
 endif()
 
-# The embedding sample is built (and run under Xvfb) with the runtime tests.
-add_subdirectory(${PROJECT_SOURCE_DIR}/samples/embed ${PROJECT_BINARY_DIR}/samples/embed)
+# The embedding sample (built from the top level) is run under Xvfb with the runtime tests.
 if(XVFB_RUN)
   add_test(NAME runtime_embed_sample_xvfb
            COMMAND sh -c "\"$1\" \"$2\" && \"$3\" -a -s '-screen 0 800x600x24 -noreset' \"$4\" \"$2\" --frames 3" embed
