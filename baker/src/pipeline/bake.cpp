@@ -113,6 +113,10 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
         return make_error(Errc::not_found, object_tag(recipe, i) + ".cubes_from: " + o.cubes_from_pack +
                                                " has no object \"" + o.cubes_from_name + "\" with cubes (it has: " + names + ")");
       }
+      if (src->second.cubes.colours != 2)
+        return make_error(Errc::bad_input, object_tag(recipe, i) + ".cubes_from: \"" + o.cubes_from_name + "\" has " +
+                                               std::to_string(src->second.cubes.colours) +
+                                               " colours per axis; a pack shares one 16-cube (2-colour) tiling");
       w.cubes = src->second.cubes;
       w.report.source = "cubes_from";
       continue;
