@@ -31,6 +31,7 @@ Matrix3 invert(const float a[3][3]) {
 }
 const Matrix3 kLmsToRgbMatrix = invert(kRgbToLms);
 const auto& kLmsToRgb = kLmsToRgbMatrix.m;
+constexpr float kLog10Of2 = 0.30102999566398120f, kLog2Of10 = 3.32192809488736235f;
 const float kInvSqrt3 = 1.0f / std::sqrt(3.0f), kInvSqrt6 = 1.0f / std::sqrt(6.0f), kInvSqrt2 = 1.0f / std::sqrt(2.0f);
 
 }  // namespace
@@ -40,7 +41,7 @@ Lab rgb_to_lab(const std::array<float, 3>& rgb) {
   for (int r = 0; r < 3; ++r) {
     const float lms = kRgbToLms[r][0] * rgb[0] + kRgbToLms[r][1] * rgb[1] + kRgbToLms[r][2] * rgb[2];
     // Clamp at zero so slightly negative inputs cannot reach log10 of a negative number.
-    log_lms[r] = std::log10(std::fmax(lms, 0.0f) + kLmsEpsilon);
+    log_lms[r] = std::log2(std::fmax(lms, 0.0f) + kLmsEpsilon) * kLog10Of2;  // log2f: libm's fast path
   }
   const float L = log_lms[0], M = log_lms[1], S = log_lms[2];
   return {kInvSqrt3 * (L + M + S), kInvSqrt6 * (L + M - 2.0f * S), kInvSqrt2 * (L - M)};
@@ -58,7 +59,7 @@ std::array<float, 3> lab_to_rgb(const Lab& lab) {
   const float a = lab[0] * kInvSqrt3, b = lab[1] * kInvSqrt6, c = lab[2] * kInvSqrt2;
   const float log_lms[3] = {a + b + c, a + b - c, a - 2.0f * b};
   float lms[3];
-  for (int r = 0; r < 3; ++r) lms[r] = std::pow(10.0f, log_lms[r]) - kLmsEpsilon;
+  for (int r = 0; r < 3; ++r) lms[r] = std::exp2(log_lms[r] * kLog2Of10) - kLmsEpsilon;  // 10^x via exp2f
   std::array<float, 3> rgb;
   for (int r = 0; r < 3; ++r) rgb[r] = kLmsToRgb[r][0] * lms[0] + kLmsToRgb[r][1] * lms[1] + kLmsToRgb[r][2] * lms[2];
   return rgb;
