@@ -47,7 +47,7 @@ struct Tiling {
 // Stochastic scanline tiling (x fastest, then y, then z): each cell's -x, -y, -z colours are
 // fixed by its already placed neighbours (random colours on the grid's low borders) and one of
 // the k matching cubes is picked uniformly. Errors: a zero dim, colours outside [2, 16], or more
-// than 2^31 cells.
+// than 2^28 cells.
 Result<Tiling> make_tiling(std::array<uint32_t, 3> dims, uint32_t colours, uint64_t seed);
 
 // Every pair of touching faces has the same colour and every index is < k^4.

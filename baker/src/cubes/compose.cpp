@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <new>
 #include <string>
 
+#include "cubes/text.h"
 #include "limner/cubes.h"
 
 namespace limner {
@@ -59,7 +61,13 @@ Status compose_into(const CubeSet& set, const Tiling& tiling, std::array<int64_t
   out.channels = ch;
   out.stored_type = ch == 3 ? VoxelType::rgb8 : VoxelType::f32;
   const size_t count = size_t(size[0]) * size_t(size[1]) * size_t(size[2]) * size_t(ch);
-  if (out.data.size() != count) out.data.resize(count);  // every voxel is written below
+  if (count > (size_t(1) << 32))
+    return make_error(Errc::out_of_memory, text::cat("texture of ", count, " values is over the limit of 2^32"));
+  try {
+    if (out.data.size() != count) out.data.resize(count);  // every voxel is written below
+  } catch (const std::bad_alloc&) {
+    return make_error(Errc::out_of_memory, text::cat("texture of ", count, " values does not fit in memory"));
+  }
   const int64_t X = size[0], Y = size[1];
   const size_t cv = set.cube_voxels();
   const bool exact = double(scale) == double(C);

@@ -199,7 +199,7 @@ CubePlan plan_cube(const pack::CubeFaces& faces, const FaceVolumes& fv, int ch, 
   const int neg[3] = {faces.neg_x, faces.neg_y, faces.neg_z};
   const int pos[3] = {faces.pos_x, faces.pos_y, faces.pos_z};
   const float c2 = float(C) / 2.0f;
-  const float inner = 0.2f;  // inner half-ellipsoid, relative to the outer one (0.4 gave 3-8 % noisier interiors)
+  const float inner = 0.4f;  // inner half-ellipsoid, relative to the outer one (see docs/cubes.md)
   for (int a = 0; a < 3; ++a) {
     const Block& fneg = fv[size_t(a)][size_t(neg[a])];
     const Block& fpos = fv[size_t(a)][size_t(pos[a])];
