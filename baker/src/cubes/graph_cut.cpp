@@ -28,6 +28,19 @@ float gradient(std::span<const float> x, const std::array<int, 3>& dims, int cha
   return g;
 }
 
+// Calls fn(s, t, axis, coords_of_s) for every pair of face neighbours s < t, x fastest.
+template <class Fn>
+void for_each_neighbour_pair(const std::array<int, 3>& dims, const size_t strides[3], Fn&& fn) {
+  for (int z = 0; z < dims[2]; ++z)
+    for (int y = 0; y < dims[1]; ++y)
+      for (int x = 0; x < dims[0]; ++x) {
+        const int cs[3] = {x, y, z};
+        const size_t s = x + strides[1] * y + strides[2] * z;
+        for (int axis = 0; axis < 3; ++axis)
+          if (cs[axis] + 1 < dims[axis]) fn(s, s + strides[axis], axis, cs);
+      }
+}
+
 }  // namespace
 
 CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::array<int, 3> dims, int channels,
@@ -63,30 +76,22 @@ CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::arr
   std::vector<double> nlink(size_t(F) * 6, -1.0);
   std::vector<double> to_source(F, 0.0), to_sink(F, 0.0);
   const size_t strides[3] = {1, size_t(dims[0]), size_t(dims[0]) * dims[1]};
-  for (int z = 0; z < dims[2]; ++z)
-    for (int y = 0; y < dims[1]; ++y)
-      for (int x = 0; x < dims[0]; ++x) {
-        const int cs[3] = {x, y, z};
-        const size_t s = x + strides[1] * y + strides[2] * z;
-        for (int axis = 0; axis < 3; ++axis) {
-          if (cs[axis] + 1 >= dims[axis]) continue;
-          const size_t t = s + strides[axis];
-          const uint8_t ks = constraint[s], kt = constraint[t];
-          if (ks == kCutIgnore || kt == kCutIgnore) continue;
-          if (ks != kCutFree && kt != kCutFree) continue;  // fixed pairs: counted in the cost below
-          int ct[3] = {x, y, z};
-          ++ct[axis];
-          const double w = pair_cost(s, t, axis, cs, ct);
-          if (ks == kCutFree && kt == kCutFree) {
-            nlink[size_t(node[s]) * 6 + size_t(2 * axis)] = w;  // s -> t: +axis
-            nlink[size_t(node[t]) * 6 + size_t(2 * axis + 1)] = w;  // t -> s: -axis
-          } else {
-            const size_t f = ks == kCutFree ? s : t;
-            const uint8_t other = ks == kCutFree ? kt : ks;
-            (other == kCutKeepA ? to_source : to_sink)[size_t(node[f])] += w;
-          }
-        }
-      }
+  for_each_neighbour_pair(dims, strides, [&](size_t s, size_t t, int axis, const int cs[3]) {
+    const uint8_t ks = constraint[s], kt = constraint[t];
+    if (ks == kCutIgnore || kt == kCutIgnore) return;
+    if (ks != kCutFree && kt != kCutFree) return;  // fixed pairs: counted in the cost below
+    int ct[3] = {cs[0], cs[1], cs[2]};
+    ++ct[axis];
+    const double w = pair_cost(s, t, axis, cs, ct);
+    if (ks == kCutFree && kt == kCutFree) {
+      nlink[size_t(node[s]) * 6 + size_t(2 * axis)] = w;      // s -> t: +axis
+      nlink[size_t(node[t]) * 6 + size_t(2 * axis + 1)] = w;  // t -> s: -axis
+    } else {
+      const size_t f = ks == kCutFree ? s : t;
+      const uint8_t other = ks == kCutFree ? kt : ks;
+      (other == kCutKeepA ? to_source : to_sink)[size_t(node[f])] += w;
+    }
+  });
 
   // Edges in source order; slot[v * 8 + k] = edge index of v's k-th edge (0..5 n-links,
   // 6 to the source, 7 to the sink), so reverse edges are found without searching.
@@ -188,21 +193,12 @@ CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::arr
       result.take_b[v] = colour[size_t(node[v])] == boost::black_color ? 0 : 1;  // black = source tree
   }
   // Cost of the resulting seam, constrained pairs included.
-  for (int z = 0; z < dims[2]; ++z)
-    for (int y = 0; y < dims[1]; ++y)
-      for (int x = 0; x < dims[0]; ++x) {
-        const int cs[3] = {x, y, z};
-        const size_t s = x + strides[1] * y + strides[2] * z;
-        for (int axis = 0; axis < 3; ++axis) {
-          if (cs[axis] + 1 >= dims[axis]) continue;
-          const size_t t = s + strides[axis];
-          if (constraint[s] == kCutIgnore || constraint[t] == kCutIgnore) continue;
-          if (result.take_b[s] == result.take_b[t]) continue;
-          (void)cs;
-          result.cost += double(diff(s)) + diff(t);  // plain Kwatra cost, comparable across options
-          ++result.seam_pairs;
-        }
-      }
+  for_each_neighbour_pair(dims, strides, [&](size_t s, size_t t, int, const int*) {
+    if (constraint[s] == kCutIgnore || constraint[t] == kCutIgnore) return;
+    if (result.take_b[s] == result.take_b[t]) return;
+    result.cost += double(diff(s)) + diff(t);  // plain Kwatra cost, comparable across options
+    ++result.seam_pairs;
+  });
   return result;
 }
 
