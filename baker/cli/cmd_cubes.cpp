@@ -72,9 +72,11 @@ Status write_text_atomically(const std::string& path, const std::string& text) {
 // ---- cubes ----
 struct CubesArgs {
   std::string sample, box, edges = "volumes", out, report, tiling = "16,16,16";
-  int cube = 16, colours = 2, iterations = 3, candidates = 16;
+  int cube = 16, colours = 2, iterations = CubeSynthesisOptions{}.max_iterations,
+      candidates = CubeSynthesisOptions{}.block_candidates;
   uint64_t seed = 1;
-  float sharpen = 0.0f, threshold = 1.0f, scale = 0.0f;
+  float sharpen = 0.0f, threshold = CubeSynthesisOptions{}.error_threshold, scale = 0.0f,
+        band = CubeSynthesisOptions{}.band_depth, reach_penalty = CubeSynthesisOptions{}.reach_penalty;
   bool gradient_cost = false;
 };
 
@@ -120,6 +122,8 @@ int run_cubes(const CubesArgs& a) {
   o.block_candidates = a.candidates;
   o.error_threshold = a.threshold;
   o.gradient_normalised_cost = a.gradient_cost;
+  o.band_depth = a.band;
+  o.reach_penalty = a.reach_penalty;
   CubeReport rep;
   auto set = synthesize_cubes(vol, o, &rep);
   if (!set) return fail(make_error(set.error().code, file_name(a.sample) + ": " + set.error().message));
@@ -146,7 +150,8 @@ int run_cubes(const CubesArgs& a) {
   if (!box_values.empty()) meta["sample"]["box"] = box_values;
   meta["settings"] = {{"cube", a.cube},         {"seed", a.seed},         {"edges", a.edges},
                       {"sharpen", a.sharpen},   {"colours", a.colours},   {"iterations", a.iterations},
-                      {"candidates", a.candidates}, {"threshold", a.threshold}, {"gradient_cost", a.gradient_cost}};
+                      {"candidates", a.candidates}, {"threshold", a.threshold}, {"gradient_cost", a.gradient_cost},
+                      {"band", a.band},         {"reach_penalty", a.reach_penalty}};
   meta["timings_s"] = {{"total_synthesis", rep.seconds_total}, {"face_volumes", rep.seconds_face_volumes},
                        {"edge_volumes", rep.seconds_edge_volumes}, {"cubes", rep.seconds_cubes},
                        {"sharpen", rep.seconds_sharpen},          {"seam_check", seconds_seams}};
@@ -257,8 +262,15 @@ void register_cubes(CLI::App& app, ExitCode& exit_code) {
     cmd->add_option("--edges", args->edges, "edge continuity: volumes | factor | none")->capture_default_str();
     cmd->add_option("--sharpen", args->sharpen, "unsharp-mask amount, keeps each cube's mean")->capture_default_str();
     cmd->add_option("--colours", args->colours, "colours per axis k (k^4 cubes; 2..4)")->capture_default_str();
-    cmd->add_option("--iterations", args->iterations, "synthesis attempts per cube")->capture_default_str();
-    cmd->add_option("--candidates", args->candidates, "random base blocks compared per attempt")->capture_default_str();
+    cmd->add_option("--iterations", args->iterations, "synthesis rounds (cubes over the threshold get a new base)")
+        ->capture_default_str();
+    cmd->add_option("--candidates", args->candidates, "distinct random base blocks compared per cube")
+        ->capture_default_str();
+    cmd->add_option("--band", args->band, "deepest a face volume reaches below the face layer, voxels")
+        ->capture_default_str();
+    cmd->add_option("--reach-penalty", args->reach_penalty,
+                    "cost per pasted voxel outside forced regions (x the sample's neighbour difference)")
+        ->capture_default_str();
     cmd->add_option("--threshold", args->threshold, "stop a cube once its normalised cut error is below this")
         ->capture_default_str();
     cmd->add_flag("--gradient-cost", args->gradient_cost, "divide the seam cost by the gradient magnitudes");

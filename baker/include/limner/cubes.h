@@ -30,11 +30,14 @@ struct CubeSynthesisOptions {
   uint64_t seed = 1;
   EdgeMode edges = EdgeMode::volumes;
   float sharpen = 0.0f;                  // unsharp-mask amount (0 = off); keeps each cube's mean
-  int max_iterations = 3;                // synthesis attempts per cube (new base block each)
-  int block_candidates = 16;             // random blocks compared per attempt; the best is the base
-  float error_threshold = 1.0f;          // stop once the normalised cut error is below this
+  int max_iterations = 4;                // synthesis rounds: cubes over the threshold get a new base block
+  int block_candidates = 32;             // distinct random blocks compared per base block; the best is kept
+  float error_threshold = 1.6f;          // a cube is done once its normalised cut error is below this
   bool gradient_normalised_cost = false; // Kwatra cost divided by the gradient magnitudes
   int colours = 2;                       // colours per axis (k); k^4 cubes
+  float band_depth = 7.0f;               // deepest (voxels below the face layer) a face volume may reach
+  float reach_penalty = 0.0f;            // cost per pasted voxel outside forced regions, in units of the
+                                         // sample's mean neighbour difference: keeps shared texture thin
   int factor_trials = 4;                 // EdgeMode::factor: face volume sets tried
   int factor_candidates = 12;            // EdgeMode::factor: candidate blocks per face volume
 };
@@ -63,6 +66,10 @@ struct CubeReport {
   double edge_error = 0;                  // E_e: mean normalised mismatch of face volumes along edges
   double weighted_error = 0;              // E_s = p_i E_i + p_e E_e
   std::vector<double> cube_cut_error;     // per cube, normalised
+  int rounds = 0;                         // synthesis rounds run (1 + rounds with cubes over the threshold)
+  int cubes_over_threshold = 0;           // cubes whose best error stayed above the threshold
+  double base_overlap_max = 0;            // largest overlap (voxel fraction) of two cubes' base blocks
+  std::vector<std::array<int64_t, 3>> base_block_origins;  // per cube
   std::vector<std::array<int64_t, 3>> face_volume_origins;  // axis-major: axis * k + colour
   std::vector<std::array<int64_t, 3>> edge_volume_origins;  // line directions x, y, z, then the corner volume
 };
@@ -114,9 +121,11 @@ struct CutResult {
 };
 // Min cut (Boykov-Kolmogorov max flow) over a dims[0] x dims[1] x dims[2] block, 6-neighbourhood,
 // cost M(s,t) = |A(s)-B(s)| + |A(t)-B(t)| summed over channels, optionally divided by the
-// gradient magnitudes along the pair's axis (Kwatra et al. 2003).
+// gradient magnitudes along the pair's axis (Kwatra et al. 2003). `b_cost`, if not empty, adds a
+// per-voxel cost for a free voxel that takes B (a unary term: it keeps pasted regions thin).
 CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::array<int, 3> dims, int channels,
-                    std::span<const uint8_t> constraint, bool gradient_normalised);
+                    std::span<const uint8_t> constraint, bool gradient_normalised,
+                    std::span<const float> b_cost = {});
 
 // ---- Atlas and cube packs ----
 // RGBA8 atlas of 4S x 4S x (sets * L * S) texels, cube placement by pack::atlas_slot (L layers
