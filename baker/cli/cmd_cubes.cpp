@@ -138,6 +138,10 @@ int run_cubes(const CubesArgs& a) {
   auto texture = compose(*set, *check_tiling, {n, n, n}, float(a.cube));
   if (!texture) return fail(texture.error());
   const SeamRatios seams = measure_seams(*texture, a.cube);
+  const TextureProbe probe = probe_texture(*texture, a.cube);
+  const double sample_ac[2] = {autocorrelation(vol, a.cube), autocorrelation(vol, 2 * a.cube)};
+  const double interior = interior_correlation(*set);
+  const double roughness = mean_neighbour_difference(*texture) / std::max(1e-12, mean_neighbour_difference(vol));
   const double seconds_seams = std::chrono::duration<double>(std::chrono::steady_clock::now() - tm).count();
 
   const float scale = a.scale > 0 ? a.scale : float(a.cube);
@@ -161,6 +165,19 @@ int run_cubes(const CubesArgs& a) {
   meta["seams"] = {{"face_ratio", seams.face},         {"edge_ratio", seams.edge},
                    {"inside_mean", seams.inside_mean}, {"face_mean", seams.face_mean},
                    {"edge_mean", seams.edge_mean},     {"check_cubes", {8, 8, 8}}};
+  meta["probe"] = {{"face_by_offset", probe.face},
+                   {"edge_by_offset", probe.edge},
+                   {"worst_face", probe.worst_face},
+                   {"worst_edge", probe.worst_edge},
+                   {"autocorrelation", {probe.autocorrelation_c, probe.autocorrelation_2c}},
+                   {"sample_autocorrelation", {sample_ac[0], sample_ac[1]}},
+                   {"autocorrelation_excess",
+                    {probe.autocorrelation_c - sample_ac[0], probe.autocorrelation_2c - sample_ac[1]}},
+                   {"interior_correlation", interior},
+                   {"roughness", roughness},
+                   {"base_overlap_max", rep.base_overlap_max},
+                   {"rounds", rep.rounds},
+                   {"cubes_over_threshold", rep.cubes_over_threshold}};
   nlohmann::json origins = nlohmann::json::array();
   for (const auto& org : rep.face_volume_origins) origins.push_back({org[0], org[1], org[2]});
   meta["face_volume_origins"] = origins;
@@ -186,8 +203,12 @@ int run_cubes(const CubesArgs& a) {
     if (ec) return fail(make_error(Errc::io_error, a.report + ": cannot rename into place"));
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("cubes: %d cubes of %d^3 (%s edges) in %.3f s, face seam ratio %.3f, edge seam ratio %.3f -> %s (%.2f s)\n",
-              set->cube_count(), a.cube, a.edges.c_str(), rep.seconds_total, seams.face, seams.edge, a.out.c_str(), total);
+  std::printf("cubes: %d cubes of %d^3 (%s edges) in %.3f s -> %s (%.2f s)\n", set->cube_count(), a.cube,
+              a.edges.c_str(), rep.seconds_total, a.out.c_str(), total);
+  std::printf("  seams at every offset: worst face %.2f, worst edge %.2f; autocorrelation excess at C %+.2f, 2C %+.2f; "
+              "interior correlation %.3f; roughness %.2f\n",
+              probe.worst_face, probe.worst_edge, probe.autocorrelation_c - sample_ac[0],
+              probe.autocorrelation_2c - sample_ac[1], interior, roughness);
   return kExitOk;
 }
 

@@ -110,6 +110,27 @@ struct SeamRatios {
 };
 SeamRatios measure_seams(const Volume& composed, int cube_voxels);
 
+// Where a cube texture's defects could hide, measured as ../shared/tools/texture_probe does:
+// - seams at EVERY offset o in 0..C-1 from the cube grid: mean |difference| of neighbour pairs
+//   crossing planes at offset o (face: away from lines at offset o of the other axes; edge: next
+//   to them) over the mean of all other pairs; 1.0 = invisible;
+// - periodicity: Pearson autocorrelation of the channel mean at lags C and 2C, the largest over
+//   the three axes (a non-periodic texture follows its sample's decay);
+// - interior correlation: mean Pearson correlation over all pairs of cubes of their interiors
+//   (the voxels off the face layers): near copies show as values near 1, random blocks ~0.03;
+// - roughness: mean neighbour difference of the texture over the sample's (blurring seams away
+//   shows as < 1, added seams as > 1).
+struct TextureProbe {
+  std::vector<double> face, edge;  // per offset
+  double worst_face = 0, worst_edge = 0;
+  double autocorrelation_c = 0, autocorrelation_2c = 0;
+};
+TextureProbe probe_texture(const Volume& composed, int cube_voxels);
+// Largest autocorrelation over the axes at `lag`; 0 when no axis is longer than lag + 4.
+double autocorrelation(const Volume& volume, int lag);
+double interior_correlation(const CubeSet& set);
+double mean_neighbour_difference(const Volume& volume);
+
 // ---- Graph-cut building block (exposed for tests) ----
 // Per-voxel constraint of a cut between block A (kept) and block B (pasted).
 // kCutIgnore: keeps A and its pairs cost nothing (the voxel is overwritten later anyway).
