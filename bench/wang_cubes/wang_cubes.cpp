@@ -80,11 +80,20 @@ bool load(const std::string& rel, int64_t size, const std::string& name, std::ve
   return true;
 }
 
-SeamRatios seams(const CubeSet& set, int cells, uint64_t seed) {
+// Composes a texture of cells^3 cubes at one voxel per texel and probes it where defects hide.
+struct Probed {
+  TextureProbe probe;
+  double interior = 0, roughness = 0;
+};
+Probed probe_set(const CubeSet& set, const Volume& sample, int cells, uint64_t seed) {
   auto tiling = make_tiling({uint32_t(cells), uint32_t(cells), uint32_t(cells)}, uint32_t(set.colours), seed);
   const int64_t n = int64_t(cells) * set.cube_size;
   auto tex = compose(set, *tiling, {n, n, n}, float(set.cube_size));
-  return measure_seams(*tex, set.cube_size);
+  Probed p;
+  p.probe = probe_texture(*tex, set.cube_size);
+  p.interior = interior_correlation(set);
+  p.roughness = mean_neighbour_difference(*tex) / mean_neighbour_difference(sample);
+  return p;
 }
 
 }  // namespace
@@ -124,40 +133,56 @@ int main(int argc, char** argv) {
   }
   if (samples.empty()) return 1;
 
-  const EdgeMode modes[3] = {EdgeMode::volumes, EdgeMode::factor, EdgeMode::none};
-  std::printf("\n| sample | C | mode | synthesis s (wall) | CPU s | face ratio | edge ratio | cut error E_i | edge error E_e | inside / sample |\n");
-  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n");
-  const int sizes[2] = {16, 32};
+  // Every row on the same run: the method (edge volumes, 2 and 3 colours per axis), the paper's
+  // alternative (edge factor), face volumes only, and random sample blocks (no quilting).
+  struct Row {
+    const char* name;
+    EdgeMode mode;
+    int colours;
+    int size;
+  };
+  const Row rows[] = {{"volumes", EdgeMode::volumes, 2, 16}, {"volumes", EdgeMode::volumes, 3, 16},
+                      {"factor", EdgeMode::factor, 2, 16},   {"none", EdgeMode::none, 2, 16},
+                      {"volumes", EdgeMode::volumes, 2, 32}};
+  std::printf("\nSeams at every offset 0..C-1 (worst), autocorrelation excess over the sample's at lags C and 2C (largest"
+              " axis), mean pairwise correlation of cube interiors, roughness (texture / sample neighbour difference).\n"
+              "Targets: seams <= 1.10, excess <= 0.25, interior <= 0.1, roughness 0.8 to 1.25.\n");
+  std::printf("\n| sample | C | k | mode | synthesis s (wall) | CPU s | worst face | worst edge | AC excess C | AC excess 2C |"
+              " interior corr. | roughness | rounds | over threshold |\n");
+  std::printf("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Sample& s : samples) {
-    for (int C : sizes) {
-      if (quick && C == 32) continue;
-      // Natural neighbour difference of the sample, for the "inside / sample" column.
-      auto naive = naive_cubes(s.volume, C, 2, 7);
-      if (!naive) {
-        std::printf("| %s | %d | - | %s |\n", s.name.c_str(), C, naive.error().message.c_str());
+    const double sample_ac[2][2] = {{autocorrelation(s.volume, 16), autocorrelation(s.volume, 32)},
+                                    {autocorrelation(s.volume, 32), autocorrelation(s.volume, 64)}};
+    for (const Row& row : rows) {
+      if (quick && row.size == 32) continue;
+      CubeSynthesisOptions o;
+      o.cube_size = row.size;
+      o.seed = 1;
+      o.edges = row.mode;
+      o.colours = row.colours;
+      CubeReport rep;
+      const double t0 = now_s(), c0 = cpu_s();
+      auto set = synthesize_cubes(s.volume, o, &rep);
+      const double t = now_s() - t0, ct = cpu_s() - c0;
+      if (!set) {
+        std::printf("| %s | %d | %d | %s | error: %s |\n", s.name.c_str(), row.size, row.colours, row.name,
+                    set.error().message.c_str());
         continue;
       }
-      const int cells = C == 16 ? 8 : 5;
-      const SeamRatios rn = seams(*naive, cells, 3);
-      for (EdgeMode m : modes) {
-        CubeSynthesisOptions o;
-        o.cube_size = C;
-        o.seed = 1;
-        o.edges = m;
-        CubeReport rep;
-        const double t0 = now_s(), c0 = cpu_s();
-        auto set = synthesize_cubes(s.volume, o, &rep);
-        const double t = now_s() - t0, ct = cpu_s() - c0;
-        if (!set) {
-          std::printf("| %s | %d | %s | error: %s |\n", s.name.c_str(), C, edge_mode_name(m), set.error().message.c_str());
-          continue;
-        }
-        const SeamRatios r = seams(*set, cells, 3);
-        std::printf("| %s | %d | %s | %.3f | %.3f | %.3f | %.3f | %.2f | %.2f | %.2f |\n", s.name.c_str(), C, edge_mode_name(m), t, ct,
-                    r.face, r.edge, rep.cut_error, rep.edge_error, r.inside_mean / rn.inside_mean);
-        std::fflush(stdout);
-      }
-      std::printf("| %s | %d | naive | - | - | %.3f | %.3f | - | - | 1.00 |\n", s.name.c_str(), C, rn.face, rn.edge);
+      const Probed p = probe_set(*set, s.volume, row.size == 16 ? 8 : 5, 3);
+      const auto& ac = sample_ac[row.size == 16 ? 0 : 1];
+      std::printf("| %s | %d | %d | %s | %.3f | %.3f | %.2f | %.2f | %+.2f | %+.2f | %.3f | %.2f | %d | %d |\n",
+                  s.name.c_str(), row.size, row.colours, row.name, t, ct, p.probe.worst_face, p.probe.worst_edge,
+                  p.probe.autocorrelation_c - ac[0], p.probe.autocorrelation_2c - ac[1], p.interior, p.roughness,
+                  rep.rounds, rep.cubes_over_threshold);
+      std::fflush(stdout);
+    }
+    auto naive = naive_cubes(s.volume, 16, 2, 7);
+    if (naive) {
+      const Probed p = probe_set(*naive, s.volume, 8, 3);
+      std::printf("| %s | 16 | 2 | naive (random blocks) | - | - | %.2f | %.2f | %+.2f | %+.2f | %.3f | %.2f | - | - |\n",
+                  s.name.c_str(), p.probe.worst_face, p.probe.worst_edge, p.probe.autocorrelation_c - sample_ac[0][0],
+                  p.probe.autocorrelation_2c - sample_ac[0][1], p.interior, p.roughness);
     }
   }
 

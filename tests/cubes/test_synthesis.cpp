@@ -123,5 +123,82 @@ TEST(Synthesis, SharpenKeepsEachCubeMean) {
   EXPECT_GT(var_after, var_before * 1.2);  // more local contrast
 }
 
+TEST(Synthesis, BaseBlocksAreDistinct) {
+  const Volume sample = test::smooth_field(64, 1, 21);
+  CubeSynthesisOptions o;
+  o.cube_size = 8;
+  CubeReport rep;
+  auto set = synthesize_cubes(sample, o, &rep);
+  ASSERT_TRUE(set.ok()) << set.error().message;
+  ASSERT_EQ(rep.base_block_origins.size(), 16u);
+  // 64^3 holds 512 disjoint 8^3 blocks: no two cubes may share any voxel of their base blocks.
+  EXPECT_EQ(rep.base_overlap_max, 0.0);
+  for (size_t i = 0; i < 16; ++i)
+    for (size_t j = 0; j < i; ++j) EXPECT_NE(rep.base_block_origins[i], rep.base_block_origins[j]);
+}
+
+// The invariant that makes every face plane seamless (and lets an atlas keep gutters): every cube
+// whose -x face has colour c starts with the same layer, the one every cube whose +x face has
+// colour c ends next to; likewise for y and z. The voxels along cube edges are one edge volume's.
+TEST(Synthesis, FaceLayersAreSharedByColourAndEdgesByAll) {
+  const Volume sample = test::smooth_field(48, 3, 6);
+  CubeSynthesisOptions o;
+  o.cube_size = 8;
+  auto set = synthesize_cubes(sample, o);
+  ASSERT_TRUE(set.ok()) << set.error().message;
+  const int C = 8;
+  auto texel = [&](int cube, int x, int y, int z, int k) { return set->cube(cube)[size_t((z * C + y) * C + x) * 3 + size_t(k)]; };
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 16; ++j) {
+      const pack::CubeFaces fi = pack::cube_faces(uint32_t(i), 2), fj = pack::cube_faces(uint32_t(j), 2);
+      for (int u = 0; u < C; ++u)
+        for (int w = 0; w < C; ++w)
+          for (int k = 0; k < 3; ++k) {
+            if (fi.neg_x == fj.neg_x) {
+              ASSERT_EQ(texel(i, 0, u, w, k), texel(j, 0, u, w, k));
+            }
+            if (fi.pos_y == fj.pos_y) {
+              ASSERT_EQ(texel(i, u, C - 1, w, k), texel(j, u, C - 1, w, k));
+            }
+            if (fi.neg_z == fj.neg_z) {
+              ASSERT_EQ(texel(i, u, w, 0, k), texel(j, u, w, 0, k));
+            }
+          }
+      for (int w = 0; w < C; ++w)
+        for (int k = 0; k < 3; ++k) {
+          ASSERT_EQ(texel(i, 0, 0, w, k), texel(j, 0, 0, w, k));          // a z edge
+          ASSERT_EQ(texel(i, w, C - 1, C - 1, k), texel(j, w, C - 1, C - 1, k));  // an x edge
+        }
+    }
+}
+
+TEST(Synthesis, ProbeFindsAPlantedSeamAndAPeriod) {
+  // One cube repeated: autocorrelation 1 at lags C and 2C. Random blocks: far lower.
+  const Volume sample = test::smooth_field(64, 1, 4, 0.8);
+  auto naive = naive_cubes(sample, 8, 2, 1);
+  ASSERT_TRUE(naive.ok());
+  CubeSet same = *naive;
+  for (int i = 1; i < 16; ++i) std::copy(same.cube(0), same.cube(0) + 512, same.cube(i));
+  auto tiling = make_tiling({6, 6, 6}, 2, 3);
+  ASSERT_TRUE(tiling.ok());
+  auto periodic = compose(same, *tiling, {48, 48, 48}, 8.0f);
+  auto random = compose(*naive, *tiling, {48, 48, 48}, 8.0f);
+  ASSERT_TRUE(periodic.ok() && random.ok());
+  EXPECT_GT(probe_texture(*periodic, 8).autocorrelation_c, 0.99);
+  EXPECT_GT(interior_correlation(same), 0.99);
+  EXPECT_LT(probe_texture(*random, 8).autocorrelation_c, 0.5);
+  EXPECT_LT(interior_correlation(*naive), 0.5);
+  // A step planted at offset 3 of every cube along x shows at offset 3 and nowhere else.
+  Volume stepped = crop(sample, Box{{0, 0, 0}, {48, 48, 48}});  // natural: no seams anywhere
+  for (int64_t z = 0; z < 48; ++z)
+    for (int64_t y = 0; y < 48; ++y)
+      for (int64_t x = 0; x < 48; ++x)
+        if (x % 8 >= 3) stepped.data[size_t((z * 48 + y) * 48 + x)] += 0.5f * float((x / 8) % 2);
+  const TextureProbe p = probe_texture(stepped, 8);
+  EXPECT_GT(p.face[3], 2.0);
+  EXPECT_EQ(p.worst_face, p.face[3]);
+  EXPECT_LT(p.face[5], 1.5);
+}
+
 }  // namespace
 }  // namespace limner
