@@ -28,6 +28,11 @@ std::optional<std::string> check_payload(const pack::SectionEntry& e, std::span<
 std::optional<std::string> check_across_sections(std::span<const pack::SectionEntry> entries,
                                                  std::span<const std::byte> objects);
 
+// BNDY (pack_boundary.cpp): the entry's shape, its payload, and its agreement with SVOL / MASK / OBJS.
+std::optional<std::string> check_boundary_shape(const pack::SectionEntry& e);
+std::optional<std::string> check_boundary_payload(const pack::SectionEntry& e, std::span<const std::byte> data);
+std::optional<std::string> check_boundary_across(std::span<const pack::SectionEntry> entries, uint32_t object_count);
+
 // Fills an entry from a shape (offset, sizes and checksum are left to the caller).
 pack::SectionEntry entry_from_shape(uint32_t kind, uint32_t id, const SectionShape& shape, pack::Codec codec);
 

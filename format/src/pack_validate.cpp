@@ -98,6 +98,7 @@ std::optional<std::string> check_payload(const pack::SectionEntry& e, std::span<
       }
       return std::nullopt;
     }
+    case pack::kKindBoundary: return check_boundary_payload(e, data);
     default: return std::nullopt;
   }
 }
@@ -115,6 +116,7 @@ std::optional<std::string> check_across_sections(std::span<const pack::SectionEn
       if (volume->dims[i] != mask->dims[i]) return std::string("MASK dims differ from SVOL dims");
   if (tiling && atlas && tiling->params[pack::kTilingColours] != atlas->params[pack::kAtlasColours])
     return std::string("TILE and ATLS disagree on the colours per axis (params[2])");
+  if (auto why = check_boundary_across(entries, objs ? objs->dims[0] : 0)) return why;
   if (!objs || objs->dims[0] == 0) return std::nullopt;
   const size_t record = objects.size() / objs->dims[0];
   for (size_t i = 0; i < objs->dims[0]; ++i) {

@@ -191,4 +191,22 @@ constexpr AtlasSlot atlas_slot(uint32_t set, uint32_t cube, uint32_t slot_size, 
 }
 constexpr uint32_t atlas_layers(uint32_t colours) { return (cube_count(colours) + 15) / 16; }
 
+// ---- BNDY: object boundary field (SPEC.md "BNDY"), optional ----
+// Per voxel two bytes, x fastest: the voxel's object (index into OBJS + 1, 0 = none, as MASK
+// resolves it) and a quantised margin with a "mixed cell" flag. The renderer interpolates the
+// signed margins of the 8 voxel centres around a point to draw smooth object outlines.
+inline constexpr uint32_t kKindBoundary = fourcc('B', 'N', 'D', 'Y');
+inline constexpr uint8_t kBoundaryMixed = 0x80;       // the cell from this voxel to +1 on each axis holds two objects
+inline constexpr uint8_t kBoundaryMarginMask = 0x7F;  // margin, 1..127 (0 is invalid)
+static_assert((kBoundaryMixed & kBoundaryMarginMask) == 0 && (kBoundaryMixed | kBoundaryMarginMask) == 0xFF);
+enum BoundaryParam { kBoundarySigmaMilli = 0 };       // params[0]: the smoothing sigma in 1/1000 voxel (informational)
+
+struct BoundaryTexel {
+  uint8_t object;         // OBJS index + 1, 0 = none
+  uint8_t margin_mixed;   // kBoundaryMixed | margin
+};
+static_assert(sizeof(BoundaryTexel) == 2);
+static_assert(offsetof(BoundaryTexel, object) == 0);
+static_assert(offsetof(BoundaryTexel, margin_mixed) == 1);
+
 }  // namespace limner::pack
