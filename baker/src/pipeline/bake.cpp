@@ -241,6 +241,10 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     s.element_type = pack::kElemBytes, s.rank = 3;
     for (size_t a = 0; a < 3; ++a) s.dims[a] = uint32_t(dims[a]), s.spacing[a] = spacing[a];
     if (auto st = add(pack::kKindMask, s, *vdb, pack::kCodecNone); !st.ok()) return st.error();
+    const auto t_field = Clock::now();
+    if (auto st = detail::add_boundary_field(writer, dims, spacing, in.object_of_voxel, n, codec); !st.ok())
+      return st.error();
+    stage_done("outline", t_field);
   }
   {
     SectionShape s;

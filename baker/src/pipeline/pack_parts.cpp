@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 
+#include "limner/boundary_field.h"
 #include "limner/pack.h"
 #include "pipeline_internal.h"
 
@@ -142,6 +143,22 @@ EncodedVolume encode_volume(const Volume& volume) {
     std::memcpy(e.bytes.data(), volume.data.data(), n * 4);
   }
   return e;
+}
+
+Status add_boundary_field(PackWriter& writer, const std::array<int64_t, 3>& dims, const std::array<float, 3>& spacing,
+                          const std::vector<uint16_t>& object_of_voxel, size_t object_count, pack::Codec codec) {
+  if (object_count > 255 || object_of_voxel.empty()) return {};
+  const std::vector<uint8_t> objects(object_of_voxel.begin(), object_of_voxel.end());
+  const std::array<uint32_t, 3> d{uint32_t(dims[0]), uint32_t(dims[1]), uint32_t(dims[2])};
+  const BoundaryFieldOptions options;
+  const BoundaryFieldResult field = make_boundary_field(d, objects, options);
+  SectionShape s;
+  s.element_type = pack::kElemU8, s.channels = 2, s.rank = 3;
+  for (size_t a = 0; a < 3; ++a) s.dims[a] = d[a], s.spacing[a] = spacing[a];
+  s.value_range[0] = 0;
+  s.value_range[1] = float(*std::max_element(objects.begin(), objects.end()));
+  s.params[pack::kBoundarySigmaMilli] = uint32_t(std::lround(options.sigma * 1000));
+  return writer.add(pack::kKindBoundary, 0, s, std::as_bytes(std::span(field.texels)), codec);
 }
 
 }  // namespace limner::detail

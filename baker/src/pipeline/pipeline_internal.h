@@ -41,6 +41,11 @@ struct PackedObject {
 };
 Result<std::map<std::string, PackedObject>> read_packed_objects(const std::string& path);
 
+// The BNDY section (smooth outlines, SPEC.md) from the object of each voxel; skipped (ok) when
+// there are more objects than its 8-bit object channel holds.
+Status add_boundary_field(PackWriter& writer, const std::array<int64_t, 3>& dims, const std::array<float, 3>& spacing,
+                          const std::vector<uint16_t>& object_of_voxel, size_t object_count, pack::Codec codec);
+
 // The scalar volume as the SVOL section stores it.
 struct EncodedVolume {
   uint8_t element_type = pack::kElemF32;

@@ -1,0 +1,280 @@
+// BNDY boundary field (format/SPEC.md "BNDY"): margins of Gaussian-smoothed object indicators,
+// a per-object bias fitted so the renderer's lookup keeps every object's volume, quantised.
+#include "limner/boundary_field.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "limner/boundary_lookup.h"
+
+namespace limner {
+namespace {
+
+constexpr float kMarginScale = 2.0f;  // stored margin q means q / 127 * scale (only ratios matter)
+constexpr int kObjects = 256;
+
+uint8_t quantise(float m) {
+  return uint8_t(std::clamp(int(std::lround(m / kMarginScale * 127.0f)), 1, int(pack::kBoundaryMarginMask)));
+}
+
+struct Grid {
+  int nx, ny, nz;
+  size_t at(int x, int y, int z) const { return (size_t(z) * size_t(ny) + size_t(y)) * size_t(nx) + size_t(x); }
+  size_t clamped(int x, int y, int z) const {
+    return at(std::clamp(x, 0, nx - 1), std::clamp(y, 0, ny - 1), std::clamp(z, 0, nz - 1));
+  }
+  size_t count() const { return size_t(nx) * size_t(ny) * size_t(nz); }
+};
+
+// Separable running min or max over a (2r + 1)^3 box, clamped at the faces.
+std::vector<uint8_t> box_extreme(const Grid& g, std::span<const uint8_t> in, int r, bool take_max) {
+  std::vector<uint8_t> a(in.begin(), in.end()), b(a.size());
+  const int n[3] = {g.nx, g.ny, g.nz};
+  for (int axis = 0; axis < 3; ++axis) {
+    tbb::parallel_for(0, g.nz, [&](int z) {
+      for (int y = 0; y < g.ny; ++y)
+        for (int x = 0; x < g.nx; ++x) {
+          int p[3] = {x, y, z};
+          const int c = p[axis];
+          uint8_t e = a[g.at(x, y, z)];
+          for (int d = std::max(0, c - r); d <= std::min(n[axis] - 1, c + r); ++d) {
+            p[axis] = d;
+            const uint8_t v = a[g.at(p[0], p[1], p[2])];
+            e = take_max ? std::max(e, v) : std::min(e, v);
+          }
+          b[g.at(x, y, z)] = e;
+        }
+    });
+    std::swap(a, b);
+  }
+  return a;
+}
+
+// Margin g_L - max_{c != L} g_c of the smoothed indicators at every voxel (1 where the box holds
+// one object only).
+std::vector<float> smoothed_margins(const Grid& g, std::span<const uint8_t> objects, float sigma) {
+  const int r = std::clamp(int(std::ceil(2.5f * sigma)), 1, 3);
+  std::vector<float> w(size_t(2 * r + 1));
+  float sum = 0;
+  for (int d = -r; d <= r; ++d) sum += w[size_t(d + r)] = std::exp(-0.5f * float(d * d) / (sigma * sigma));
+  for (float& v : w) v /= sum;
+  const std::vector<uint8_t> lo = box_extreme(g, objects, r, false), hi = box_extreme(g, objects, r, true);
+  std::vector<float> margin(g.count(), 1.0f);
+  tbb::parallel_for(0, g.nz, [&](int z) {
+    float acc[kObjects] = {};
+    uint8_t touched[kObjects];
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t i = g.at(x, y, z);
+        if (lo[i] == hi[i]) continue;
+        int count = 0;
+        for (int dz = -r; dz <= r; ++dz)
+          for (int dy = -r; dy <= r; ++dy)
+            for (int dx = -r; dx <= r; ++dx) {
+              const uint8_t o = objects[g.clamped(x + dx, y + dy, z + dz)];
+              if (acc[o] == 0) touched[count++] = o;
+              acc[o] += w[size_t(dx + r)] * w[size_t(dy + r)] * w[size_t(dz + r)];
+            }
+        const uint8_t own = objects[i];
+        float other = 0;
+        for (int k = 0; k < count; ++k)
+          if (touched[k] != own) other = std::max(other, acc[touched[k]]);
+        margin[i] = acc[own] - other;
+        for (int k = 0; k < count; ++k) acc[touched[k]] = 0;
+      }
+  });
+  return margin;
+}
+
+// Each voxel's box holds kPoints^3 measuring points at (k + 1/2) / kPoints; 4 per axis resolve a
+// 1-voxel rod's rounded cross-section. Point k of axis a lies in the cell from voxel centre
+// v - 1 to v (k < kPoints / 2) or from v to v + 1, at fraction f of that cell.
+constexpr int kPoints = 4;
+constexpr int kPoints3 = kPoints * kPoints * kPoints;
+constexpr int kForeign = 3;  // objects other than the voxel's own that may win points in its box
+
+struct Occupancy {
+  uint8_t own = 0;  // points won by the voxel's own object
+  uint8_t foreign_count = 0;
+  uint8_t foreign[kForeign] = {};
+  uint8_t won[kForeign] = {};
+  int won_by(uint8_t object) const {
+    for (int k = 0; k < foreign_count; ++k)
+      if (foreign[k] == object) return won[k];
+    return 0;
+  }
+};
+
+struct Field {
+  const Grid& g;
+  std::span<const uint8_t> objects;
+  const std::vector<float>& margin;  // smoothed, unbiased
+  std::vector<float> bias;           // per voxel
+  std::vector<int32_t> active;       // voxels with another object among their 26 neighbours
+  std::vector<int32_t> slot;         // voxel -> index in active, or -1
+
+  float stored_margin(size_t i) const { return float(quantise(margin[i] + bias[i])); }
+};
+
+// Who wins each measuring point in voxel v's box, with the margins as the pack stores them.
+Occupancy occupancy(const Field& f, int x, int y, int z) {
+  const Grid& g = f.g;
+  const uint8_t own = f.objects[g.at(x, y, z)];
+  Occupancy occ;
+  for (int octant = 0; octant < 8; ++octant) {
+    const int b[3] = {x - 1 + (octant & 1), y - 1 + ((octant >> 1) & 1), z - 1 + (octant >> 2)};
+    uint8_t o[8];
+    float m[8], signed_own[8];  // with two objects, the winner is the sign of sum w * signed_own
+    bool one = true;
+    int objects_seen = 1;
+    uint8_t other = own;
+    for (int c = 0; c < 8; ++c) {
+      const size_t i = g.clamped(b[0] + (c & 1), b[1] + ((c >> 1) & 1), b[2] + (c >> 2));
+      o[c] = f.objects[i];
+      m[c] = f.stored_margin(i);
+      one = one && o[c] == own;
+      signed_own[c] = o[c] == own ? m[c] : -m[c];
+      if (o[c] != own && o[c] != other) other = o[c], ++objects_seen;
+    }
+    const bool two = objects_seen == 2;
+    constexpr int kHalf = kPoints / 2;
+    if (one) {
+      occ.own = uint8_t(occ.own + kHalf * kHalf * kHalf);
+      continue;
+    }
+    for (int k = 0; k < kHalf * kHalf * kHalf; ++k) {
+      float w[8], t[3];
+      const int kk[3] = {k % kHalf, (k / kHalf) % kHalf, k / (kHalf * kHalf)};
+      for (int a = 0; a < 3; ++a) {
+        const int local = ((octant >> a) & 1) ? kk[a] : kk[a] + kHalf;  // index within the cell
+        t[a] = (float(local) + 0.5f) / kPoints;
+      }
+      for (int c = 0; c < 8; ++c)
+        w[c] = ((c & 1) ? t[0] : 1 - t[0]) * (((c >> 1) & 1) ? t[1] : 1 - t[1]) * ((c >> 2) ? t[2] : 1 - t[2]);
+      uint8_t winner;
+      if (two) {  // boundary_winner's rule for two objects; ties go to the earliest corner's object
+        float score = 0;
+        for (int c = 0; c < 8; ++c) score += w[c] * signed_own[c];
+        winner = score > 0 || (score == 0 && o[0] == own) ? own : other;
+      } else {
+        winner = pack::boundary_winner(o, m, w);
+      }
+      if (winner == own) {
+        ++occ.own;
+        continue;
+      }
+      int j = 0;
+      while (j < occ.foreign_count && occ.foreign[j] != winner) ++j;
+      if (j == occ.foreign_count && j < kForeign) occ.foreign[occ.foreign_count++] = winner;
+      if (j < occ.foreign_count) ++occ.won[j];
+    }
+  }
+  return occ;
+}
+
+std::vector<Occupancy> all_occupancies(const Field& f) {
+  std::vector<Occupancy> occ(f.active.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, f.active.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k < r.end(); ++k) {
+      const int32_t v = f.active[k];
+      const int x = v % f.g.nx, y = (v / f.g.nx) % f.g.ny, z = v / (f.g.nx * f.g.ny);
+      occ[k] = occupancy(f, x, y, z);
+    }
+  });
+  return occ;
+}
+
+// One step of the local volume fit: each boundary voxel of object L moves its margin by the
+// Gaussian-weighted mean deficit of L around it (points L should own minus points it won). A
+// staircase's cut corners and filled notches cancel in that mean; a thin sheet's or rod's loss
+// does not, so there the margins grow until the object keeps its volume.
+void fit_step(Field& f, const std::vector<Occupancy>& occ, float gain) {
+  constexpr int r = 2;
+  constexpr float kSigma = 1.0f;
+  const Grid& g = f.g;
+  std::vector<float> next(f.active.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, f.active.size(), 1024), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t k = range.begin(); k < range.end(); ++k) {
+      const int32_t v = f.active[k];
+      const int x = v % g.nx, y = (v / g.nx) % g.ny, z = v / (g.nx * g.ny);
+      const uint8_t own = f.objects[size_t(v)];
+      float deficit = 0, weight = 0;
+      for (int dz = -r; dz <= r; ++dz)
+        for (int dy = -r; dy <= r; ++dy)
+          for (int dx = -r; dx <= r; ++dx) {
+            const int ux = x + dx, uy = y + dy, uz = z + dz;
+            if (ux < 0 || uy < 0 || uz < 0 || ux >= g.nx || uy >= g.ny || uz >= g.nz) continue;
+            const int32_t s = f.slot[g.at(ux, uy, uz)];
+            if (s < 0) continue;
+            const float w = std::exp(-0.5f * float(dx * dx + dy * dy + dz * dz) / (kSigma * kSigma));
+            const Occupancy& o = occ[size_t(s)];
+            if (f.objects[g.at(ux, uy, uz)] == own) {
+              deficit += w * float(kPoints3 - o.own);
+              weight += w;
+            } else {
+              deficit -= w * float(o.won_by(own));
+            }
+          }
+      next[k] = std::clamp(f.bias[size_t(v)] + gain * deficit / (weight * kPoints3), -1.0f, 2.0f);
+    }
+  });
+  for (size_t k = 0; k < f.active.size(); ++k) f.bias[size_t(f.active[k])] = next[k];
+}
+
+}  // namespace
+
+BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std::span<const uint8_t> objects,
+                                        const BoundaryFieldOptions& options) {
+  const Grid g{int(dims[0]), int(dims[1]), int(dims[2])};
+  BoundaryFieldResult result;
+  result.volume_ratio.assign(kObjects, 0.0);
+  if (g.count() == 0 || objects.size() != g.count()) return result;
+  const std::vector<float> margin = smoothed_margins(g, objects, std::max(options.sigma, 0.05f));
+  Field f{g, objects, margin, std::vector<float>(g.count(), 0.0f), {}, std::vector<int32_t>(g.count(), -1)};
+  {
+    const std::vector<uint8_t> lo = box_extreme(g, objects, 1, false), hi = box_extreme(g, objects, 1, true);
+    for (size_t i = 0; i < g.count(); ++i)
+      if (lo[i] != hi[i]) f.slot[i] = int32_t(f.active.size()), f.active.push_back(int32_t(i));
+  }
+  std::vector<Occupancy> occ = all_occupancies(f);
+  for (int it = 0; it < options.fit_iterations; ++it) {
+    fit_step(f, occ, 0.5f);
+    occ = all_occupancies(f);
+  }
+  std::vector<double> won(kObjects, 0), voxels(kObjects, 0);
+  for (size_t i = 0; i < g.count(); ++i) {
+    voxels[objects[i]] += 1;
+    if (f.slot[i] < 0) {
+      won[objects[i]] += 1;
+      continue;
+    }
+    const Occupancy& o = occ[size_t(f.slot[i])];
+    won[objects[i]] += double(o.own) / kPoints3;
+    for (int k = 0; k < o.foreign_count; ++k) won[o.foreign[k]] += double(o.won[k]) / kPoints3;
+  }
+  for (int o = 0; o < kObjects; ++o)
+    if (voxels[size_t(o)] > 0) result.volume_ratio[size_t(o)] = won[size_t(o)] / voxels[size_t(o)];
+  result.active_voxels = f.active.size();
+
+  result.texels.resize(g.count());
+  std::vector<uint64_t> mixed_count(size_t(g.nz), 0);
+  tbb::parallel_for(0, g.nz, [&](int z) {
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t i = g.at(x, y, z);
+        const uint8_t o = objects[i];
+        bool mixed = false;
+        for (int c = 1; c < 8 && !mixed; ++c)
+          mixed = objects[g.clamped(x + (c & 1), y + ((c >> 1) & 1), z + (c >> 2))] != o;
+        result.texels[i] = {o, uint8_t((mixed ? pack::kBoundaryMixed : 0) | quantise(margin[i] + f.bias[i]))};
+        if (mixed) ++mixed_count[size_t(z)];
+      }
+  });
+  for (uint64_t c : mixed_count) result.mixed_cells += c;
+  return result;
+}
+
+}  // namespace limner
