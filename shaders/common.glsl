@@ -42,10 +42,53 @@ float scalar_at(vec3 p) {
   return texture(u_volume, p * u_inv_dims).r * u_value_scale_bias.x + u_value_scale_bias.y;
 }
 
-// Object index + 1 at p (0 = none): the mask, else the value range of unsegmented objects.
+uniform usampler3D u_boundary;    // BNDY: object index + 1, kBoundaryMixed (128) | margin 1..127
+uniform int u_has_boundary;
+
+// SPEC.md BNDY: of the objects at the 8 voxel centres around p, the one whose trilinearly
+// interpolated signed margin (+m at its own corners, -m at the others) is largest. One fetch
+// where the cell holds one object (the mixed flag is clear), 8 only near outlines.
+int boundary_object_at(vec3 p) {
+  vec3 q = p - 0.5;
+  ivec3 base = ivec3(floor(q));
+  vec3 f = q - vec3(base);
+  ivec3 hi = ivec3(u_dims) - 1;
+  uvec2 first = texelFetch(u_boundary, clamp(base, ivec3(0), hi), 0).rg;
+  if (first.g < 128u) return int(first.r);
+  int label[8];
+  float margin[8];
+  float weight[8];
+  for (int c = 0; c < 8; ++c) {
+    ivec3 corner = ivec3(c & 1, (c >> 1) & 1, c >> 2);
+    uvec2 t = texelFetch(u_boundary, clamp(base + corner, ivec3(0), hi), 0).rg;
+    vec3 w = mix(1.0 - f, f, vec3(corner));
+    label[c] = int(t.r);
+    margin[c] = float(t.g & 127u);
+    weight[c] = w.x * w.y * w.z;
+  }
+  int best = label[0];
+  float best_score = -1e30;
+  for (int i = 0; i < 8; ++i) {
+    bool seen = false;
+    for (int j = 0; j < i; ++j) seen = seen || label[j] == label[i];
+    if (seen) continue;
+    float score = 0.0;
+    for (int j = 0; j < 8; ++j) score += weight[j] * (label[j] == label[i] ? margin[j] : -margin[j]);
+    if (score > best_score) {
+      best_score = score;
+      best = label[i];
+    }
+  }
+  return best;
+}
+
+// Object index + 1 at p (0 = none): the boundary field, else the mask's nearest voxel, else the
+// value range of unsegmented objects.
 int object_at(vec3 p, float value) {
   int o = 0;
-  if (u_has_labels != 0) {
+  if (u_has_boundary != 0) {
+    o = boundary_object_at(p);
+  } else if (u_has_labels != 0) {
     ivec3 voxel = clamp(ivec3(floor(p)), ivec3(0), ivec3(u_dims) - 1);
     o = int(texelFetch(u_labels, voxel, 0).r);
   }

@@ -8,6 +8,7 @@ uniform vec3 u_plane_u;       // world offset at ndc.x = 1
 uniform vec3 u_plane_v;       // world offset at ndc.y = 1
 uniform vec3 u_spacing;
 uniform vec4 u_background;
+uniform int u_object_ids;     // measurement: the object index + 1 as red / 255
 
 void main() {
   vec3 world = u_plane_center + v_ndc.x * u_plane_u + v_ndc.y * u_plane_v;
@@ -18,6 +19,10 @@ void main() {
   }
   float value = scalar_at(p);
   int o = object_at(p, value);
+  if (u_object_ids != 0) {
+    frag_colour = vec4(float(o) / 255.0, 0.0, 0.0, 1.0);
+    return;
+  }
   vec3 colour = vec3(value);
   float ambient = 0.4;
   float diffuse = 0.6;

@@ -12,7 +12,7 @@ namespace limner::rt {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-enum TextureUnit : GLint { kUnitVolume, kUnitGradient, kUnitLabels, kUnitTiling, kUnitAtlas, kUnitTf, kUnitValueLut, kUnitSkip };
+enum TextureUnit : GLint { kUnitVolume, kUnitGradient, kUnitLabels, kUnitTiling, kUnitAtlas, kUnitTf, kUnitValueLut, kUnitSkip, kUnitBoundary };
 
 Status check_context() {
   const GLubyte* version = glGetString(GL_VERSION);
@@ -67,13 +67,14 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Scene scene, const limner_ren
   s.volume_u8 = {};
   s.volume_norm = {};
   s.labels = {};
+  s.boundary = {};
   s.tiling = {};
   s.atlas = {};
   return r;
 }
 
 Renderer::~Renderer() {
-  GLuint textures[] = {tex_volume_, tex_gradient_, tex_labels_, tex_tiling_, tex_atlas_, tex_tf_, tex_value_lut_, tex_skip_};
+  GLuint textures[] = {tex_volume_, tex_gradient_, tex_labels_, tex_tiling_, tex_atlas_, tex_tf_, tex_value_lut_, tex_skip_, tex_boundary_};
   glDeleteTextures(GLsizei(std::size(textures)), textures);
   if (ubo_) glDeleteBuffers(1, &ubo_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
@@ -149,7 +150,13 @@ Status Renderer::upload(const limner_renderer_options& options) {
     tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, gradients.data(), true, voxels * 4, &memory_.gradients);
   }
   has_labels_ = !s.labels.empty();
-  if (has_labels_)
+  // The boundary field replaces the label texture (its object channel is the labels).
+  has_boundary_ = !s.boundary.empty() && !(flags_ & LIMNER_RENDERER_NEAREST_OBJECTS);
+  if (has_boundary_)
+    tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.boundary.data(), false, voxels * 2, &memory_.labels);
+  else
+    tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 0, nullptr);
+  if (has_labels_ && !has_boundary_)
     tex_labels_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.labels.data(), false, voxels, &memory_.labels);
   else
     tex_labels_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 1, &memory_.labels);
@@ -326,6 +333,10 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
   glActiveTexture(GL_TEXTURE0 + kUnitValueLut);
   glBindTexture(GL_TEXTURE_2D, tex_value_lut_);
   glUniform1i(p.uniform("u_value_lut"), kUnitValueLut);
+  glActiveTexture(GL_TEXTURE0 + kUnitBoundary);
+  glBindTexture(GL_TEXTURE_3D, tex_boundary_);
+  glUniform1i(p.uniform("u_boundary"), kUnitBoundary);
+  glUniform1i(p.uniform("u_has_boundary"), has_boundary_ ? 1 : 0);
   glActiveTexture(GL_TEXTURE0 + kUnitSkip);
   glBindTexture(GL_TEXTURE_3D, tex_skip_);
   glUniform1i(p.uniform("u_skip"), kUnitSkip);
@@ -387,6 +398,7 @@ Status Renderer::render(int width, int height) {
     glUniform3f(slice_.uniform("u_plane_center"), c.x, c.y, c.z);
     glUniform3f(slice_.uniform("u_plane_u"), u.x * half_u, u.y * half_u, u.z * half_u);
     glUniform3f(slice_.uniform("u_plane_v"), v.x * half_v, v.y * half_v, v.z * half_v);
+    glUniform1i(slice_.uniform("u_object_ids"), (flags_ & LIMNER_RENDERER_OBJECT_IDS) ? 1 : 0);
   } else {
     const Vec3 eye = vec3_from(view.camera.eye), target = vec3_from(view.camera.target);
     Vec3 up = vec3_from(view.camera.up);

@@ -73,13 +73,14 @@ class Renderer {
   uint32_t flags_ = 0;
   bool objects_dirty_ = true;
   bool has_labels_ = false;
+  bool has_boundary_ = false;  // BNDY uploaded: smooth object outlines
   float value_scale_ = 1, value_bias_ = 0;
   float min_value_ = 0;
 
   Program slice_, volume_;
   GLuint vao_ = 0, ubo_ = 0;
   GLuint tex_volume_ = 0, tex_gradient_ = 0, tex_labels_ = 0, tex_tiling_ = 0, tex_atlas_ = 0, tex_tf_ = 0,
-         tex_value_lut_ = 0, tex_skip_ = 0;
+         tex_value_lut_ = 0, tex_skip_ = 0, tex_boundary_ = 0;
   limner_memory_report memory_{};
 };
 

@@ -248,6 +248,28 @@ Status load_mask(const PackReader& reader, Scene& s) {
   return {};
 }
 
+// The boundary field is uploaded as stored; its object channel must agree with the mask.
+Status load_boundary(const PackReader& reader, Scene& s) {
+  const auto* e = reader.find(pack::kKindBoundary);
+  if (!e) return {};
+  if (s.labels.empty()) return section_error(Errc::corrupt, e->kind, "present but the pack has no MASK section");
+  if (e->element_type != pack::kElemU8 || e->channels != 2 || e->dims[0] != s.dims[0] || e->dims[1] != s.dims[1] ||
+      e->dims[2] != s.dims[2] || e->raw_size != uint64_t(s.voxel_count()) * 2)
+    return section_error(Errc::corrupt, e->kind, "needs u8 x 2 channels with the SVOL dims");
+  auto data = read_checked(reader, *e);
+  if (!data) return data.error();
+  const auto* texels = static_cast<const uint8_t*>(data->data());
+  for (size_t i = 0; i < s.voxel_count(); ++i)
+    if (texels[2 * i] != s.labels[i] || (texels[2 * i + 1] & pack::kBoundaryMarginMask) == 0)
+      return section_error(Errc::corrupt, e->kind,
+                           "voxel " + std::to_string(i) + " (byte " + std::to_string(2 * i) + "): object " +
+                               std::to_string(texels[2 * i]) + ", margin " +
+                               std::to_string(texels[2 * i + 1] & pack::kBoundaryMarginMask) + ", but MASK says object " +
+                               std::to_string(s.labels[i]) + " (margins are 1..127)");
+  s.boundary.assign(texels, texels + 2 * s.voxel_count());
+  return {};
+}
+
 }  // namespace
 
 void build_value_lut(Scene& s, const std::vector<bool>* visible) {
@@ -270,7 +292,7 @@ void build_value_lut(Scene& s, const std::vector<bool>* visible) {
 
 Result<Scene> load_scene(const PackReader& reader) {
   Scene s;
-  for (auto step : {load_volume, load_objects, load_atlas_and_tiling, load_opacity, load_mask}) {
+  for (auto step : {load_volume, load_objects, load_atlas_and_tiling, load_opacity, load_mask, load_boundary}) {
     auto st = step(reader, s);
     if (!st) return st.error();
   }

@@ -28,6 +28,9 @@ struct Scene {
   // MASK, densified: object index + 1 per voxel, 0 = background. Empty when unsegmented.
   std::vector<uint8_t> labels;
 
+  // BNDY (optional): object index + 1 and kBoundaryMixed | margin per voxel, as stored (RG8).
+  std::vector<uint8_t> boundary;
+
   // TILE
   std::array<uint32_t, 3> tiling_dims{};
   std::vector<uint16_t> tiling;

@@ -50,7 +50,8 @@ int run(const RenderArgs& a) {
   }
   limner_renderer* renderer = nullptr;
   int code = 0;
-  if (limner_status st = limner_renderer_create(pack, nullptr, &renderer); st != LIMNER_OK) {
+  const limner_renderer_options options = renderer_options(a.scene);
+  if (limner_status st = limner_renderer_create(pack, &options, &renderer); st != LIMNER_OK) {
     code = fail_with(st, "cannot load pack");
   } else {
     float yaw = 0, pitch = 0, distance = 1;

@@ -26,7 +26,11 @@ struct SceneOptions {
   float sample_distance = 0.5f;
   std::string background;             // "R,G,B[,A]" 0..1
   std::string light;                  // "X,Y,Z" view relative
+  std::string slice_view;             // "PAN_X,PAN_Y,ZOOM" (mm, mm, x)
+  bool nearest_objects = false;       // ignore the BNDY boundary field (staircase outlines, for comparison)
 };
+// Renderer creation options from the scene options (flags).
+limner_renderer_options renderer_options(const SceneOptions& o);
 void add_scene_options(CLI::App& cmd, SceneOptions& o);
 
 // Applies everything; false with a message (already printed) on a bad value.

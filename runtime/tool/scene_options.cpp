@@ -37,6 +37,15 @@ void add_scene_options(CLI::App& cmd, SceneOptions& o) {
   cmd.add_option("--sample-distance", o.sample_distance, "ray step in voxels")->check(CLI::Range(0.05f, 8.0f));
   cmd.add_option("--background", o.background, "R,G,B[,A] in 0..1 (default 0,0,0,1)");
   cmd.add_option("--light", o.light, "direction towards the light X,Y,Z in camera space (default -0.4,0.6,1)");
+  cmd.add_option("--slice-view", o.slice_view, "slice mode: PAN_X,PAN_Y,ZOOM (pan in mm along the image axes; zoom 1 frames the volume)");
+  cmd.add_flag("--nearest-objects", o.nearest_objects,
+               "objects by the nearest voxel's label, ignoring the pack's boundary field (the old staircase outlines)");
+}
+
+limner_renderer_options renderer_options(const SceneOptions& o) {
+  limner_renderer_options options{};
+  if (o.nearest_objects) options.flags |= LIMNER_RENDERER_NEAREST_OBJECTS;
+  return options;
 }
 
 namespace {
@@ -90,6 +99,10 @@ bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_render
     if (!check(limner_set_camera(r, &cam))) return false;
   }
 
+  if (!o.slice_view.empty()) {
+    if (!parse_floats(o.slice_view, v, 3, 3) || !(v[2] > 0)) return bad("--slice-view needs PAN_X,PAN_Y,ZOOM with ZOOM > 0");
+    if (!check(limner_set_slice_view(r, v[0], v[1], v[2], 0.0f))) return false;
+  }
   if (!o.plane.empty()) {
     if (o.plane.size() > 2 && o.plane[1] == '=' && (o.plane[0] == 'x' || o.plane[0] == 'y' || o.plane[0] == 'z')) {
       if (!parse_floats(o.plane.substr(2), v, 1, 1)) return bad("--plane AXIS=FRACTION needs a number");

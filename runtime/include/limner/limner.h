@@ -84,7 +84,13 @@ typedef struct limner_renderer limner_renderer;
 
 enum {
   LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING = 1u << 0, /* for comparisons: march every sample */
-  LIMNER_RENDERER_NO_EARLY_TERMINATION = 1u << 1
+  LIMNER_RENDERER_NO_EARLY_TERMINATION = 1u << 1,
+  /* for comparisons: objects by the nearest voxel's label even where the pack has a BNDY
+   * boundary field (smooth outlines); renders exactly as a pack without the field */
+  LIMNER_RENDERER_NEAREST_OBJECTS = 1u << 2,
+  /* for measurements: slice mode writes the object at each pixel (index + 1, 0 none) into red
+   * as value / 255, green and blue 0 */
+  LIMNER_RENDERER_OBJECT_IDS = 1u << 3
 };
 
 typedef struct limner_renderer_options {
@@ -174,7 +180,7 @@ limner_status limner_render(limner_renderer* renderer, int width, int height);
 typedef struct limner_memory_report {
   uint64_t volume;     /* SVOL scalar texture */
   uint64_t gradients;  /* precomputed gradients */
-  uint64_t labels;     /* MASK densified to object indices */
+  uint64_t labels;     /* MASK densified to object indices, or the BNDY boundary field (2 bytes a voxel) */
   uint64_t tiling;     /* TILE */
   uint64_t atlas;      /* ATLS */
   uint64_t objects;    /* OBJS uniform block */
