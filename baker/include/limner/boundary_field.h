@@ -12,7 +12,7 @@
 namespace limner {
 
 struct BoundaryFieldOptions {
-  float sigma = 0.7f;      // voxels; the smoothing of the object indicators
+  float sigma = 1.0f;      // voxels; the smoothing of the object indicators
   int fit_iterations = 6;  // steps of the local margin fit that keeps each object's volume
 };
 
