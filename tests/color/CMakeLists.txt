@@ -1,5 +1,6 @@
-add_executable(test_color test_color.cpp)
+add_executable(test_color test_color.cpp test_color_examples.cpp)
 target_link_libraries(test_color PRIVATE limner_baker limner_warnings GTest::gtest_main TBB::tbb)
+target_compile_definitions(test_color PRIVATE LIMNER_SHARED_DATA="${LIMNER_SHARED_DATA}")
 gtest_discover_tests(test_color DISCOVERY_TIMEOUT 60)
 
 # CLI: every bad input gives one clear line, a non-zero exit and no output file.

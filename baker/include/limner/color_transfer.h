@@ -26,6 +26,15 @@ std::array<float, 3> lab_to_rgb(const Lab& lab);  // not clamped; callers clamp 
 // The LMS -> RGB matrix used by lab_to_rgb: the exact inverse of the published RGB -> LMS matrix.
 std::array<std::array<float, 3>, 3> lms_to_rgb_matrix();
 
+// ---- example shrinking (baker/src/color/shrink.cpp) ----
+// Examples larger than max_pixels are subsampled by the smallest integer factor f that fits:
+// one pixel per f x f block (at a fixed pseudo-random place in it, so regular patterns do not
+// alias) with its mask value, no averaging, so the colour
+// distribution the clusters are fitted to keeps its means and sigmas (a box filter shrinks the
+// sigmas of every textured region). Images that already fit are returned unchanged.
+int example_shrink_factor(int width, int height, int max_pixels);  // 1 = unchanged
+Image shrink_example(Image image, int max_pixels);
+
 // ---- clusters ----
 // One Gaussian cluster: per-channel mean and sigma in l-alpha-beta, and its area (weight),
 // which is the same on all three channel histograms. For luminance-only (scalar) fits the three

@@ -64,7 +64,7 @@ struct RecipeSettings {
   std::string edges = "volumes";      // Wang cube edge handling (paper 4.2): "volumes", "factor" or "none"
   float threshold = 0.05f;            // colour cluster fit threshold, in (0,1)
   int max_clusters = 6;               // colour clusters per fit, 1..12 (bake time grows fast with it)
-  int example_pixels = 65536;         // examples are box-filtered down to at most this many pixels
+  int example_pixels = 65536;         // examples are subsampled to at most this many pixels (shrink_example)
   pack::Codec compression = pack::kCodecZstd;
 };
 

@@ -168,37 +168,10 @@ std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inp
 
 Result<Image> load_example_full(const ExampleSpec& e);
 
-// Box-filters an image (and its mask, by majority) by an integer factor so it has at most
-// `max_pixels` pixels: colour statistics stay, the cluster fit gets faster.
-Image shrink(Image img, int max_pixels) {
-  const int64_t px = int64_t(img.width) * img.height;
-  const int f = int(std::ceil(std::sqrt(double(px) / double(max_pixels))));
-  if (f <= 1) return img;
-  Image s;
-  s.width = img.width / f, s.height = img.height / f;
-  s.rgb.assign(size_t(s.width) * size_t(s.height) * 3, 0.f);
-  if (!img.mask.empty()) s.mask.assign(size_t(s.width) * size_t(s.height), 0);
-  for (int y = 0; y < s.height; ++y)
-    for (int x = 0; x < s.width; ++x) {
-      float acc[3] = {0, 0, 0};
-      int inside = 0;
-      for (int dy = 0; dy < f; ++dy)
-        for (int dx = 0; dx < f; ++dx) {
-          const size_t i = size_t(y * f + dy) * size_t(img.width) + size_t(x * f + dx);
-          for (int c = 0; c < 3; ++c) acc[c] += img.rgb[3 * i + size_t(c)];
-          if (!img.mask.empty()) inside += img.mask[i] != 0;
-        }
-      const size_t o = size_t(y) * size_t(s.width) + size_t(x);
-      for (int c = 0; c < 3; ++c) s.rgb[3 * o + size_t(c)] = acc[c] / float(f * f);
-      if (!img.mask.empty()) s.mask[o] = uint8_t(2 * inside > f * f);
-    }
-  return s;
-}
-
 Result<Image> load_example(const ExampleSpec& e, int max_pixels) {
   auto loaded = load_example_full(e);
   if (!loaded.ok()) return loaded;
-  return shrink(std::move(*loaded), max_pixels);
+  return shrink_example(std::move(*loaded), max_pixels);  // subsampled: keeps the colour sigmas
 }
 
 Result<Image> load_example_full(const ExampleSpec& e) {
