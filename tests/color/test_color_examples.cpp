@@ -1,11 +1,16 @@
-// Colour transfer on examples it was not tuned on: example shrinking keeps the colour statistics.
+// Colour transfer on examples it was not tuned on: example shrinking keeps the colour statistics,
+// the output follows the example's distribution where source clusters overlap, and the colour
+// stays a function of the source value (paper Eq. 2 and 3).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <random>
 #include <set>
 
 #include "limner/color_transfer.h"
+#include "../../baker/src/color/marginals.h"
 
 namespace limner {
 namespace {
@@ -104,6 +109,128 @@ TEST(ShrinkExample, TakesEachBlocksCentrePixelAndItsMask) {
       places.insert((py % 2) * 2 + px % 2);
     }
   EXPECT_GT(places.size(), 1u);  // not one fixed place per block (that aliases with regular patterns)
+}
+
+TEST(Marginals, MapOneDistributionOntoAnother) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0, 1);
+  std::normal_distribution<float> g(0, 1);
+  std::vector<float> output, example;
+  for (int i = 0; i < 20000; ++i) {
+    output.insert(output.end(), {u(rng), 2 * u(rng), -u(rng)});
+    example.insert(example.end(), {-1 + 0.3f * g(rng), 0.1f * g(rng), 0.5f + 0.02f * g(rng)});
+  }
+  const color::MarginalMap map = color::match_marginals(output, example);
+  ASSERT_FALSE(map.empty());
+  // A uniform on [0,1] mapped onto N(-1, 0.3): its quartiles land on the normal's.
+  const float z75 = 0.6745f;
+  EXPECT_NEAR(map.apply({0.5f, 1.0f, -0.5f})[0], -1.0f, 0.01f);
+  EXPECT_NEAR(map.apply({0.75f, 1.5f, -0.25f})[0], -1.0f + 0.3f * z75, 0.015f);
+  EXPECT_NEAR(map.apply({0.25f, 0.5f, -0.75f})[1], -0.1f * z75, 0.005f);
+  EXPECT_NEAR(map.apply({0.25f, 0.5f, -0.25f})[2], 0.5f + 0.02f * z75, 0.002f);  // beta falls as its input rises
+  // Non-decreasing per channel, and constant beyond the ends (the example's range is kept).
+  float previous = -1e9f;
+  for (int k = -10; k <= 110; ++k) {
+    const float v = map.apply({k / 100.0f, 0, 0})[0];
+    EXPECT_GE(v, previous);
+    previous = v;
+  }
+  EXPECT_EQ(map.apply({-5, 0, 0})[0], map.apply({-1, 0, 0})[0]);
+
+  // A plateau (30% of the output at one value) maps to the median of the example share it stands for.
+  std::vector<float> plateau;
+  for (int i = 0; i < 10000; ++i) plateau.insert(plateau.end(), {i < 3000 ? 0.0f : 1.0f + i, 0.0f + i, 0.0f + i});
+  std::vector<float> ramp;
+  for (int i = 0; i < 10000; ++i) ramp.insert(ramp.end(), {i / 10000.0f, i / 10000.0f, i / 10000.0f});
+  EXPECT_NEAR(color::match_marginals(plateau, ramp).apply({0, 0, 0})[0], 0.15f, 0.002f);
+}
+
+// A scalar source whose two clusters overlap (a wide dark one and a narrow one on its flank, the
+// case of tissue classes in MRI), coloured from an example of two well separated colours.
+struct OverlapScene {
+  Volume source;
+  Image example;
+};
+
+OverlapScene overlap_scene(std::array<int64_t, 3> dims = {60, 50, 20}) {
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g(0, 1);
+  OverlapScene s;
+  s.source.grid.dims = dims;
+  s.source.channels = 1;
+  s.source.stored_type = VoxelType::f32;
+  for (int64_t i = 0; i < s.source.grid.voxel_count(); ++i)
+    s.source.data.push_back(i % 10 < 6 ? 400.0f + 80.0f * g(rng) : 520.0f + 25.0f * g(rng));
+  s.example.width = 200, s.example.height = 100;
+  for (int p = 0; p < 20000; ++p) {
+    const Lab lab = p % 10 < 6 ? Lab{-0.45f + 0.06f * g(rng), 0.12f + 0.02f * g(rng), 0.05f + 0.01f * g(rng)}
+                               : Lab{-1.3f + 0.08f * g(rng), 0.02f + 0.02f * g(rng), -0.03f + 0.01f * g(rng)};
+    const auto rgb = lab_to_rgb(lab);
+    for (float v : rgb) s.example.rgb.push_back(std::clamp(v, 0.0f, 1.0f));
+  }
+  return s;
+}
+
+TEST(Transfer, OutputFollowsTheExampleWhereSourceClustersOverlap) {
+  const OverlapScene scene = overlap_scene();
+  TransferOptions options;
+  options.method = TransferOptions::Method::reinhard;
+  auto reinhard = transfer_colors(scene.source, {}, scene.example, options);
+  options.method = TransferOptions::Method::clusters;
+  TransferReport report;
+  auto clusters = transfer_colors(scene.source, {}, scene.example, options, &report);
+  ASSERT_TRUE(reinhard.ok() && clusters.ok());
+  ASSERT_GE(report.example.clusters.size(), 2u);
+  const double sw_reinhard = sliced_wasserstein_lab(scene.example.rgb, reinhard->data);
+  const double sw_clusters = sliced_wasserstein_lab(scene.example.rgb, clusters->data);
+  EXPECT_LT(sw_clusters, 0.5 * sw_reinhard) << "clusters " << sw_clusters << ", Reinhard " << sw_reinhard;
+  Image result;
+  result.width = int(clusters->data.size() / 3), result.height = 1, result.rgb = clusters->data;
+  const LabMoments want = moments(scene.example), got = moments(result);
+  for (size_t j = 0; j < 3; ++j) EXPECT_NEAR(got.sigma[j] / want.sigma[j], 1.0, 0.1) << "channel " << j;
+}
+
+// Paper Eq. 2 and 3: the colour depends on the source value alone, not on where the voxel is.
+TEST(Transfer, ColourIsAFunctionOfTheSourceValue) {
+  std::mt19937 rng(2);
+  const OverlapScene scene = overlap_scene({30, 20, 10});
+  Volume scalar = scene.source;  // 40 distinct values, scattered over the volume
+  for (float& v : scalar.data) v = 300.0f + 10.0f * float(std::clamp(int(std::lround((v - 300.0f) / 10.0f)), 0, 39));
+  Volume colour;  // 12 distinct colours, scattered
+  colour.grid = scalar.grid;
+  colour.channels = 3;
+  colour.stored_type = VoxelType::rgb8;
+  for (int64_t i = 0; i < colour.grid.voxel_count(); ++i) {
+    const int k = int(rng() % 12);
+    colour.data.insert(colour.data.end(), {k / 12.0f, 0.2f + 0.05f * float(k % 4), 0.9f - 0.06f * float(k % 5)});
+  }
+  for (bool table : {true, false})
+    for (bool marginals : {true, false})
+      for (const Volume* source : {&scalar, &colour}) {
+        TransferOptions options;
+        options.scalar_lookup_table = table;
+        options.match_marginals = marginals;
+        auto out = transfer_colors(*source, {}, scene.example, options);
+        ASSERT_TRUE(out.ok());
+        const size_t ch = size_t(source->channels);
+        std::map<std::vector<float>, std::array<float, 3>> seen;
+        size_t checked = 0;
+        for (size_t i = 0; i < out->data.size() / 3; ++i) {
+          const std::vector<float> key(source->data.begin() + ptrdiff_t(i * ch), source->data.begin() + ptrdiff_t(i * ch + ch));
+          const std::array<float, 3> rgb{out->data[i * 3], out->data[i * 3 + 1], out->data[i * 3 + 2]};
+          const auto [it, first] = seen.emplace(key, rgb);
+          if (!first) {
+            ASSERT_EQ(it->second, rgb) << "voxel " << i << (ch == 1 ? " scalar" : " colour") << " source";
+          }
+          checked += !first;
+        }
+        EXPECT_LE(seen.size(), ch == 1 ? 40u : 12u);
+        EXPECT_GT(checked, out->data.size() / 3 - 100);
+        // And it is not one colour for all: distinct source values get distinct colours.
+        std::set<std::array<float, 3>> colours;
+        for (const auto& [key, rgb] : seen) colours.insert(rgb);
+        EXPECT_GT(colours.size(), seen.size() / 2);
+      }
 }
 
 }  // namespace

@@ -102,6 +102,9 @@ struct TransferOptions {
   // paths; 8 is the default (measured in bench/color_transfer, docs/color.md).
   float weight_power = 8.0f;
   float weight_epsilon = 1e-12f;
+  // After Eq. 3, remap each l-alpha-beta channel monotonically so its distribution over the
+  // region equals the example's (the clusters method only; docs/color.md, "Marginals").
+  bool match_marginals = true;
   bool progress = false;      // progress bar on stderr when it is a terminal
   // Scalar sources: the output colour is a function of the scalar alone, so it is tabulated at
   // kScalarLookupSize values and interpolated linearly (false = evaluate Eq. 2/3 per voxel).

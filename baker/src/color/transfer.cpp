@@ -17,6 +17,7 @@
 
 #include "limner/color_transfer.h"
 #include "limner/progress.h"
+#include "marginals.h"
 
 namespace limner {
 namespace {
@@ -162,6 +163,24 @@ TransferModel build_model(const ColorFit& source, const ColorFit& example, const
   return m;
 }
 
+// The Eq. 3 output at an even stride of the region's voxels (their exact values, not the
+// dithered fit samples: these are the colours the voxels get), matched to the example's marginals.
+// source_colour(k, c) writes region voxel k's l-alpha-beta colour ([l,l,l] for scalars) to c.
+template <class SourceColour>
+color::MarginalMap output_marginals(const TransferModel& model, int64_t region_voxels, const SourceColour& source_colour,
+                                    const std::vector<float>& example_lab) {
+  constexpr int64_t kMaxSamples = 200000;
+  const int64_t m = std::min(region_voxels, kMaxSamples);
+  std::vector<float> output(static_cast<size_t>(m) * 3);
+  tbb::parallel_for(int64_t(0), m, [&](int64_t k) {
+    float c[3];
+    source_colour(k * region_voxels / m, c);
+    const Lab lab = apply_model(model, c);
+    for (size_t j = 0; j < 3; ++j) output[static_cast<size_t>(k) * 3 + j] = lab[j];
+  });
+  return color::match_marginals(output, example_lab);
+}
+
 std::string voxel_text(const VolumeGrid& g, int64_t index) {
   const int64_t x = index % g.dims[0], y = (index / g.dims[0]) % g.dims[1], z = index / (g.dims[0] * g.dims[1]);
   char text[80];
@@ -285,6 +304,22 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
   auto mapping = map_clusters(source_areas, example_areas, source_fit->clusters);
   if (!mapping) return std::move(mapping).error();
   const TransferModel model = build_model(*source_fit, *example_fit, mapping->source_to_example, options, scalar);
+  auto exact_colour = [&](int64_t k, float c[3]) {
+    const size_t i = static_cast<size_t>(region_index[static_cast<size_t>(k)]);
+    if (scalar) {
+      c[0] = c[1] = c[2] = grey_luminance(normalised(source.data[i]));
+    } else {
+      const Lab lab = rgb_to_lab({source.data[i * 3], source.data[i * 3 + 1], source.data[i * 3 + 2]});
+      c[0] = lab[0], c[1] = lab[1], c[2] = lab[2];
+    }
+  };
+  const color::MarginalMap marginals = !reinhard && options.match_marginals
+                                           ? output_marginals(model, region_voxels, exact_colour, example_lab)
+                                           : color::MarginalMap{};
+  auto colour_of = [&](const float c[3]) {
+    const Lab lab = apply_model(model, c);
+    return to_display(marginals.empty() ? lab : marginals.apply(lab));
+  };
   const double fit_seconds = seconds_since(start);
 
   // Transfer.
@@ -302,7 +337,7 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
     tbb::parallel_for(0, kScalarLookupSize, [&](int t) {
       const float l = grey_luminance(static_cast<float>(t) / (kScalarLookupSize - 1));
       const float c[3] = {l, l, l};
-      const auto rgb = to_display(apply_model(model, c));
+      const auto rgb = colour_of(c);
       for (int j = 0; j < 3; ++j) table[static_cast<size_t>(t) * 3 + j] = rgb[j];
     });
   }
@@ -322,11 +357,11 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
       } else if (scalar) {
         const float l = grey_luminance(normalised(source.data[static_cast<size_t>(i)]));
         const float c[3] = {l, l, l};
-        rgb = to_display(apply_model(model, c));
+        rgb = colour_of(c);
       } else {
         const float* s = &source.data[static_cast<size_t>(i * 3)];
         const Lab lab = rgb_to_lab({s[0], s[1], s[2]});
-        rgb = to_display(apply_model(model, lab.data()));
+        rgb = colour_of(lab.data());
       }
       dst[i * 3] = rgb[0], dst[i * 3 + 1] = rgb[1], dst[i * 3 + 2] = rgb[2];
     }
