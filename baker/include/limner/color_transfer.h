@@ -2,8 +2,9 @@
 // cluster the l-alpha-beta colour distributions of example and source with Gaussians that share
 // their area across the three channels, map source clusters to example clusters by area (Eq. 1),
 // and recolour each voxel by the inverse-distance blend of per-cluster mean/sigma transfers
-// (Eq. 2, 3). The colour space is Reinhard et al. 2001 (RGB -> LMS -> log10 -> l-alpha-beta),
-// not CIELab. Choices the paper leaves open are documented in docs/color.md.
+// (Eq. 2, 3), then remap each channel monotonically onto the example's distribution (the blend
+// of Eq. 3 distorts it; docs/color.md, "Marginals"). The colour space is Reinhard et al. 2001
+// (RGB -> LMS -> log10 -> l-alpha-beta), not CIELab. Choices the paper leaves open are documented in docs/color.md.
 #pragma once
 
 #include <array>

@@ -2,6 +2,7 @@
 // Each source cluster i contributes c_i = a_i * c_v + b_i per channel (a = sigma_e / sigma_s,
 // b = mean_e - a * mean_s, precomputed), blended by q(D_i) = 1 / (D_i^p + eps) where D_i is the
 // distance to the cluster centre with each channel divided by the source's value range.
+// The blended colour is then remapped per channel onto the example's marginals (marginals.h).
 // Scalar sources are luminance-only: c_v = [l, l, l] with l the l-alpha-beta luminance of the grey
 // [c, c, c], c normalised to [0,1] over the region; D_i = |l - mean_i| / V_l (paper 3.2).
 #include <sys/mman.h>
