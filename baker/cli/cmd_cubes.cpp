@@ -77,7 +77,7 @@ struct CubesArgs {
   uint64_t seed = 1;
   float sharpen = 0.0f, threshold = CubeSynthesisOptions{}.error_threshold, scale = 0.0f,
         band = CubeSynthesisOptions{}.band_depth, reach_penalty = CubeSynthesisOptions{}.reach_penalty;
-  bool gradient_cost = false;
+  bool gradient_cost = false, no_fusion = false;
 };
 
 int run_cubes(const CubesArgs& a) {
@@ -124,6 +124,7 @@ int run_cubes(const CubesArgs& a) {
   o.gradient_normalised_cost = a.gradient_cost;
   o.band_depth = a.band;
   o.reach_penalty = a.reach_penalty;
+  o.fuse_seams = !a.no_fusion;
   CubeReport rep;
   auto set = synthesize_cubes(vol, o, &rep);
   if (!set) return fail(make_error(set.error().code, file_name(a.sample) + ": " + set.error().message));
@@ -155,7 +156,8 @@ int run_cubes(const CubesArgs& a) {
   meta["settings"] = {{"cube", a.cube},         {"seed", a.seed},         {"edges", a.edges},
                       {"sharpen", a.sharpen},   {"colours", a.colours},   {"iterations", a.iterations},
                       {"candidates", a.candidates}, {"threshold", a.threshold}, {"gradient_cost", a.gradient_cost},
-                      {"band", a.band},         {"reach_penalty", a.reach_penalty}};
+                      {"band", a.band},         {"reach_penalty", a.reach_penalty},
+                      {"fusion", !a.no_fusion}};
   meta["timings_s"] = {{"total_synthesis", rep.seconds_total}, {"face_volumes", rep.seconds_face_volumes},
                        {"edge_volumes", rep.seconds_edge_volumes}, {"cubes", rep.seconds_cubes},
                        {"sharpen", rep.seconds_sharpen},          {"seam_check", seconds_seams}};
@@ -295,6 +297,7 @@ void register_cubes(CLI::App& app, ExitCode& exit_code) {
     cmd->add_option("--threshold", args->threshold, "stop a cube once its normalised cut error is below this")
         ->capture_default_str();
     cmd->add_flag("--gradient-cost", args->gradient_cost, "divide the seam cost by the gradient magnitudes");
+    cmd->add_flag("--no-fusion", args->no_fusion, "keep the cuts' seams as cut (no gradient-domain fusion)");
     cmd->add_option("--tiling", args->tiling, "cells of the stored tiling X,Y,Z")->capture_default_str();
     cmd->add_option("--scale", args->scale, "render scale stored for the object (default: the cube size)");
     cmd->add_option("--out", args->out, "output cube pack (.limner)")->required();

@@ -140,10 +140,11 @@ int main(int argc, char** argv) {
     EdgeMode mode;
     int colours;
     int size;
+    bool fuse;
   };
-  const Row rows[] = {{"volumes", EdgeMode::volumes, 2, 16}, {"volumes", EdgeMode::volumes, 3, 16},
-                      {"factor", EdgeMode::factor, 2, 16},   {"none", EdgeMode::none, 2, 16},
-                      {"volumes", EdgeMode::volumes, 2, 32}};
+  const Row rows[] = {{"volumes", EdgeMode::volumes, 2, 16, true},           {"volumes, cuts only", EdgeMode::volumes, 2, 16, false},
+                      {"volumes", EdgeMode::volumes, 3, 16, true},           {"factor", EdgeMode::factor, 2, 16, true},
+                      {"none", EdgeMode::none, 2, 16, true},                 {"volumes", EdgeMode::volumes, 2, 32, true}};
   std::printf("\nSeams at every offset 0..C-1 (worst), autocorrelation excess over the sample's at lags C and 2C (largest"
               " axis), mean pairwise correlation of cube interiors, roughness (texture / sample neighbour difference).\n"
               "Targets: seams <= 1.10, excess <= 0.25, interior <= 0.1, roughness 0.8 to 1.25.\n");
@@ -160,6 +161,7 @@ int main(int argc, char** argv) {
       o.seed = 1;
       o.edges = row.mode;
       o.colours = row.colours;
+      o.fuse_seams = row.fuse;
       CubeReport rep;
       const double t0 = now_s(), c0 = cpu_s();
       auto set = synthesize_cubes(s.volume, o, &rep);

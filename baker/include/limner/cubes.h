@@ -35,9 +35,10 @@ struct CubeSynthesisOptions {
   float error_threshold = 1.6f;          // a cube is done once its normalised cut error is below this
   bool gradient_normalised_cost = false; // Kwatra cost divided by the gradient magnitudes
   int colours = 2;                       // colours per axis (k); k^4 cubes
-  float band_depth = 7.0f;               // deepest (voxels below the face layer) a face volume may reach
+  float band_depth = 3.0f;               // deepest (voxels below the face layer) a face volume may reach
   float reach_penalty = 0.0f;            // cost per pasted voxel outside forced regions, in units of the
                                          // sample's mean neighbour difference: keeps shared texture thin
+  bool fuse_seams = true;                // gradient-domain fusion after every cut (forced voxels kept)
   int factor_trials = 4;                 // EdgeMode::factor: face volume sets tried
   int factor_candidates = 12;            // EdgeMode::factor: candidate blocks per face volume
 };

@@ -21,11 +21,13 @@ struct Geometry {
   float band = 3;        // deepest reach of a face volume below its face layer (centre of the cut)
   float free_half = 1.5f;  // half width of the free region around that reach
   float ap = 0;          // its in-plane semi-axis, from the face centre
-  float edge_core_min = 1.0f;  // smallest and largest radius of the forced edge core: it varies
-  float edge_core = 1.8f;      // along the line, so the cut around it has no fixed distance
+  float edge_core_min = 1.6f;  // smallest and largest radius of the forced edge core: it varies
+  float edge_core = 2.2f;      // along the line, so the cut around it has no fixed distance
   float edge_r = 2.5f;   // width of the free shell around the edge core, where a face volume's edge cut runs
   float corner_r = 3;    // radius around a corner within which an edge volume's corner cut runs
   float reach_cost = 0;  // unary cost per voxel pasted outside a forced region (absolute units)
+  int fuse_iterations = 200;  // conjugate-gradient steps of the seam fusion (0 = no fusion)
+  int fuse_reach = 1;         // voxels on either side of a seam that the fusion may change
 };
 
 struct CutStats {
@@ -58,6 +60,13 @@ double block_mismatch(const Block& cube, const CubePlan& plan, int channels);
 CutStats quilt_cube(Block& cube, const CubePlan& plan, int channels, const Geometry& g, bool gradient_normalised);
 double block_activity(const Block& block, int C, int channels);
 double edge_mismatch(const FaceVolumes& fv, int colours, int channels, const Geometry& g);
+
+// Gradient-domain fusion of a quilted C^3 block: `source[v]` says which of `sources` voxel v was
+// taken from; voxels with `forced[v]` keep their values, and so does every voxel farther than
+// `reach` from a seam; the rest is solved so that neighbour differences match the sources'
+// (pairs across a seam: the mean of both sources' differences).
+void fuse_seams(Block& out, int C, int channels, const std::vector<const Block*>& sources,
+                const std::vector<uint8_t>& source, const std::vector<uint8_t>& forced, int iterations, int reach);
 
 // Shared voxels of two C^3 blocks at origins a and b, as a fraction of a block.
 double block_overlap(const Origin& a, const Origin& b, int C);

@@ -71,13 +71,18 @@ Geometry make_geometry(const CubeSynthesisOptions& o, double nat) {
   g.C = o.cube_size;
   g.h = g.C / 2;
   const float half = float(std::min(g.h, g.C - g.h));
-  g.band = std::clamp(o.band_depth, 1.0f, half - 1.0f);
+  g.band = std::clamp(o.band_depth, 0.5f, half - 1.0f);
   g.free_half = 1.5f;
   g.ap = 1.5f * float(g.C);  // flat over the face: the reach at the face's corners stays 0.88 of the centre's
-  g.edge_core_min = 1.0f;
-  g.edge_core = 1.8f;
+  // The edge core must cover the voxels next to an edge where two face layers' voxels touch
+  // diagonally (radius ~1.6 at C = 16): a narrower core left a seam along every edge that no cut
+  // or fusion could remove (worst edge ratio 1.3 against 1.1 on the MRI). Small cubes scale it.
+  g.edge_core = std::max(1.0f, std::min(2.2f, 0.55f * half));
+  g.edge_core_min = std::max(1.0f, std::min(1.6f, 0.75f * g.edge_core));
   g.edge_r = std::min(2.5f, half - g.edge_core);
   g.corner_r = std::min(3.0f, half);
+  g.fuse_iterations = o.fuse_seams ? 200 : 0;
+  g.fuse_reach = 1;
   g.reach_cost = float(std::max(0.0, double(o.reach_penalty)) * nat);
   return g;
 }
@@ -103,12 +108,16 @@ std::vector<float> smooth_line(int C, SplitMix64& rng) {
   return f;
 }
 
+// Cuts `patch` into `dst`; voxels taken from the patch get `id` in `source`.
 CutStats paste(Block& dst, const Block& patch, const std::vector<uint8_t>& constraint, const std::vector<float>& cost,
-               int ch, int C, bool gradient_normalised) {
+               int ch, int C, bool gradient_normalised, std::vector<uint8_t>& source, uint8_t id) {
   const CutResult cut = graph_cut(dst, patch, {C, C, C}, ch, constraint, gradient_normalised, cost);
   const size_t n = size_t(C) * C * C;
   for (size_t v = 0; v < n; ++v)
-    if (cut.take_b[v]) std::copy(patch.data() + v * ch, patch.data() + (v + 1) * ch, dst.data() + v * ch);
+    if (cut.take_b[v]) {
+      std::copy(patch.data() + v * ch, patch.data() + (v + 1) * ch, dst.data() + v * ch);
+      source[v] = id;
+    }
   return CutStats{cut.cost, cut.seam_pairs, 1};
 }
 
@@ -140,7 +149,15 @@ CutStats apply_corner_volume(Block& e, int d, const Block& corner, int ch, const
         const float r = std::sqrt(r2);
         constraint[v] = r < 1.0f ? kCutTakeB : r < g.corner_r ? kCutFree : kCutKeepA;
       }
-  return paste(e, patch, constraint, cost, ch, C, gradient_normalised);
+  const Block original = e;
+  std::vector<uint8_t> source(n, 0);
+  const CutStats stats = paste(e, patch, constraint, cost, ch, C, gradient_normalised, source, 1);
+  if (g.fuse_iterations > 0) {
+    std::vector<uint8_t> fixed(n);
+    for (size_t v = 0; v < n; ++v) fixed[v] = constraint[v] == kCutTakeB;
+    fuse_seams(e, C, ch, {&original, &patch}, source, fixed, g.fuse_iterations, g.fuse_reach);
+  }
+  return stats;
 }
 
 // Rewrites the four edge regions of face volume `f` (normal `axis`) from the edge volumes: the
@@ -151,9 +168,10 @@ CutStats apply_edge_volumes(Block& f, int axis, const std::array<Block, 3>& edge
   const int C = g.C;
   CutStats stats;
   const size_t n = size_t(C) * C * C;
-  std::vector<uint8_t> constraint(n);
+  std::vector<uint8_t> constraint(n), source(n, 0), fixed(n, 0);
   std::vector<float> cost(n, g.reach_cost);
-  Block patch(n * ch);
+  const Block original = f;
+  std::array<Block, 2> patches;  // one per line direction, in the order applied
   SplitMix64 rng(seed);
   auto line_distance = [&](const int p[3], int across) {
     const bool hi = p[across] >= C - g.h;
@@ -168,6 +186,8 @@ CutStats apply_edge_volumes(Block& f, int axis, const std::array<Block, 3>& edge
     // The forced core varies in radius along the line (from the voxels a cube edge shows to
     // edge_r), so the cut around it does not sit at one distance from every edge.
     const std::vector<float> field[2] = {smooth_line(C, rng), smooth_line(C, rng)};  // lines at b = 0, C
+    Block& patch = patches[done < 0 ? 0 : 1];
+    patch.resize(n * ch);
     for (int z = 0; z < C; ++z)
       for (int y = 0; y < C; ++y)
         for (int x = 0; x < C; ++x) {
@@ -180,17 +200,18 @@ CutStats apply_edge_volumes(Block& f, int axis, const std::array<Block, 3>& edge
           const float r = line_distance(p, b);
           const float core = g.edge_core_min + (g.edge_core - g.edge_core_min) * field[p[b] >= C - g.h ? 1 : 0][size_t(p[d])];
           uint8_t k;
-          if (r < 1.0f) k = kCutTakeB;
+          if (r < 1.0f) k = kCutTakeB, fixed[v] = 1;
           else if (done >= 0 && line_distance(p, 3 - axis - done) < 1.0f) k = kCutKeepA;
           else k = r < core ? kCutTakeB : r < core + g.edge_r ? kCutFree : kCutKeepA;
           constraint[v] = k;
         }
-    const CutStats s = paste(f, patch, constraint, cost, ch, C, gradient_normalised);
+    const CutStats s = paste(f, patch, constraint, cost, ch, C, gradient_normalised, source, uint8_t(done < 0 ? 1 : 2));
     stats.cost += s.cost;
     stats.pairs += s.pairs;
     ++stats.cuts;
     done = d;
   }
+  if (g.fuse_iterations > 0) fuse_seams(f, C, ch, {&original, &patches[0], &patches[1]}, source, fixed, g.fuse_iterations, g.fuse_reach);
   return stats;
 }
 
@@ -258,7 +279,7 @@ CubePlan plan_cube(const pack::CubeFaces& faces, const FaceVolumes& fv, int ch, 
             for (int o = 0; o < 3; ++o)
               if (o != a) q2 += (float(p[o]) + 0.5f - c2) * (float(p[o]) + 0.5f - c2);
             const float taper = std::sqrt(std::max(0.0f, 1.0f - q2 / (g.ap * g.ap)));
-            const float lo = 1.5f + g.free_half;  // the cut never hugs the face layer itself
+            const float lo = std::min(g.band, 1.5f + g.free_half);  // the cut hugs the face layer only for thin bands
             const float reach = lo + (g.band * taper - lo) * field[hi ? 1 : 0][size_t(p[b1]) * C + size_t(p[b0])];
             const float d = float(depth);
             k = d + g.free_half <= reach ? kCutTakeB : d <= reach + g.free_half ? kCutFree : kCutKeepA;
@@ -289,13 +310,26 @@ double block_mismatch(const Block& cube, const CubePlan& plan, int ch) {
 
 // One synthesis attempt of a cube: base block quilted with its face volumes, axis by axis.
 CutStats quilt_cube(Block& cube, const CubePlan& plan, int ch, const Geometry& g, bool gradient_normalised) {
+  const int C = g.C;
+  const size_t n = size_t(C) * C * C;
   CutStats stats;
+  const Block base = cube;
+  std::vector<uint8_t> source(n, 0);
   for (int a = 0; a < 3; ++a) {
-    const CutStats s =
-        paste(cube, plan.patch[size_t(a)], plan.constraint[size_t(a)], plan.reach_cost, ch, g.C, gradient_normalised);
+    const CutStats s = paste(cube, plan.patch[size_t(a)], plan.constraint[size_t(a)], plan.reach_cost, ch, C,
+                             gradient_normalised, source, uint8_t(1 + a));
     stats.cost += s.cost;
     stats.pairs += s.pairs;
     ++stats.cuts;
+  }
+  if (g.fuse_iterations > 0) {
+    std::vector<uint8_t> fixed(n);  // the face layers: shared with the neighbours in every tiling
+    for (int z = 0; z < C; ++z)
+      for (int y = 0; y < C; ++y)
+        for (int x = 0; x < C; ++x)
+          fixed[vidx(C, x, y, z)] = x == 0 || y == 0 || z == 0 || x == C - 1 || y == C - 1 || z == C - 1;
+    fuse_seams(cube, C, ch, {&base, &plan.patch[0], &plan.patch[1], &plan.patch[2]}, source, fixed,
+               g.fuse_iterations, g.fuse_reach);
   }
   return stats;
 }

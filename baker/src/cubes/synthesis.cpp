@@ -62,13 +62,19 @@ struct CubesOutcome {
 
 // Base blocks for the cubes in `todo`, in order: the best match of a few distinct candidates.
 void choose_bases(const Volume& sample, const std::vector<CubePlan>& plans, const std::vector<int>& todo,
-                  const CubeSynthesisOptions& o, uint64_t seed, BlockPicker& picker, std::vector<Origin>& chosen) {
+                  const CubeSynthesisOptions& o, double nat, uint64_t seed, BlockPicker& picker,
+                  std::vector<Origin>& chosen) {
   for (int i : todo) {
     SplitMix64 rng(derive_seed(seed, uint64_t(i)));
     const std::vector<Origin> candidates = picker.draw(rng, std::max(1, o.block_candidates));
+    // The best match among blocks as rough as the sample: matching alone prefers flat blocks,
+    // whose smooth interiors would leave every cube's face bands looking rougher than its core.
     double best = 1e300;
     for (const Origin& c : candidates) {
-      const double m = block_mismatch(extract(sample, c, o.cube_size), plans[size_t(i)], sample.channels);
+      const Block b = extract(sample, c, o.cube_size);
+      const double activity = block_activity(b, o.cube_size, sample.channels) / nat;
+      const double typical = std::max(0.0, std::fabs(std::log(activity)) - std::log(1.15));
+      const double m = block_mismatch(b, plans[size_t(i)], sample.channels) * (1.0 + 8.0 * typical);
       if (m < best) best = m, chosen[size_t(i)] = c;
     }
     picker.take(chosen[size_t(i)]);
@@ -93,7 +99,7 @@ CubesOutcome synthesize_all(const Volume& sample, const FaceVolumes& fv, const C
   for (int i = 0; i < count; ++i) todo[size_t(i)] = i;
   std::vector<Origin> chosen(static_cast<size_t>(count));
   for (int round = 0; round < std::max(1, o.max_iterations) && !todo.empty(); ++round) {
-    choose_bases(sample, plans, todo, o, derive_seed(seed, 1000 + uint64_t(round)), picker, chosen);
+    choose_bases(sample, plans, todo, o, nat, derive_seed(seed, 1000 + uint64_t(round)), picker, chosen);
     std::vector<int> cuts(todo.size(), 0);
     tbb::parallel_for(size_t(0), todo.size(), [&](size_t t) {
       const int i = todo[t];
