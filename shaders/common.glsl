@@ -33,6 +33,7 @@ uniform int u_has_value_objects;
 uniform ivec3 u_tiling_dims;
 uniform vec3 u_inv_atlas_dims;
 uniform float u_slot_size;
+uniform float u_atlas_gutter;    // 1: each slot holds its cube with the tiling neighbours' texels around it
 uniform int u_layers_per_set;
 uniform vec2 u_tf_scale_bias;    // value -> table coordinate (texel centres)
 uniform vec2 u_grad_scale_bias;  // gradient magnitude -> table coordinate
@@ -100,13 +101,16 @@ int object_at(vec3 p, float value) {
 }
 
 // Paper 5.2: the cube from the tiling at p scaled by the render scale, then the texel inside
-// that cube's atlas slot, kept half a texel from the slot's faces so filtering never bleeds.
+// that cube's atlas slot. With a gutter the slot holds the neighbours' texels around the cube,
+// so filtering across a cube face reads what the tiling puts there: one continuous texture.
+// Without (1.0 packs) the lookup stays half a texel inside the cube so it never bleeds.
 vec3 cube_colour(vec3 p, ObjectGpu ob) {
   vec3 q = p * ob.extra.x;
   ivec3 cell = clamp(ivec3(floor(q)), ivec3(0), u_tiling_dims - 1);
   int cube = int(texelFetch(u_tiling, cell, 0).r);
   float c = ob.extra.z;
-  vec3 local = clamp(fract(q) * c, vec3(0.5), vec3(c - 0.5));
+  vec3 local = u_atlas_gutter > 0.5 ? clamp(q - vec3(cell), vec3(0.0), vec3(1.0)) * c + u_atlas_gutter
+                                    : clamp(fract(q) * c, vec3(0.5), vec3(c - 0.5));
   int layer = ob.info.y * u_layers_per_set + cube / 16;
   vec3 origin = vec3(float(cube % 4), float((cube / 4) % 4), float(layer)) * u_slot_size;
   return texture(u_atlas, (origin + local) * u_inv_atlas_dims).rgb;

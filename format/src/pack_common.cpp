@@ -107,6 +107,11 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
         return r;
       const uint32_t slot = e.params[pack::kAtlasSlotSize], sets = e.params[pack::kAtlasSetCount];
       const uint32_t k = e.params[pack::kAtlasColours], layers = e.params[pack::kAtlasLayersPerSet];
+      const uint32_t gutter = e.params[pack::kAtlasGutter];
+      if (gutter > pack::kMaxAtlasGutter)
+        return "ATLS gutter (params[4]) must be 0 or 1, is " + std::to_string(gutter);
+      if (slot < 1 + 2 * gutter)
+        return "ATLS slot size " + std::to_string(slot) + " cannot hold a cube with a gutter of " + std::to_string(gutter);
       if (slot < 1 || sets < 1 || k < 1 || k > 16)
         return "ATLS params need slot size >= 1, sets >= 1, colours 1..16 (are " + std::to_string(slot) + ", " +
                std::to_string(sets) + ", " + std::to_string(k) + ")";

@@ -157,6 +157,8 @@ Status PackReader::Impl::parse() {
     if (auto why = detail::check_entry_shape(e)) return corrupt(where + ": " + *why);
     if (e.codec == pack::kCodecZstd && !(h.required_features & pack::kFeatureZstd))
       return corrupt(where + ": uses zstd but the header does not require the zstd feature");
+    if (e.kind == pack::kKindAtlas && e.params[pack::kAtlasGutter] > 0 && !(h.required_features & pack::kFeatureAtlasGutter))
+      return corrupt(where + ": has a gutter but the header does not require the atlas-gutter feature");
     if (e.offset % pack::kSectionAlignment) return corrupt(where + ": offset is not a multiple of 64");
     if (e.offset < h.header_size) return corrupt(where + ": overlaps the header");
     if (e.offset > h.file_size || e.stored_size > h.file_size - e.offset)

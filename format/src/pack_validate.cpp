@@ -127,9 +127,10 @@ std::optional<std::string> check_across_sections(std::span<const pack::SectionEn
       if (o.atlas_set >= atlas->params[pack::kAtlasSetCount])
         return at + ": atlas_set " + std::to_string(o.atlas_set) + " but the atlas holds " +
                std::to_string(atlas->params[pack::kAtlasSetCount]) + " sets";
-      if (o.cube_size > atlas->params[pack::kAtlasSlotSize])
-        return at + ": cube_size " + std::to_string(o.cube_size) + " exceeds the atlas slot size " +
-               std::to_string(atlas->params[pack::kAtlasSlotSize]);
+      const uint64_t gutter = atlas->params[pack::kAtlasGutter];
+      if (uint64_t(o.cube_size) + 2 * gutter > atlas->params[pack::kAtlasSlotSize])
+        return at + ": cube_size " + std::to_string(o.cube_size) + (gutter ? " with its gutter" : "") +
+               " exceeds the atlas slot size " + std::to_string(atlas->params[pack::kAtlasSlotSize]);
     }
     if (otfn && o.opacity_tf >= otfn->dims[otfn->rank - 1])
       return at + ": opacity_tf " + std::to_string(o.opacity_tf) + " but OTFN holds " +

@@ -33,8 +33,10 @@ Result<pack::SectionEntry> prepare_entry(uint32_t kind, uint32_t id, const Secti
 
 uint64_t features_of(std::span<const pack::SectionEntry> entries) {
   uint64_t f = 0;
-  for (const auto& e : entries)
+  for (const auto& e : entries) {
     if (e.codec == pack::kCodecZstd) f |= pack::kFeatureZstd;
+    if (e.kind == pack::kKindAtlas && e.params[pack::kAtlasGutter] > 0) f |= pack::kFeatureAtlasGutter;
+  }
   return f;
 }
 

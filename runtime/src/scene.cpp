@@ -161,6 +161,8 @@ Status load_atlas_and_tiling(const PackReader& reader, Scene& s) {
   s.atlas.assign(static_cast<const uint8_t*>(ad->data()), static_cast<const uint8_t*>(ad->data()) + atlas_bytes);
   s.atlas_dims = {a->dims[0], a->dims[1], a->dims[2]};
   s.slot_size = S;
+  s.atlas_gutter = a->params[pack::kAtlasGutter];
+  if (s.atlas_gutter > pack::kMaxAtlasGutter) return section_error(Errc::corrupt, a->kind, "params[4]: gutter must be 0 or 1");
   s.set_count = M;
   s.colours = k;
   s.layers_per_set = L;
@@ -192,8 +194,9 @@ Status load_atlas_and_tiling(const PackReader& reader, Scene& s) {
     if (!(o.flags & pack::kObjectHasCubes)) continue;
     const std::string where = "object " + std::to_string(i) + " (" + o.name + "): ";
     if (o.atlas_set >= M) return section_error(Errc::corrupt, pack::kKindObjects, where + "atlas_set beyond the atlas");
-    if (o.cube_size == 0) o.cube_size = S;
-    if (o.cube_size > S) return section_error(Errc::corrupt, pack::kKindObjects, where + "cube_size exceeds the atlas slot size");
+    if (o.cube_size == 0) o.cube_size = S - 2 * s.atlas_gutter;
+    if (uint64_t(o.cube_size) + 2 * s.atlas_gutter > S)
+      return section_error(Errc::corrupt, pack::kKindObjects, where + "cube_size (and gutter) exceeds the atlas slot size");
   }
   return {};
 }

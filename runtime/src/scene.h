@@ -38,6 +38,7 @@ struct Scene {
   // ATLS
   std::array<uint32_t, 3> atlas_dims{};
   uint32_t slot_size = 0, set_count = 0, colours = 0, layers_per_set = 0;
+  uint32_t atlas_gutter = 0;  // ATLS params[4]: texels of neighbour gutter around each cube
   std::vector<uint8_t> atlas;  // RGBA8
 
   // OBJS

@@ -88,24 +88,28 @@ TEST(Atlas, PackUnpackRoundTrip) {
   auto set = naive_cubes(sample, 8, 2, 3);
   ASSERT_TRUE(set.ok());
   const CubeSet* sets[] = {&*set, &*set};
-  auto atlas = pack_atlas_rgba8(sets, 10);
+  auto atlas = pack_atlas_rgba8(sets, 11);
   ASSERT_TRUE(atlas.ok()) << atlas.error().message;
-  const auto dims = atlas_dims(2, 10, 2);
-  EXPECT_EQ(dims, (std::array<uint32_t, 3>{40, 40, 20}));
-  EXPECT_EQ(atlas->size(), size_t(40) * 40 * 20 * 4);
-  auto back = unpack_atlas_set(*atlas, dims, 10, 2, 1, 8);
+  const auto dims = atlas_dims(2, 11, 2);
+  EXPECT_EQ(dims, (std::array<uint32_t, 3>{44, 44, 22}));
+  EXPECT_EQ(atlas->size(), size_t(44) * 44 * 22 * 4);
+  auto back = unpack_atlas_set(*atlas, dims, 11, 2, 1, 8);
   ASSERT_TRUE(back.ok()) << back.error().message;
   ASSERT_EQ(back->texels.size(), set->texels.size());
   for (size_t i = 0; i < back->texels.size(); ++i) ASSERT_NEAR(back->texels[i], set->texels[i], 0.5 / 255 + 1e-6);
-  // The cube sits where pack::atlas_slot says; alpha is opaque; the slot margin is 0.
-  const auto slot = pack::atlas_slot(1, 5, 10, 1);
-  const size_t at = (size_t(slot.z) * 40 * 40 + size_t(slot.y) * 40 + slot.x) * 4;
-  EXPECT_EQ((*atlas)[at + 3], 255);
-  EXPECT_NEAR((*atlas)[at] / 255.0, set->cube(5)[0], 0.5 / 255 + 1e-6);
-  const size_t margin = (size_t(slot.z) * 40 * 40 + size_t(slot.y) * 40 + slot.x + 9) * 4;
-  EXPECT_EQ((*atlas)[margin + 3], 0);
-  EXPECT_FALSE(pack_atlas_rgba8(sets, 6).ok());  // slot smaller than the cube
-  EXPECT_FALSE(unpack_atlas_set(*atlas, dims, 10, 2, 2, 8).ok());  // no third set
+  // The cube sits one texel inside the slot pack::atlas_slot gives; alpha is opaque; around it
+  // the gutter holds the texel its +x neighbour in a tiling starts with; beyond, the slot is 0.
+  const auto slot = pack::atlas_slot(1, 5, 11, 1);
+  auto at = [&](uint32_t x, uint32_t y, uint32_t z) { return ((size_t(slot.z + z) * 44 + slot.y + y) * 44 + slot.x + x) * 4; };
+  EXPECT_EQ((*atlas)[at(1, 1, 1) + 3], 255);
+  EXPECT_NEAR((*atlas)[at(1, 1, 1)] / 255.0, set->cube(5)[0], 0.5 / 255 + 1e-6);
+  const TexelSource right = gutter_source(5, {8, 0, 0}, 8, 2);
+  EXPECT_EQ(pack::cube_faces(uint32_t(right.cube), 2).neg_x, pack::cube_faces(5, 2).pos_x);
+  EXPECT_EQ(right.texel, (std::array<int, 3>{0, 0, 0}));
+  EXPECT_NEAR((*atlas)[at(9, 1, 1)] / 255.0, set->cube(right.cube)[0], 0.5 / 255 + 1e-6);
+  EXPECT_EQ((*atlas)[at(10, 1, 1) + 3], 0);
+  EXPECT_FALSE(pack_atlas_rgba8(sets, 9).ok());  // slot smaller than the cube and its gutter
+  EXPECT_FALSE(unpack_atlas_set(*atlas, dims, 11, 2, 2, 8).ok());  // no third set
 }
 
 }  // namespace

@@ -45,11 +45,43 @@ TEST(Version, NewerMajorIsRefusedNamingBothVersions) {
   auto b = test::small_pack();
   auto h = header_of(b);
   h.version_major = 2;
+  h.version_minor = 0;
   set_header(b, h);
   reseal(b);
   const Error e = open_error(b);
   EXPECT_EQ(e.code, Errc::unsupported_version);
-  EXPECT_TRUE(contains(e.message, "pack format 2.0 is newer than this reader (1.0)")) << e.message;
+  EXPECT_TRUE(contains(e.message, "pack format 2.0 is newer than this reader (1.1)")) << e.message;
+}
+
+TEST(Version, AtlasGutterIsARequiredFeature) {
+  // 1.1 atlases with gutters require the feature, so a 1.0 reader refuses them instead of
+  // reading every cube one texel off; a gutter without the feature bit is corrupt.
+  PackWriter w;
+  SectionShape as = test::shape3(pack::kElemU8, 12, 12, 3);  // S = 3: a 1-texel cube with its gutter
+  as.channels = 4;
+  as.params[pack::kAtlasSlotSize] = 3;
+  as.params[pack::kAtlasSetCount] = 1;
+  as.params[pack::kAtlasColours] = 2;
+  as.params[pack::kAtlasLayersPerSet] = 1;
+  as.params[pack::kAtlasGutter] = 1;
+  std::vector<uint8_t> atlas(12 * 12 * 3 * 4, 7);
+  ASSERT_TRUE(w.add(pack::kKindAtlas, 0, as, test::bytes_of(atlas)).ok());
+  auto b = w.finish_memory();
+  {
+    auto r = PackReader::open_memory(b);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(header_of(b).required_features & pack::kFeatureAtlasGutter);
+  }
+  auto h = header_of(b);
+  h.required_features &= ~uint64_t(pack::kFeatureAtlasGutter);
+  set_header(b, h);
+  reseal(b);
+  const Error err = open_error(b);
+  EXPECT_EQ(err.code, Errc::corrupt);
+  EXPECT_TRUE(contains(err.message, "atlas-gutter feature")) << err.message;
+  as.params[pack::kAtlasSlotSize] = 2;  // too small for any cube with a gutter
+  PackWriter small;
+  EXPECT_FALSE(small.add(pack::kKindAtlas, 0, as, test::bytes_of(atlas)).ok());
 }
 
 TEST(Version, NewerMinorWithUnknownKindOpens) {

@@ -105,10 +105,11 @@ class BakeTest : public ::testing::Test {
     const pack::SectionEntry* e = p.find(pack::kKindAtlas);
     auto d = p.read(*e);
     const uint8_t* a = reinterpret_cast<const uint8_t*>(d->data());
-    const uint32_t S = e->params[pack::kAtlasSlotSize];
+    const uint32_t S = e->params[pack::kAtlasSlotSize], G = e->params[pack::kAtlasGutter];
     std::vector<uint8_t> out;
     for (uint32_t c = 0; c < 16; ++c) {
-      const auto slot = pack::atlas_slot(set, c, S, 1);
+      auto slot = pack::atlas_slot(set, c, S, 1);
+      slot.x += G, slot.y += G, slot.z += G;  // the cube inside its gutter
       for (uint32_t z = 0; z < cube_size; ++z)
         for (uint32_t y = 0; y < cube_size; ++y)
           for (uint32_t x = 0; x < cube_size; ++x) {
@@ -166,9 +167,10 @@ TEST_F(BakeTest, TwoObjectPackMatchesTheRecipe) {
   EXPECT_EQ(t->dims[0], 16u);
   EXPECT_EQ(t->dims[1], 10u);
   const pack::SectionEntry* a = p->find(pack::kKindAtlas);
-  EXPECT_EQ(a->params[pack::kAtlasSlotSize], 4u);
+  EXPECT_EQ(a->params[pack::kAtlasSlotSize], 6u);  // 4^3 cubes with a 1-texel gutter
+  EXPECT_EQ(a->params[pack::kAtlasGutter], 1u);
   EXPECT_EQ(a->params[pack::kAtlasSetCount], 2u);
-  EXPECT_EQ(a->dims[2], 8u);
+  EXPECT_EQ(a->dims[2], 12u);
   // Colour transfer gave object a colour; object b keeps its greys.
   const auto ta = set_texels(*p, 0, 4), tb = set_texels(*p, 1, 4);
   bool a_coloured = false, b_grey = true;

@@ -149,16 +149,28 @@ CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::arr
                     std::span<const uint8_t> constraint, bool gradient_normalised,
                     std::span<const float> b_cost = {});
 
+// ---- Gutters ----
+// In every tiling the texel just outside cube i across a face is the neighbour's face layer,
+// which all cubes with that face colour share; across an edge or a corner it is the edge or
+// corner voxel that every cube shares (synthesize_cubes keeps both true; tested). Texel t of
+// cube i, each coordinate in [-1, C], shows texel `texel` of cube `cube`.
+struct TexelSource {
+  int cube = 0;
+  std::array<int, 3> texel{};
+};
+TexelSource gutter_source(int cube, std::array<int, 3> t, int cube_size, int colours);
+
 // ---- Atlas and cube packs ----
 // RGBA8 atlas of 4S x 4S x (sets * L * S) texels, cube placement by pack::atlas_slot (L layers
-// per set, L = pack::atlas_layers(colours)); all sets must share `colours`; cube_size <= slot_size.
-// RGB texels are scaled from [0,1]; scalar texels map [value_min, value_max] to grey; alpha 255.
-// A cube smaller than the slot fills its first C^3 texels; the rest of the slot is 0 (SPEC.md).
-Result<std::vector<uint8_t>> pack_atlas_rgba8(std::span<const CubeSet* const> sets, int slot_size);
+// per set, L = pack::atlas_layers(colours)); all sets must share `colours`; cube_size + 2 gutter
+// <= slot_size. RGB texels are scaled from [0,1]; scalar texels map [value_min, value_max] to
+// grey; alpha 255. A cube fills [G, G+C)^3 of its slot, with its gutter (gutter_source) around it
+// when G = 1; the rest of the slot is 0 (SPEC.md).
+Result<std::vector<uint8_t>> pack_atlas_rgba8(std::span<const CubeSet* const> sets, int slot_size, int gutter = 1);
 std::array<uint32_t, 3> atlas_dims(int set_count, int slot_size, int colours);
 // Reads set `set` back as an RGB CubeSet (channels 3, values /255) from an atlas of those dims.
 Result<CubeSet> unpack_atlas_set(std::span<const uint8_t> atlas, std::array<uint32_t, 3> dims, int slot_size,
-                                 int colours, int set, int cube_size);
+                                 int colours, int set, int cube_size, int gutter = 1);
 
 // A cube pack: ATLS (one set), TILE, OBJS (one object with kObjectHasCubes), META (JSON).
 struct CubePack {

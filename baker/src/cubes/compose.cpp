@@ -86,9 +86,12 @@ Status compose_into(const CubeSet& set, const Tiling& tiling, std::array<int64_t
         const double q = (double(p) + 0.5) / double(scale);
         Axis& e = axes[a][size_t(p)];
         e.cell = uint32_t(std::floor(q));
-        const double u = std::clamp((q - e.cell) * C - 0.5, 0.0, double(C - 1));
-        e.i0 = int(u);
-        e.i1 = std::min(e.i0 + 1, C - 1);
+        // Across a cube face the texel on the other side is the neighbour's (gutter_source), as
+        // the runtime reads it from the atlas gutter; only the texture's own border clamps.
+        const bool first = e.cell == 0, last = double(e.cell + 1) * scale >= double(size[a]);
+        const double u = std::clamp((q - e.cell) * C - 0.5, first ? 0.0 : -1.0, last ? double(C - 1) : double(C));
+        e.i0 = int(std::floor(u));
+        e.i1 = std::min(e.i0 + 1, last ? C - 1 : C);
         e.f = float(u - e.i0);
       }
     }
@@ -108,23 +111,33 @@ Status compose_into(const CubeSet& set, const Tiling& tiling, std::array<int64_t
         }
         continue;
       }
-      // Scaled: trilinear within the cube (clamped to it), x lookups precomputed per texture.
+      // Scaled: trilinear over the tiled texture, x lookups precomputed per texture; corners
+      // outside the cell's cube come from its neighbours (gutter_source).
       const Axis& ay = axes[1][size_t(y)];
       const Axis& az = axes[2][size_t(z)];
       for (int64_t x = 0; x < X; ++x) {
         const Axis& ax = axes[0][size_t(x)];
-        const float* cube = set.cube(tiling.at(ax.cell, ay.cell, az.cell));
-        const size_t r00 = size_t((az.i0 * C + ay.i0) * C), r10 = size_t((az.i0 * C + ay.i1) * C),
-                     r01 = size_t((az.i1 * C + ay.i0) * C), r11 = size_t((az.i1 * C + ay.i1) * C);
+        const int cube = tiling.at(ax.cell, ay.cell, az.cell);
+        auto texel = [&](int tx, int ty, int tz) {
+          if (tx >= 0 && ty >= 0 && tz >= 0 && tx < C && ty < C && tz < C)
+            return set.cube(cube) + size_t((tz * C + ty) * C + tx) * ch;
+          const TexelSource src = gutter_source(cube, {tx, ty, tz}, C, set.colours);
+          return set.cube(src.cube) + size_t((src.texel[2] * C + src.texel[1]) * C + src.texel[0]) * ch;
+        };
+        const float* c000 = texel(ax.i0, ay.i0, az.i0);
+        const float* c100 = texel(ax.i1, ay.i0, az.i0);
+        const float* c010 = texel(ax.i0, ay.i1, az.i0);
+        const float* c110 = texel(ax.i1, ay.i1, az.i0);
+        const float* c001 = texel(ax.i0, ay.i0, az.i1);
+        const float* c101 = texel(ax.i1, ay.i0, az.i1);
+        const float* c011 = texel(ax.i0, ay.i1, az.i1);
+        const float* c111 = texel(ax.i1, ay.i1, az.i1);
         const float fx = ax.f, fy = ay.f, fz = az.f;
         for (int k = 0; k < ch; ++k) {
-          auto at = [&](size_t row, int xx) { return cube[(row + size_t(xx)) * ch + k]; };
-          const float c00 = at(r00, ax.i0) + (at(r00, ax.i1) - at(r00, ax.i0)) * fx;
-          const float c10 = at(r10, ax.i0) + (at(r10, ax.i1) - at(r10, ax.i0)) * fx;
-          const float c01 = at(r01, ax.i0) + (at(r01, ax.i1) - at(r01, ax.i0)) * fx;
-          const float c11 = at(r11, ax.i0) + (at(r11, ax.i1) - at(r11, ax.i0)) * fx;
-          const float c0 = c00 + (c10 - c00) * fy, c1 = c01 + (c11 - c01) * fy;
-          row[size_t(x) * ch + k] = c0 + (c1 - c0) * fz;
+          const float a0 = c000[k] + (c100[k] - c000[k]) * fx, a1 = c010[k] + (c110[k] - c010[k]) * fx;
+          const float b0 = c001[k] + (c101[k] - c001[k]) * fx, b1 = c011[k] + (c111[k] - c011[k]) * fx;
+          const float p0 = a0 + (a1 - a0) * fy, p1 = b0 + (b1 - b0) * fy;
+          row[size_t(x) * ch + k] = p0 + (p1 - p0) * fz;
         }
       }
     }

@@ -21,7 +21,8 @@ Status write_cube_pack(const std::string& path, const CubeSet& set, const Tiling
   if (tiling.colours != uint32_t(set.colours))
     return make_error(Errc::invalid_argument, "cube pack: tiling and cube set have different colour counts");
   const CubeSet* sets[] = {&set};
-  auto atlas = pack_atlas_rgba8(sets, set.cube_size);
+  const int gutter = 1, slot = set.cube_size + 2 * gutter;
+  auto atlas = pack_atlas_rgba8(sets, slot, gutter);
   if (!atlas) return std::move(atlas).error();
 
   nlohmann::json meta;
@@ -35,17 +36,18 @@ Status write_cube_pack(const std::string& path, const CubeSet& set, const Tiling
                       {"value_min", set.value_min}, {"value_max", set.value_max}, {"render_scale", render_scale}};
 
   PackWriter writer;
-  const uint32_t k = uint32_t(set.colours), S = uint32_t(set.cube_size);
+  const uint32_t k = uint32_t(set.colours), S = uint32_t(slot);
   SectionShape as;
   as.element_type = pack::kElemU8;
   as.channels = 4;
   as.rank = 3;
-  const auto dims = atlas_dims(1, set.cube_size, set.colours);
+  const auto dims = atlas_dims(1, slot, set.colours);
   for (int a = 0; a < 3; ++a) as.dims[a] = dims[size_t(a)];
   as.params[pack::kAtlasSlotSize] = S;
   as.params[pack::kAtlasSetCount] = 1;
   as.params[pack::kAtlasColours] = k;
   as.params[pack::kAtlasLayersPerSet] = pack::atlas_layers(k);
+  as.params[pack::kAtlasGutter] = uint32_t(gutter);
   as.value_range[0] = 0.0f;
   as.value_range[1] = 1.0f;
   if (Status st = writer.add(pack::kKindAtlas, 0, as, as_bytes_of(atlas->data(), atlas->size()), pack::kCodecZstd); !st)
@@ -79,7 +81,7 @@ Status write_cube_pack(const std::string& path, const CubeSet& set, const Tiling
   obj.diffuse = 0.7f;
   obj.opacity = 1.0f;
   obj.atlas_set = 0;
-  obj.cube_size = S;
+  obj.cube_size = uint32_t(set.cube_size);
   obj.texture_source = 0;
   const std::string settings = meta.contains("settings") ? meta["settings"].dump() : std::string();
   obj.input_hash = settings.empty() ? 0 : xxhash64(settings.data(), settings.size());
@@ -123,7 +125,7 @@ Result<CubePack> read_cube_pack(const std::string& path) {
   if (!atlas_data) return std::move(atlas_data).error();
   const auto* bytes = reinterpret_cast<const uint8_t*>(atlas_data->data());
   auto set = unpack_atlas_set({bytes, atlas_data->size()}, {atls->dims[0], atls->dims[1], atls->dims[2]}, S, k,
-                              int(out.object.atlas_set), int(out.object.cube_size));
+                              int(out.object.atlas_set), int(out.object.cube_size), int(atls->params[pack::kAtlasGutter]));
   if (!set) return bad(set.error().message);
   out.set = std::move(*set);
 

@@ -36,6 +36,8 @@ namespace fs = std::filesystem;
 using detail::Inputs;
 using detail::ObjectWork;
 using detail::object_tag;
+// Every atlas slot keeps a 1-texel gutter of the tiling neighbours' texels (SPEC.md ATLS).
+constexpr int kGutter = 1;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -172,7 +174,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
   int slot = 1;
   for (size_t i = 0; i < n; ++i) {
     min_scale = std::min(min_scale, recipe.objects[i].render_scale);
-    slot = std::max(slot, work[i].cubes.cube_size);
+    slot = std::max(slot, work[i].cubes.cube_size + 2 * kGutter);
   }
   const auto& dims = in.volume.grid.dims;
   std::array<uint32_t, 3> tdims{};
@@ -258,7 +260,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     std::vector<const detail::CubeBlock*> blocks;
     for (const ObjectWork& w : work) blocks.push_back(&w.cubes);
     std::array<uint32_t, 3> adims{};
-    const std::vector<uint8_t> atlas = detail::assemble_atlas(blocks, slot, 2, adims);
+    const std::vector<uint8_t> atlas = detail::assemble_atlas(blocks, slot, 2, kGutter, adims);
     SectionShape s;
     s.element_type = pack::kElemU8, s.channels = 4, s.rank = 3;
     for (size_t a = 0; a < 3; ++a) s.dims[a] = adims[a];
@@ -266,6 +268,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     s.params[pack::kAtlasSetCount] = uint32_t(n);
     s.params[pack::kAtlasColours] = 2;
     s.params[pack::kAtlasLayersPerSet] = pack::atlas_layers(2);
+    s.params[pack::kAtlasGutter] = uint32_t(kGutter);
     for (const ObjectWork& w : work) report.atlas_bytes += w.cubes.rgba.size();
     if (auto st = add(pack::kKindAtlas, s, std::as_bytes(std::span(atlas)), codec); !st.ok()) return st.error();
   }

@@ -12,14 +12,15 @@ namespace limner::pack {
 inline constexpr uint8_t kIdentifier[12] = {0xAB, 'L', 'I', 'M', 'N', 'E', 'R', 0xBB, '\r', '\n', 0x1A, '\n'};
 
 inline constexpr uint16_t kVersionMajor = 1;
-inline constexpr uint16_t kVersionMinor = 0;
+inline constexpr uint16_t kVersionMinor = 1;
 inline constexpr uint64_t kSectionAlignment = 64;
 
 // Required-feature bits. A reader refuses a pack that requires a bit it does not know.
 enum Feature : uint64_t {
-  kFeatureZstd = 1ull << 0,  // some section uses codec zstd
+  kFeatureZstd = 1ull << 0,         // some section uses codec zstd
+  kFeatureAtlasGutter = 1ull << 1,  // (1.1) ATLS slots hold each cube with a gutter of its tiling neighbours' texels
 };
-inline constexpr uint64_t kKnownFeatures = kFeatureZstd;
+inline constexpr uint64_t kKnownFeatures = kFeatureZstd | kFeatureAtlasGutter;
 
 constexpr uint32_t fourcc(char a, char b, char c, char d) {
   return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
@@ -118,7 +119,9 @@ static_assert(offsetof(SectionEntry, value_range) == 80);
 static_assert(offsetof(SectionEntry, params) == 88);
 
 // Kind-specific params[] indices.
-enum AtlasParam { kAtlasSlotSize = 0, kAtlasSetCount = 1, kAtlasColours = 2, kAtlasLayersPerSet = 3 };
+enum AtlasParam { kAtlasSlotSize = 0, kAtlasSetCount = 1, kAtlasColours = 2, kAtlasLayersPerSet = 3, kAtlasGutter = 4 };
+// Gutter texels on each side of a cube in its slot (ATLS params[4]): 0 (1.0 layout) or 1 (1.1).
+inline constexpr uint32_t kMaxAtlasGutter = 1;
 enum TilingParam { kTilingColours = 2, kTilingSeed = 3 };
 
 // ---- Per-object render parameters (OBJS section records) ----
