@@ -308,20 +308,28 @@ TEST_F(BakeTest, UnsegmentedRecipeUsesValueRanges) {
   EXPECT_NEAR(entry(185.f), 0.7f, 1e-5);
 }
 
-TEST_F(BakeTest, AbsentLabelsAndSmallRegionsAreNamed) {
+TEST_F(BakeTest, AbsentLabelsAndTooSmallVolumesAreNamed) {
   const std::string absent = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
       "objects": [{"name": "a", "label": 1, "cube_size": 4}, {"name": "ghost", "labels": [7, 2]}]})";
   auto r1 = run(recipe(absent), "absent.limner");
   ASSERT_FALSE(r1.ok());
   EXPECT_NE(r1.error().message.find("objects[1] (ghost): label 7 is absent from"), std::string::npos)
       << r1.error().message;
+  // Region 1's largest inscribed box is 16^3, but auto searches the whole 32x20x20 volume: a
+  // cube size of 10 (20 per sample side) bakes, 11 cannot fit two cubes along y or z.
+  auto fits = run(recipe(R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
+      "objects": [{"name": "a", "label": 1, "cube_size": 10}]})"),
+                  "fits.limner");
+  ASSERT_TRUE(fits.ok()) << fits.error().message;
+  EXPECT_EQ(fits->objects[0].sample.size[1], 20);
   const std::string small = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
-      "objects": [{"name": "a", "label": 1, "cube_size": 10}]})";
+      "objects": [{"name": "a", "label": 1, "cube_size": 11}]})";
   auto r2 = run(recipe(small), "small.limner");
   ASSERT_FALSE(r2.ok());
-  EXPECT_NE(r2.error().message.find("objects[0] (a): region too small for cube_size 10: the largest box inside it is 16x16x16"),
-            std::string::npos)
-      << r2.error().message;
+  EXPECT_EQ(
+      r2.error().message,
+      "objects[0] (a): the sample volume vol.nii.gz is 32x20x20 voxels, smaller than two cubes (22 voxels) "
+      "along y; lower cube_size to at most 10 or give a larger sample volume");
   EXPECT_FALSE(fs::exists(path("small.limner")));
 }
 

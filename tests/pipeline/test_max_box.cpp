@@ -1,4 +1,4 @@
-// Maximal-box search against brute force on random masks; sample statistics.
+// Maximal-box search against brute force on random masks (the baseline of bench/sample_select).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -87,24 +87,6 @@ TEST(MaxBox, FindsAPlantedBoxInASphere) {
   // The inscribed cube of a radius-15 ball has side ~17.3: volume >= 16^3.
   EXPECT_GE(b.voxel_count(), 16 * 16 * 16);
   EXPECT_EQ(largest_box(MaskView{d, m}, {32, 1, 1}).voxel_count(), 0);  // wider than the ball (diameter 31)
-}
-
-TEST(SampleStats, PicksTheCandidateClosestToTheTarget) {
-  Volume v;
-  v.grid.dims = {20, 10, 10};
-  v.data.assign(2000, 0.f);
-  for (int64_t z = 0; z < 10; ++z)
-    for (int64_t y = 0; y < 10; ++y)
-      for (int64_t x = 10; x < 20; ++x) v.data[size_t(v.grid.index(x, y, z))] = 200.f;
-  Box dark, bright;
-  dark.size = bright.size = {10, 10, 10};
-  bright.origin = {10, 0, 0};
-  const std::vector<Box> candidates{dark, bright};
-  const std::vector<float> target_values(100, 0.78f);
-  const TextureStats target = stats_of_values(target_values);
-  EXPECT_EQ(pick_box_by_stats(v, candidates, 0.f, 255.f, &target), 1u);
-  EXPECT_EQ(pick_box_by_stats(v, candidates, 0.f, 255.f, nullptr), 0u);
-  EXPECT_NEAR(stats_of_box(v, bright, 0.f, 255.f).mean, 200.0 / 255.0, 1e-6);
 }
 
 }  // namespace

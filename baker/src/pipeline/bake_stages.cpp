@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -22,6 +23,7 @@ namespace limner::detail {
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
 
 namespace {
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -43,6 +45,46 @@ void minmax(const Volume& v, float& lo, float& hi) {
 }
 
 // --- stage 1: inputs ---
+const Volume& sample_volume_of(const Recipe& recipe, size_t index, const Inputs& in) {
+  const ObjectSpec& o = recipe.objects[index];
+  return o.sample.volume.empty() ? in.volume : in.other_volumes.at(o.sample.volume);
+}
+
+// What the sample of object `index` needs of its volume: a given box inside it, and every side
+// at least two cubes (the only refusal left for `auto`).
+Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
+  const ObjectSpec& o = recipe.objects[index];
+  if (!o.cubes_from_pack.empty()) return {};
+  const Volume& sv = sample_volume_of(recipe, index, in);
+  const std::string file =
+      fs::path(o.sample.volume.empty() ? recipe.volume : o.sample.volume).filename().string();
+  const auto& d = sv.grid.dims;
+  const std::string dims = std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
+  const int64_t C = o.cube_size;
+  const std::string tag = object_tag(recipe, index);
+  if (o.sample.kind == SampleSpec::Kind::box) {
+    const Box& b = o.sample.box;
+    for (size_t a = 0; a < 3; ++a)
+      if (b.origin[a] + b.size[a] > d[a])
+        return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(b) + " exceeds " + file + " (" +
+                                               dims + " voxels) along " + "xyz"[a]);
+    for (size_t a = 0; a < 3; ++a)
+      if (b.size[a] < 2 * C)
+        return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(b) +
+                                               " is smaller than two cubes (" + std::to_string(2 * C) +
+                                               " voxels) along " + "xyz"[a]);
+    return {};
+  }
+  for (size_t a = 0; a < 3; ++a)
+    if (d[a] < 2 * C)
+      return make_error(Errc::bad_input, tag + ": the sample volume " + file + " is " + dims +
+                                             " voxels, smaller than two cubes (" + std::to_string(2 * C) +
+                                             " voxels) along " + "xyz"[a] + "; lower cube_size to at most " +
+                                             std::to_string(std::max<int64_t>(1, d[a] / 2)) +
+                                             " or give a larger sample volume");
+  return {};
+}
+
 Status load_inputs(const Recipe& recipe, Inputs& in) {
   std::vector<std::string> problems;
   auto vol = read_volume(recipe.volume);
@@ -82,25 +124,37 @@ Status load_inputs(const Recipe& recipe, Inputs& in) {
         if (l > max_label || !seen[size_t(l)])
           problems.push_back(object_tag(recipe, i) + ": label " + std::to_string(l) + " is absent from " + recipe.labels);
   }
-  for (const ObjectSpec& o : recipe.objects) {
+  for (size_t i = 0; i < recipe.objects.size(); ++i) {
+    const ObjectSpec& o = recipe.objects[i];
+    const std::string field = object_tag(recipe, i) + ".sample";
     if (!o.sample.volume.empty() && !in.other_volumes.count(o.sample.volume)) {
       auto v = read_volume(o.sample.volume);
-      if (!v.ok()) return v.error();
+      if (!v.ok()) return make_error(v.error().code, field + ".volume: " + v.error().message);
       in.other_volumes.emplace(o.sample.volume, std::move(*v));
     }
     if (!o.sample.labels.empty() && !in.other_labels.count(o.sample.labels)) {
       auto l = read_labels(o.sample.labels);
-      if (!l.ok()) return l.error();
-      if (auto s = check_same_grid(in.other_volumes.at(o.sample.volume).grid, o.sample.volume, l->grid, o.sample.labels);
-          !s.ok())
-        return s;
+      if (!l.ok()) return make_error(l.error().code, field + ".labels: " + l.error().message);
       in.other_labels.emplace(o.sample.labels, std::move(*l));
     }
+    if (!o.sample.labels.empty())
+      if (auto s = check_same_grid(in.other_volumes.at(o.sample.volume).grid, o.sample.volume,
+                                   in.other_labels.at(o.sample.labels).grid, o.sample.labels);
+          !s.ok())
+        return make_error(s.error().code, field + ".labels: " + s.error().message);
   }
   if (!problems.empty()) {
     std::string msg = std::to_string(problems.size()) + " problem(s):";
     for (const auto& p : problems) msg += "\n  " + p;
     return make_error(Errc::bad_input, msg);
+  }
+  for (size_t i = 0; i < recipe.objects.size(); ++i) {
+    const ObjectSpec& o = recipe.objects[i];
+    if (auto s = check_sample(recipe, i, in); !s.ok()) return s;
+    const bool searched = o.cubes_from_pack.empty() && o.sample.kind != SampleSpec::Kind::box;
+    const std::string& sample_path = o.sample.volume.empty() ? recipe.volume : o.sample.volume;
+    if (searched && !in.sample_cells.count(sample_path))
+      in.sample_cells.emplace(sample_path, std::make_unique<SampleCells>());
   }
   return {};
 }
@@ -146,14 +200,14 @@ uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inpu
 // The region the sample is searched in, on the sample volume's grid.
 std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv) {
   const ObjectSpec& o = recipe.objects[index];
-  std::vector<uint8_t> region(sv.data.size(), 0);
+  std::vector<uint8_t> region(size_t(sv.grid.voxel_count()), 0);  // voxels, not floats (RGB has 3 per voxel)
   const bool own_volume = o.sample.volume.empty();
   const LabelVolume* labels = !o.sample.labels.empty() ? &in.other_labels.at(o.sample.labels)
                               : own_volume && !recipe.labels.empty() ? &in.labels
                                                                      : nullptr;
   if (o.sample.kind == SampleSpec::Kind::label) {
     for (size_t v = 0; v < region.size(); ++v) region[v] = labels && labels->labels[v] == o.sample.label;
-  } else if (o.by_value_range) {
+  } else if (o.by_value_range && sv.channels == 1) {
     for (size_t v = 0; v < region.size(); ++v) region[v] = sv.data[v] >= o.value_lo && sv.data[v] <= o.value_hi;
   } else if (own_volume && labels) {
     for (size_t v = 0; v < region.size(); ++v) region[v] = in.object_of_voxel[v] == index + 1;
@@ -161,9 +215,33 @@ std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inp
     const std::set<int32_t> mine(o.labels.begin(), o.labels.end());
     for (size_t v = 0; v < region.size(); ++v) region[v] = mine.count(labels->labels[v]) != 0;
   } else {
-    std::fill(region.begin(), region.end(), uint8_t(1));  // another volume without labels: all of it
+    std::fill(region.begin(), region.end(), uint8_t(1));  // another volume without labels (or RGB): all of it
   }
   return region;
+}
+
+// The auto sample: the whole volume searched for the box whose features best match the example
+// (or, without one, the object's own region), preferring the region (sample_select.cpp).
+SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo,
+                           float hi, const Image* example) {
+  const ObjectSpec& o = recipe.objects[index];
+  SampleCells& shared = *in.sample_cells.at(o.sample.volume.empty() ? recipe.volume : o.sample.volume);
+  std::call_once(shared.once, [&] {
+    const auto t = Clock::now();
+    shared.cells = build_volume_cells(feature_field(sv, lo, hi));
+    shared.seconds = seconds_since(t);
+  });
+  const std::vector<uint8_t> region = sample_region(recipe, index, in, sv);
+  TextureFeatures target;
+  if (example)
+    target = features_of_image(*example);
+  else if (std::find(region.begin(), region.end(), uint8_t(1)) != region.end())
+    target = features_of_region(shared.cells.field, region);
+  else
+    target = features_of_box(shared.cells.field, Box{{0, 0, 0}, sv.grid.dims});
+  SampleSearch options;
+  options.cube_size = o.cube_size;
+  return search_sample(shared.cells, region, target, options);
 }
 
 Result<Image> load_example_full(const ExampleSpec& e);
@@ -277,37 +355,21 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   w.report.example_seconds = seconds_since(t);
   t = Clock::now();
 
-  const int64_t C = o.cube_size;
-  Box box;
-  if (o.sample.kind == SampleSpec::Kind::box) {
-    box = o.sample.box;
-    for (size_t a = 0; a < 3; ++a)
-      if (box.origin[a] + box.size[a] > sv.grid.dims[a])
-        return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(box) + " exceeds the volume");
-    for (size_t a = 0; a < 3; ++a)
-      if (box.size[a] < 2 * C)
-        return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(box) + " is smaller than two cubes (" +
-                                               std::to_string(2 * C) + " voxels) on an axis");
-  } else {
-    const std::vector<uint8_t> region = sample_region(recipe, index, in, sv);
-    const MaskView mask{sv.grid.dims, region};
-    const auto candidates = near_largest_boxes(mask, {2 * C, 2 * C, 2 * C}, 0.9, 32);
-    if (candidates.empty()) {
-      const Box any = largest_box(mask);
-      return make_error(Errc::bad_input,
-                        tag + ": region too small for cube_size " + std::to_string(C) + ": the largest box inside it is " +
-                            (any.voxel_count() ? box_string(any) : std::string("empty")) + ", a sample needs " +
-                            std::to_string(2 * C) + " voxels (two cubes) on every axis; lower cube_size or give a sample");
-    }
-    TextureStats target;
-    if (example) target = stats_of_image(*example);
-    box = candidates[pick_box_by_stats(sv, candidates, slo, shi, example ? &target : nullptr)];
+  Box box = o.sample.box;  // inside the volume and large enough: check_sample
+  if (o.sample.kind != SampleSpec::Kind::box) {
+    const SampleChoice choice = select_sample(recipe, index, in, sv, slo, shi, example ? &*example : nullptr);
+    if (choice.box.voxel_count() == 0)  // check_sample refused such volumes already
+      return make_error(Errc::bad_input, tag + ": the sample volume is smaller than two cubes on an axis");
+    box = choice.box;
+    w.report.sample_distance = choice.distance, w.report.sample_inside = choice.inside,
+    w.report.sample_pass = choice.pass;
   }
   w.report.sample = box;
   w.report.select_seconds = seconds_since(t);
   t = Clock::now();
   w.sample_volume = o.sample.volume.empty() ? recipe.volume : o.sample.volume;
 
+  const int64_t C = o.cube_size;
   Volume sample = crop(sv, box);
   if (example) {
     TransferOptions to;

@@ -4,6 +4,8 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -52,6 +54,13 @@ EncodedVolume encode_volume(const Volume& volume);
 std::string hex64(uint64_t v);
 
 // ---- bake stages (bake_stages.cpp) ----
+// The feature cells of one sample volume, built by the first object that searches it.
+struct SampleCells {
+  std::once_flag once;
+  VolumeCells cells;
+  double seconds = 0;
+};
+
 // Everything loaded once and shared read-only by the object tasks.
 struct Inputs {
   Volume volume;
@@ -60,6 +69,7 @@ struct Inputs {
   std::map<std::string, uint64_t> file_hashes;
   std::map<std::string, Volume> other_volumes;        // sample volumes other than the recipe's
   std::map<std::string, LabelVolume> other_labels;
+  std::map<std::string, std::unique_ptr<SampleCells>> sample_cells;  // by sample volume path (auto objects)
   float vmin = 0, vmax = 0;
 };
 
@@ -81,6 +91,14 @@ Status hash_inputs(const Recipe& recipe, Inputs& in);
 uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inputs& in);
 std::array<float, 256> opacity_ramp(const ObjectSpec& o, std::span<const float> region_values, float vmin, float vmax,
                                     float& p_lo, float& p_hi);
+// The example image as the bake uses it (cropped or masked, shrunk to at most max_pixels).
+Result<Image> load_example(const ExampleSpec& e, int max_pixels);
+// The region the sample is searched in, on the sample volume's grid (one byte per voxel).
+std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv);
+// `auto` sample selection of object `index` over its sample volume `sv` (values normalised by
+// [lo, hi]); `example` null = match the object's own region.
+SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo,
+                           float hi, const Image* example);
 // Example, sample selection, colour transfer and cube synthesis of object `index`.
 Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w);
 
