@@ -308,6 +308,42 @@ TEST_F(BakeTest, UnsegmentedRecipeUsesValueRanges) {
   EXPECT_NEAR(entry(185.f), 0.7f, 1e-5);
 }
 
+// An RGB sample volume with labels: the region is one byte per voxel (not per float), so the
+// search reads only inside its arrays (the ASan build runs this too) and stays in label 1.
+TEST_F(BakeTest, RgbSampleWithLabelsSearchesInsideTheLabel) {
+  Volume rgb;
+  rgb.grid.dims = {kX, kY, kZ};
+  rgb.grid.spacing = {1.0f, 1.0f, 2.0f};
+  rgb.channels = 3;
+  rgb.data.resize(size_t(kX * kY * kZ) * 3);
+  for (int64_t z = 0; z < kZ; ++z)
+    for (int64_t y = 0; y < kY; ++y)
+      for (int64_t x = 0; x < kX; ++x) {
+        float* p = &rgb.data[size_t(rgb.grid.index(x, y, z)) * 3];
+        const float t = 0.5f + 0.4f * std::sin(0.9f * float(x + 2 * y + 3 * z));
+        p[0] = x < 16 ? t : 0.1f, p[1] = 0.3f, p[2] = x < 16 ? 1.0f - t : 0.9f;
+      }
+  ASSERT_TRUE(write_nifti(path("rgb.nii.gz"), rgb).ok());
+  const std::string text = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "objects": [
+      {"name": "a", "label": 1, "cube_size": 4, "sample": {"volume": "rgb.nii.gz", "labels": "lab.nii.gz"}},
+      {"name": "b", "label": 2, "cube_size": 4, "sample": {"volume": "rgb.nii.gz", "labels": "lab.nii.gz", "label": 1}}]})";
+  auto rep = run(recipe(text), "rgb.limner");
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  for (const ObjectReport& o : rep->objects) {
+    EXPECT_EQ(o.sample_pass, 1) << o.name;
+    EXPECT_GE(o.sample_inside, 0.9) << o.name;
+    // Label 1 is x < 16, y and z in [2, 18): the box keeps to it but for the cell rounding.
+    EXPECT_LE(o.sample.origin[0] + o.sample.size[0], 16) << o.name;
+    for (size_t a = 0; a < 3; ++a) EXPECT_GE(o.sample.size[a], 8) << o.name;
+  }
+  auto p = PackReader::open(path("rgb.limner"));
+  ASSERT_TRUE(p.ok());
+  const auto texels = set_texels(*p, 0, 4);
+  bool coloured = false;
+  for (size_t i = 0; i < texels.size(); i += 4) coloured = coloured || texels[i] != texels[i + 2];
+  EXPECT_TRUE(coloured);  // the sample's own colours, no transfer
+}
+
 TEST_F(BakeTest, AbsentLabelsAndTooSmallVolumesAreNamed) {
   const std::string absent = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
       "objects": [{"name": "a", "label": 1, "cube_size": 4}, {"name": "ghost", "labels": [7, 2]}]})";

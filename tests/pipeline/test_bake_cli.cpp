@@ -1,0 +1,123 @@
+// limner-bake bake on bad sample input: one line naming the field and the file, exit 1, no pack.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "limner/volume.h"
+
+namespace limner {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int64_t kX = 32, kY = 20, kZ = 20;
+
+Volume volume(int channels, std::array<int64_t, 3> dims = {kX, kY, kZ}) {
+  Volume v;
+  v.grid.dims = dims;
+  v.channels = channels;
+  v.data.resize(size_t(v.grid.voxel_count() * channels));
+  for (size_t i = 0; i < v.data.size(); ++i) v.data[i] = channels == 1 ? float(i % 97) : float(i % 11) / 10.f;
+  return v;
+}
+
+LabelVolume labels(std::array<int64_t, 3> dims) {
+  LabelVolume l;
+  l.grid.dims = dims;
+  l.labels.assign(size_t(dims[0] * dims[1] * dims[2]), 1);
+  return l;
+}
+
+class BakeCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("limner_bake_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    ASSERT_TRUE(write_nifti(path("vol.nii.gz"), volume(1)).ok());
+    ASSERT_TRUE(write_nifti(path("other.nii.gz"), volume(1)).ok());
+    ASSERT_TRUE(write_nifti(path("rgb.nii.gz"), volume(3)).ok());
+    ASSERT_TRUE(write_nifti_labels(path("lab.nii.gz"), labels({kX, kY, kZ})).ok());
+    ASSERT_TRUE(write_nifti_labels(path("lab_narrow.nii.gz"), labels({kX - 2, kY, kZ})).ok());
+    // What the old RGB code assumed: three entries per voxel along x.
+    ASSERT_TRUE(write_nifti_labels(path("lab_triple.nii.gz"), labels({3 * kX, kY, kZ})).ok());
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // Bakes a one-object recipe with `sample` as the object's sample; returns the exit code and
+  // leaves stderr in err_.
+  int bake(const std::string& sample, int cube_size = 4) {
+    std::ofstream(path("r.json")) << R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "objects": [
+        {"name": "a", "label": 1, "cube_size": )"
+                                  << cube_size << R"(, "sample": )" << sample << "}]}";
+    const std::string cmd = std::string(LIMNER_BAKE) + " bake " + path("r.json") + " --out " +
+                            path("out.limner") + " >" + path("stdout.txt") + " 2>" + path("stderr.txt");
+    const int rc = std::system(cmd.c_str());
+    std::ifstream e(path("stderr.txt"));
+    std::stringstream ss;
+    ss << e.rdbuf();
+    err_ = ss.str();
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+  // One line that names `field` and `file`; no pack and no temporary left.
+  void expect_refused(const std::string& field, const std::string& file) {
+    EXPECT_EQ(std::count(err_.begin(), err_.end(), '\n'), 1) << err_;
+    EXPECT_NE(err_.find(field), std::string::npos) << err_;
+    EXPECT_NE(err_.find(file), std::string::npos) << err_;
+    EXPECT_FALSE(fs::exists(path("out.limner")));
+    for (const auto& f : fs::directory_iterator(dir_))
+      EXPECT_EQ(f.path().filename().string().find(".tmp"), std::string::npos) << f.path();
+  }
+  fs::path dir_;
+  std::string err_;
+};
+
+TEST_F(BakeCli, SampleVolumeOnAnotherGridThanItsLabels) {
+  EXPECT_EQ(bake(R"({"volume": "other.nii.gz", "labels": "lab_narrow.nii.gz"})"), 1);
+  expect_refused("objects[0] (a).sample.labels: grids differ", "lab_narrow.nii.gz");
+  EXPECT_NE(err_.find("other.nii.gz is 32x20x20 voxels but lab_narrow.nii.gz is 30x20x20"), std::string::npos)
+      << err_;
+}
+
+TEST_F(BakeCli, RgbSampleWithLabelsOfItsChannelCount) {
+  EXPECT_EQ(bake(R"({"volume": "rgb.nii.gz", "labels": "lab_triple.nii.gz"})"), 1);
+  expect_refused("objects[0] (a).sample.labels: grids differ", "lab_triple.nii.gz");
+  EXPECT_NE(err_.find("rgb.nii.gz is 32x20x20 voxels"), std::string::npos) << err_;
+}
+
+TEST_F(BakeCli, RgbVolumeGivenAsSampleLabels) {
+  EXPECT_EQ(bake(R"({"volume": "other.nii.gz", "labels": "rgb.nii.gz"})"), 1);
+  expect_refused("objects[0] (a).sample.labels:", "rgb.nii.gz");
+  EXPECT_NE(err_.find("labels must be scalar"), std::string::npos) << err_;
+}
+
+TEST_F(BakeCli, BoxOutsideTheVolume) {
+  EXPECT_EQ(bake(R"({"box": [20, 0, 0, 16, 16, 16]})"), 1);
+  expect_refused(
+      "objects[0] (a).sample.box: 16x16x16 at (20,0,0) exceeds vol.nii.gz (32x20x20 voxels) along x",
+      "vol.nii.gz");
+  EXPECT_EQ(bake(R"({"volume": "rgb.nii.gz", "box": [0, 0, 10, 16, 16, 16]})"), 1);
+  expect_refused(
+      "objects[0] (a).sample.box: 16x16x16 at (0,0,10) exceeds rgb.nii.gz (32x20x20 voxels) along z",
+      "rgb.nii.gz");
+}
+
+TEST_F(BakeCli, VolumeSmallerThanTwoCubes) {
+  EXPECT_EQ(bake(R"("auto")", 16), 1);
+  expect_refused(
+      "objects[0] (a): the sample volume vol.nii.gz is 32x20x20 voxels, smaller than two cubes (32 "
+      "voxels) along y",
+      "vol.nii.gz");
+}
+
+TEST_F(BakeCli, TheSameInputsBakeWhenTheyFit) {
+  EXPECT_EQ(bake(R"({"volume": "rgb.nii.gz", "labels": "lab.nii.gz"})"), 0) << err_;
+  EXPECT_TRUE(fs::exists(path("out.limner")));
+}
+
+}  // namespace
+}  // namespace limner
