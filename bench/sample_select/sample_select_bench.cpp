@@ -3,15 +3,20 @@
 // luminance mean, sigma and histogram), in the same run. Per object: the chosen box, its feature
 // distance, inside fraction and pass, and the seconds of each method; the shared cell build is
 // timed apart (the bake does it once per sample volume).
-// Usage: sample_select_bench [RECIPE.json ...] [--cube N]   (default: samples/brain/brain.json)
+// --png DIR writes, per object, the volume's slice through the box centre (z), the region in red
+// and the box outline in green, to look at what was chosen.
+// Usage: sample_select_bench [RECIPE.json ...] [--cube N] [--png DIR]   (default: samples/brain/brain.json)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <zlib.h>
 
 #include "limner/pipeline.h"
 #include "limner/recipe.h"
@@ -76,6 +81,62 @@ limner::Box old_method(const limner::FeatureField& f, std::span<const uint8_t> r
   return boxes[best];
 }
 
+// An 8-bit RGB PNG: one IDAT, filter 0 on every row.
+void write_png(const std::string& file, int64_t w, int64_t h, const std::vector<uint8_t>& rgb) {
+  std::vector<uint8_t> raw;
+  for (int64_t y = 0; y < h; ++y) {
+    raw.push_back(0);
+    raw.insert(raw.end(), rgb.begin() + y * w * 3, rgb.begin() + (y + 1) * w * 3);
+  }
+  uLongf size = compressBound(uLong(raw.size()));
+  std::vector<uint8_t> z(size);
+  compress(z.data(), &size, raw.data(), uLong(raw.size()));
+  z.resize(size);
+  std::ofstream out(file, std::ios::binary);
+  auto be32 = [&](uint32_t v) {
+    for (int s = 24; s >= 0; s -= 8) out.put(char(v >> s));
+  };
+  auto chunk = [&](const char* type, const std::vector<uint8_t>& data) {
+    be32(uint32_t(data.size()));
+    std::vector<uint8_t> body(type, type + 4);
+    body.insert(body.end(), data.begin(), data.end());
+    out.write(reinterpret_cast<const char*>(body.data()), std::streamsize(body.size()));
+    be32(uint32_t(crc32(0, body.data(), uInt(body.size()))));
+  };
+  out.write("\x89PNG\r\n\x1a\n", 8);
+  std::vector<uint8_t> ihdr;
+  for (uint32_t v : {uint32_t(w), uint32_t(h)})
+    for (int s = 24; s >= 0; s -= 8) ihdr.push_back(uint8_t(v >> s));
+  ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});
+  chunk("IHDR", ihdr);
+  chunk("IDAT", z);
+  chunk("IEND", {});
+}
+
+// The slice through the box centre (z), 2 px per voxel: the region red, the box outline green.
+void write_slice(const std::string& file, const limner::FeatureField& f, std::span<const uint8_t> region,
+                 const limner::Box& b) {
+  const int64_t X = f.dims[0], Y = f.dims[1], z = b.origin[2] + b.size[2] / 2;
+  std::vector<uint8_t> rgb;
+  for (int64_t py = 2 * Y - 1; py >= 0; --py)  // +y up
+    for (int64_t px = 0; px < 2 * X; ++px) {
+      const int64_t x = px / 2, y = py / 2;
+      const size_t i = size_t((z * Y + y) * X + x);
+      const double g = std::clamp(double(f.values[i]), 0.0, 1.0) * 255.0;
+      double c[3] = {g, g, g};
+      if (region[i]) c[0] = 0.5 * g + 127, c[1] = c[2] = 0.5 * g;
+      const bool in_x = x >= b.origin[0] && x < b.origin[0] + b.size[0];
+      const bool in_y = y >= b.origin[1] && y < b.origin[1] + b.size[1];
+      const bool edge = (in_x && (y == b.origin[1] || y == b.origin[1] + b.size[1] - 1)) ||
+                        (in_y && (x == b.origin[0] || x == b.origin[0] + b.size[0] - 1));
+      if (edge) c[0] = 0, c[1] = 255, c[2] = 0;
+      for (double v : c) rgb.push_back(uint8_t(v));
+    }
+  write_png(file, 2 * X, 2 * Y, rgb);
+}
+
+std::string g_png_dir;
+
 int run(const std::string& path, int cube_override) {
   auto recipe = limner::load_recipe(path);
   if (!recipe.ok())
@@ -106,6 +167,8 @@ int run(const std::string& path, int cube_override) {
     const limner::Box old = old_method(shared.cells.field, region, o.cube_size, ex ? &*ex : nullptr);
     const double t_old = since(t);
     old_total += t_old, new_total += t_new;
+    if (!g_png_dir.empty())
+      write_slice(g_png_dir + "/" + o.name + ".png", shared.cells.field, region, choice.box);
     std::printf(
         "  %-14s C=%-2d  new %-26s d=%.3f inside=%.2f pass %d  %6.3f s (%lld boxes)  |  old %-26s %6.3f s\n",
         o.name.c_str(), o.cube_size, box_text(choice.box).c_str(), choice.distance, choice.inside,
@@ -127,6 +190,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--cube") == 0 && i + 1 < argc)
       cube = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--png") == 0 && i + 1 < argc)
+      g_png_dir = argv[++i];
     else
       recipes.push_back(argv[i]);
   }

@@ -86,10 +86,10 @@ struct VolumeCells {
 VolumeCells build_volume_cells(FeatureField field, int64_t step = 0);
 
 struct SampleSearch {
-  int64_t cube_size = 16;                         // C: boxes have every side >= 2C, sides tried 4C, 3C, 2C
+  int64_t cube_size = 16;                         // C: boxes have every side >= 2C; sides 4C, 3C, 2C
   double inside_weight = 0.5, near_weight = 0.5;  // score terms for leaving the object's tissue
   double first_pass_inside = 0.9;                 // pass 1 takes only boxes at least this much inside
-  double size_tolerance = 0.1;  // the largest box within this (times max(1, best)) of the best score wins
+  double size_tolerance = 0.05;  // the largest box within this (times max(1, best)) of the best score wins
 };
 struct SampleChoice {
   Box box;

@@ -111,19 +111,18 @@ std::vector<double> region_table(const VolumeCells& vc, std::span<const uint8_t>
   return t;
 }
 
-// Box shapes in cells: cubes of side 4C, 3C, 2C and slabs 2C thick along each axis, each side
-// clipped to the volume.
+// Box shapes in cells: every combination of sides 4C, 3C and 2C, each clipped to the volume.
 std::vector<Cells> box_shapes(const VolumeCells& vc, int64_t C) {
   std::vector<Cells> shapes;
-  const int64_t thin = (2 * C + vc.step - 1) / vc.step;
-  for (int64_t side : {4 * C, 3 * C, 2 * C}) {
-    const int64_t n = (side + vc.step - 1) / vc.step;
-    for (const Cells& s : {Cells{n, n, n}, Cells{n, n, thin}, Cells{n, thin, n}, Cells{thin, n, n}}) {
-      Cells clipped;
-      for (size_t a = 0; a < 3; ++a) clipped[a] = std::min(s[a], vc.cells[a]);
-      if (std::find(shapes.begin(), shapes.end(), clipped) == shapes.end()) shapes.push_back(clipped);
-    }
-  }
+  auto cells_of = [&](int64_t side, size_t axis) {
+    return std::min((side + vc.step - 1) / vc.step, vc.cells[axis]);
+  };
+  for (int64_t sx : {4 * C, 3 * C, 2 * C})
+    for (int64_t sy : {4 * C, 3 * C, 2 * C})
+      for (int64_t sz : {4 * C, 3 * C, 2 * C}) {
+        const Cells s{cells_of(sx, 0), cells_of(sy, 1), cells_of(sz, 2)};
+        if (std::find(shapes.begin(), shapes.end(), s) == shapes.end()) shapes.push_back(s);
+      }
   return shapes;
 }
 
