@@ -60,7 +60,9 @@ struct FeatureSums {
 struct FeatureField {
   std::array<int64_t, 3> dims{0, 0, 0};
   std::vector<float> values;
-  void accumulate(int64_t x, int64_t y, int64_t z, FeatureSums& sums) const;
+  // Adds the voxels [x0, x1) of row (y, z); with `only`, those where only[x] != 0.
+  void accumulate_row(int64_t x0, int64_t x1, int64_t y, int64_t z, FeatureSums& sums,
+                      const uint8_t* only = nullptr) const;
 };
 // Normalises by [lo, hi] (scalar) or takes the luma (RGB, already in [0,1]).
 FeatureField feature_field(const Volume& volume, float lo, float hi);

@@ -226,7 +226,7 @@ SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in,
                            float hi, const Image* example) {
   const ObjectSpec& o = recipe.objects[index];
   SampleCells& shared = *in.sample_cells.at(o.sample.volume.empty() ? recipe.volume : o.sample.volume);
-  std::call_once(shared.once, [&] {
+  tbb::collaborative_call_once(shared.once, [&] {
     const auto t = Clock::now();
     shared.cells = build_volume_cells(feature_field(sv, lo, hi));
     shared.seconds = seconds_since(t);

@@ -1,11 +1,12 @@
 // Pieces of the bake shared by its translation units (not public).
 #pragma once
 
+#include <tbb/collaborative_call_once.h>
+
 #include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -54,9 +55,10 @@ EncodedVolume encode_volume(const Volume& volume);
 std::string hex64(uint64_t v);
 
 // ---- bake stages (bake_stages.cpp) ----
-// The feature cells of one sample volume, built by the first object that searches it.
+// The feature cells of one sample volume, built by the first object that searches it (objects
+// waiting for them join the parallel build).
 struct SampleCells {
-  std::once_flag once;
+  tbb::collaborative_once_flag once;
   VolumeCells cells;
   double seconds = 0;
 };

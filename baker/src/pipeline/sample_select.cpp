@@ -148,18 +148,17 @@ VolumeCells build_volume_cells(FeatureField field, int64_t step) {
   const Cells& c = vc.cells;
   vc.table = make_table(c, kF);
   // Slabs of one cell row in z write disjoint table entries: built in parallel.
-  tbb::parallel_for(int64_t(0), c[2], [&](int64_t slab) {
-    for (int64_t z = slab * step; z < std::min(Z, (slab + 1) * step); ++z)
-      for (int64_t y = 0; y < Y; ++y) {
-        for (int64_t i = 0; i < c[0]; ++i) {
-          FeatureSums sums;
-          for (int64_t x = i * step; x < std::min(X, (i + 1) * step); ++x) field.accumulate(x, y, z, sums);
-          double* dst = &vc.table[table_at(c, kF, i + 1, y / step + 1, z / step + 1)];
-          double f[kF];
-          to_fields(sums, f);
-          for (size_t k = 0; k < kF; ++k) dst[k] += f[k];
-        }
-      }
+  tbb::parallel_for(int64_t(0), c[2], [&](int64_t k) {
+    std::vector<FeatureSums> row(static_cast<size_t>(c[0]));
+    for (int64_t j = 0; j < c[1]; ++j) {
+      std::fill(row.begin(), row.end(), FeatureSums{});
+      for (int64_t z = k * step; z < std::min(Z, (k + 1) * step); ++z)
+        for (int64_t y = j * step; y < std::min(Y, (j + 1) * step); ++y)
+          for (int64_t i = 0; i < c[0]; ++i)
+            field.accumulate_row(i * step, std::min(X, (i + 1) * step), y, z, row[size_t(i)]);
+      for (int64_t i = 0; i < c[0]; ++i)
+        to_fields(row[size_t(i)], &vc.table[table_at(c, kF, i + 1, j + 1, k + 1)]);
+    }
   });
   integrate(vc.table, c, kF);
   vc.field = std::move(field);

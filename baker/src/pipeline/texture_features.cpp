@@ -41,21 +41,24 @@ TextureFeatures FeatureSums::features() const {
 }
 
 // Forward differences (0 at the far faces); contrast over the axes that reach kLag further.
-void FeatureField::accumulate(int64_t x, int64_t y, int64_t z, FeatureSums& sums) const {
-  const int64_t p[3] = {x, y, z};
-  const int64_t stride[3] = {1, dims[0], dims[0] * dims[1]};
-  const size_t i = size_t(x + stride[1] * y + stride[2] * z);
-  const double v = values[i];
-  double g2 = 0, c = 0;
-  int lags = 0;
-  for (int a = 0; a < 3; ++a) {
-    if (p[a] + 1 < dims[size_t(a)]) {
-      const double d = values[i + size_t(stride[a])] - v;
-      g2 += d * d;
-    }
-    if (p[a] + kLag < dims[size_t(a)]) c += std::abs(values[i + size_t(kLag * stride[a])] - v), ++lags;
+// Row by row, so that the y and z neighbours' bounds are tested once per row.
+void FeatureField::accumulate_row(int64_t x0, int64_t x1, int64_t y, int64_t z, FeatureSums& sums,
+                                  const uint8_t* only) const {
+  const int64_t sy = dims[0], sz = dims[0] * dims[1];
+  const float* row = values.data() + (z * sz + y * sy);
+  const bool gy = y + 1 < dims[1], gz = z + 1 < dims[2], cy = y + kLag < dims[1], cz = z + kLag < dims[2];
+  for (int64_t x = x0; x < x1; ++x) {
+    if (only && !only[x]) continue;
+    const float* p = row + x;
+    const double v = *p;
+    const double dx = x + 1 < dims[0] ? p[1] - v : 0.0, dy = gy ? p[sy] - v : 0.0, dz = gz ? p[sz] - v : 0.0;
+    double c = 0;
+    int lags = 0;
+    if (x + kLag < dims[0]) c += std::abs(p[kLag] - v), ++lags;
+    if (cy) c += std::abs(p[kLag * sy] - v), ++lags;
+    if (cz) c += std::abs(p[kLag * sz] - v), ++lags;
+    add_sample(v, kSlice * std::sqrt(dx * dx + dy * dy + dz * dz), lags ? c / lags : 0.0, sums);
   }
-  add_sample(v, kSlice * std::sqrt(g2), lags ? c / lags : 0.0, sums);
 }
 
 FeatureField feature_field(const Volume& volume, float lo, float hi) {
@@ -76,7 +79,7 @@ TextureFeatures features_of_box(const FeatureField& field, const Box& box) {
   FeatureSums s;
   for (int64_t z = box.origin[2]; z < box.origin[2] + box.size[2]; ++z)
     for (int64_t y = box.origin[1]; y < box.origin[1] + box.size[1]; ++y)
-      for (int64_t x = box.origin[0]; x < box.origin[0] + box.size[0]; ++x) field.accumulate(x, y, z, s);
+      field.accumulate_row(box.origin[0], box.origin[0] + box.size[0], y, z, s);
   return s.features();
 }
 
@@ -84,9 +87,7 @@ TextureFeatures features_of_region(const FeatureField& field, std::span<const ui
   FeatureSums s;
   const auto [X, Y, Z] = field.dims;
   for (int64_t z = 0; z < Z; ++z)
-    for (int64_t y = 0; y < Y; ++y)
-      for (int64_t x = 0; x < X; ++x)
-        if (region[size_t((z * Y + y) * X + x)]) field.accumulate(x, y, z, s);
+    for (int64_t y = 0; y < Y; ++y) field.accumulate_row(0, X, y, z, s, region.data() + (z * Y + y) * X);
   return s.features();
 }
 
