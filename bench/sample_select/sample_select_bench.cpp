@@ -5,7 +5,8 @@
 // timed apart (the bake does it once per sample volume).
 // --png DIR writes, per object, the volume's slice through the box centre (z), the region in red
 // and the box outline in green, to look at what was chosen.
-// Usage: sample_select_bench [RECIPE.json ...] [--cube N] [--png DIR]   (default: samples/brain/brain.json)
+// Usage: sample_select_bench [RECIPE.json ...] [--cube N] [--png DIR]
+// Default: samples/brain/brain.json, tests/pipeline/cortex16.json, bench/sample_select/engine16.json.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -195,7 +196,10 @@ int main(int argc, char** argv) {
     else
       recipes.push_back(argv[i]);
   }
-  if (recipes.empty()) recipes.push_back(std::string(LIMNER_SOURCE_DIR) + "/samples/brain/brain.json");
+  if (recipes.empty())
+    for (const char* r :
+         {"/samples/brain/brain.json", "/tests/pipeline/cortex16.json", "/bench/sample_select/engine16.json"})
+      recipes.push_back(std::string(LIMNER_SOURCE_DIR) + r);
   int rc = 0;
   for (const auto& r : recipes) rc |= run(r, cube);
   return rc;
