@@ -91,7 +91,9 @@ struct SampleSearch {
   int64_t cube_size = 16;                         // C: boxes have every side >= 2C; sides 4C, 3C, 2C
   double inside_weight = 0.5, near_weight = 0.5;  // score terms for leaving the object's tissue
   double first_pass_inside = 0.9;                 // pass 1 takes only boxes at least this much inside
-  double size_tolerance = 0.05;  // the largest box within this (times max(1, best)) of the best score wins
+  // The largest box within this (times max(1, best)) of the pass's best score wins: more room
+  // for size inside the region (pass 1), less where size would pull the box off the object.
+  double size_tolerance_inside = 0.15, size_tolerance = 0.05;
 };
 struct SampleChoice {
   Box box;

@@ -135,7 +135,9 @@ std::vector<int64_t> origins(int64_t cells, int64_t size, int64_t stride) {
 }
 
 // The worst score that still competes with `best` on size.
-double tolerated(double best, const SampleSearch& o) { return best + o.size_tolerance * std::max(1.0, best); }
+double tolerated(double best, const SampleSearch& o, int pass) {
+  return best + (pass == 1 ? o.size_tolerance_inside : o.size_tolerance) * std::max(1.0, best);
+}
 
 }  // namespace
 
@@ -205,19 +207,19 @@ SampleChoice search_sample(const VolumeCells& vc, std::span<const uint8_t> regio
             s.inside = r[0] / voxels, s.near = r[1] / voxels;
             if (pass == 1 && s.inside < options.first_pass_inside) continue;
             const double leave = options.inside_weight * (1 - s.inside) + options.near_weight * (1 - s.near);
-            if (leave > tolerated(best, options)) continue;  // a lower bound of the score
+            if (leave > tolerated(best, options, pass)) continue;  // a lower bound of the score
             s.distance = feature_distance(vc.box_sums(c0, c1).features(), target);
             s.score = s.distance + leave;
             s.pass = pass;
             ++choice.candidates;
-            if (s.score > tolerated(best, options)) continue;
+            if (s.score > tolerated(best, options, pass)) continue;
             best = std::min(best, s.score);
             kept.push_back(s);
           }
     }
     const int64_t scored = choice.candidates;
     for (const SampleChoice& s : kept) {
-      if (s.score > tolerated(best, options)) continue;
+      if (s.score > tolerated(best, options, pass)) continue;
       const int64_t v = s.box.voxel_count(), cv = choice.box.voxel_count();
       if (v > cv || (v == cv && s.score < choice.score)) choice = s;
     }
