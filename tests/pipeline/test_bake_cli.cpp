@@ -106,6 +106,14 @@ TEST_F(BakeCli, BoxOutsideTheVolume) {
       "rgb.nii.gz");
 }
 
+TEST_F(BakeCli, SampleLabelThatIsAbsent) {
+  EXPECT_EQ(bake(R"({"label": 7})"), 1);
+  expect_refused("objects[0] (a).sample.label: label 7 is absent from lab.nii.gz", "lab.nii.gz");
+  EXPECT_EQ(bake(R"({"volume": "other.nii.gz", "label": 1})"),
+            1);  // the recipe's labels are not on other.nii.gz
+  expect_refused("objects[0] (a).sample.label: other.nii.gz has no labels here", "other.nii.gz");
+}
+
 TEST_F(BakeCli, VolumeSmallerThanTwoCubes) {
   EXPECT_EQ(bake(R"("auto")", 16), 1);
   expect_refused(

@@ -50,6 +50,13 @@ const Volume& sample_volume_of(const Recipe& recipe, size_t index, const Inputs&
   return o.sample.volume.empty() ? in.volume : in.other_volumes.at(o.sample.volume);
 }
 
+// The labels on the sample volume's grid: the sample's own, or the recipe's for the pack volume.
+const LabelVolume* sample_labels(const Recipe& recipe, size_t index, const Inputs& in) {
+  const ObjectSpec& o = recipe.objects[index];
+  if (!o.sample.labels.empty()) return &in.other_labels.at(o.sample.labels);
+  return o.sample.volume.empty() && !recipe.labels.empty() ? &in.labels : nullptr;
+}
+
 // What the sample of object `index` needs of its volume: a given box inside it, and every side
 // at least two cubes (the only refusal left for `auto`).
 Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
@@ -62,6 +69,17 @@ Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
   const std::string dims = std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
   const int64_t C = o.cube_size;
   const std::string tag = object_tag(recipe, index);
+  if (o.sample.kind == SampleSpec::Kind::label) {
+    const LabelVolume* labels = sample_labels(recipe, index, in);
+    if (!labels)
+      return make_error(Errc::bad_input, tag + ".sample.label: " + file +
+                                             " has no labels here; give \"labels\" beside \"volume\"");
+    if (std::find(labels->labels.begin(), labels->labels.end(), o.sample.label) == labels->labels.end())
+      return make_error(
+          Errc::bad_input,
+          tag + ".sample.label: label " + std::to_string(o.sample.label) + " is absent from " +
+              fs::path(o.sample.labels.empty() ? recipe.labels : o.sample.labels).filename().string());
+  }
   if (o.sample.kind == SampleSpec::Kind::box) {
     const Box& b = o.sample.box;
     for (size_t a = 0; a < 3; ++a)
@@ -202,9 +220,7 @@ std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inp
   const ObjectSpec& o = recipe.objects[index];
   std::vector<uint8_t> region(size_t(sv.grid.voxel_count()), 0);  // voxels, not floats (RGB has 3 per voxel)
   const bool own_volume = o.sample.volume.empty();
-  const LabelVolume* labels = !o.sample.labels.empty() ? &in.other_labels.at(o.sample.labels)
-                              : own_volume && !recipe.labels.empty() ? &in.labels
-                                                                     : nullptr;
+  const LabelVolume* labels = sample_labels(recipe, index, in);
   if (o.sample.kind == SampleSpec::Kind::label) {
     for (size_t v = 0; v < region.size(); ++v) region[v] = labels && labels->labels[v] == o.sample.label;
   } else if (o.by_value_range && sv.channels == 1) {
