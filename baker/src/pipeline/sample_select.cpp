@@ -139,6 +139,58 @@ double tolerated(double best, const SampleSearch& o, int pass) {
   return best + (pass == 1 ? o.size_tolerance_inside : o.size_tolerance) * std::max(1.0, best);
 }
 
+// Box [c0, c1) of cells in voxels, with its inside and near fractions.
+SampleChoice candidate(const VolumeCells& vc, const std::vector<double>& reg, const Cells& c0,
+                       const Cells& c1) {
+  SampleChoice s;
+  for (size_t a = 0; a < 3; ++a) {
+    s.box.origin[a] = c0[a] * vc.step;
+    s.box.size[a] = cell_span(c0[a], c1[a], vc.step, vc.field.dims[a]);
+  }
+  double r[2];
+  table_sum(reg, vc.cells, 2, c0, c1, r);
+  const double voxels = double(s.box.voxel_count());
+  s.inside = r[0] / voxels, s.near = r[1] / voxels;
+  return s;
+}
+
+// The pass's winner (size 0 if no box qualifies): the largest box within the tolerance of the
+// pass's best score. Pass 1 takes only boxes mostly inside the region.
+SampleChoice best_of_pass(const VolumeCells& vc, const std::vector<double>& reg,
+                          const TextureFeatures& target, const SampleSearch& o, int pass, int64_t& scored) {
+  const int64_t C = o.cube_size, stride = std::max<int64_t>(1, (C + vc.step) / (2 * vc.step));
+  std::vector<SampleChoice> kept;  // those that can still come within the size tolerance
+  double best = 1e300;
+  for (const Cells& shape : box_shapes(vc, C)) {
+    const auto ox = origins(vc.cells[0], shape[0], stride), oy = origins(vc.cells[1], shape[1], stride),
+               oz = origins(vc.cells[2], shape[2], stride);
+    for (int64_t k : oz)
+      for (int64_t j : oy)
+        for (int64_t i : ox) {
+          const Cells c0{i, j, k}, c1{i + shape[0], j + shape[1], k + shape[2]};
+          SampleChoice s = candidate(vc, reg, c0, c1);
+          if (s.box.size[0] < 2 * C || s.box.size[1] < 2 * C || s.box.size[2] < 2 * C) continue;
+          if (pass == 1 && s.inside < o.first_pass_inside) continue;
+          const double leave = o.inside_weight * (1 - s.inside) + o.near_weight * (1 - s.near);
+          if (leave > tolerated(best, o, pass)) continue;  // a lower bound of the score
+          s.distance = feature_distance(vc.box_sums(c0, c1).features(), target);
+          s.score = s.distance + leave;
+          s.pass = pass;
+          ++scored;
+          if (s.score > tolerated(best, o, pass)) continue;
+          best = std::min(best, s.score);
+          kept.push_back(s);
+        }
+  }
+  SampleChoice choice;
+  for (const SampleChoice& s : kept) {
+    if (s.score > tolerated(best, o, pass)) continue;
+    const int64_t v = s.box.voxel_count(), cv = choice.box.voxel_count();
+    if (v > cv || (v == cv && s.score < choice.score)) choice = s;
+  }
+  return choice;
+}
+
 }  // namespace
 
 VolumeCells build_volume_cells(FeatureField field, int64_t step) {
@@ -175,56 +227,14 @@ FeatureSums VolumeCells::box_sums(std::array<int64_t, 3> c0, std::array<int64_t,
 
 SampleChoice search_sample(const VolumeCells& vc, std::span<const uint8_t> region,
                            const TextureFeatures& target, const SampleSearch& options) {
-  SampleChoice none;
-  const int64_t C = options.cube_size;
-  const auto& dims = vc.field.dims;
   for (size_t a = 0; a < 3; ++a)
-    if (dims[a] < 2 * C) return none;
-  const std::vector<double> reg = region_table(vc, region, (C + vc.step - 1) / vc.step);
-  const int64_t stride = std::max<int64_t>(1, (C + vc.step) / (2 * vc.step));
-
+    if (vc.field.dims[a] < 2 * options.cube_size) return SampleChoice{};
+  const std::vector<double> reg = region_table(vc, region, (options.cube_size + vc.step - 1) / vc.step);
   // Pass 1: the boxes mostly inside the region. Pass 2, only if there are none: all boxes.
-  SampleChoice choice;
-  for (int pass = 1; pass <= 2 && choice.box.voxel_count() == 0; ++pass) {
-    std::vector<SampleChoice> kept;  // those that can still come within the size tolerance
-    double best = 1e300;
-    for (const Cells& shape : box_shapes(vc, C)) {
-      const auto ox = origins(vc.cells[0], shape[0], stride), oy = origins(vc.cells[1], shape[1], stride),
-                 oz = origins(vc.cells[2], shape[2], stride);
-      for (int64_t k : oz)
-        for (int64_t j : oy)
-          for (int64_t i : ox) {
-            const Cells c0{i, j, k}, c1{i + shape[0], j + shape[1], k + shape[2]};
-            SampleChoice s;
-            for (size_t a = 0; a < 3; ++a) {
-              s.box.origin[a] = c0[a] * vc.step;
-              s.box.size[a] = cell_span(c0[a], c1[a], vc.step, dims[a]);
-            }
-            if (s.box.size[0] < 2 * C || s.box.size[1] < 2 * C || s.box.size[2] < 2 * C) continue;
-            double r[2];
-            table_sum(reg, vc.cells, 2, c0, c1, r);
-            const double voxels = double(s.box.voxel_count());
-            s.inside = r[0] / voxels, s.near = r[1] / voxels;
-            if (pass == 1 && s.inside < options.first_pass_inside) continue;
-            const double leave = options.inside_weight * (1 - s.inside) + options.near_weight * (1 - s.near);
-            if (leave > tolerated(best, options, pass)) continue;  // a lower bound of the score
-            s.distance = feature_distance(vc.box_sums(c0, c1).features(), target);
-            s.score = s.distance + leave;
-            s.pass = pass;
-            ++choice.candidates;
-            if (s.score > tolerated(best, options, pass)) continue;
-            best = std::min(best, s.score);
-            kept.push_back(s);
-          }
-    }
-    const int64_t scored = choice.candidates;
-    for (const SampleChoice& s : kept) {
-      if (s.score > tolerated(best, options, pass)) continue;
-      const int64_t v = s.box.voxel_count(), cv = choice.box.voxel_count();
-      if (v > cv || (v == cv && s.score < choice.score)) choice = s;
-    }
-    choice.candidates = scored;
-  }
+  int64_t scored = 0;
+  SampleChoice choice = best_of_pass(vc, reg, target, options, 1, scored);
+  if (choice.box.voxel_count() == 0) choice = best_of_pass(vc, reg, target, options, 2, scored);
+  choice.candidates = scored;
   return choice;
 }
 
