@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "limner/cubes.h"
+#include "limner/pack.h"
 #include "limner/pack_format.h"
 #include "limner/pipeline.h"
 #include "limner/recipe.h"
