@@ -33,7 +33,8 @@ uniform int u_has_value_objects;
 uniform ivec3 u_tiling_dims;
 uniform vec3 u_inv_atlas_dims;
 uniform float u_slot_size;
-uniform float u_atlas_gutter;    // 1: each slot holds its cube with the tiling neighbours' texels around it
+uniform float u_atlas_gutter;    // texels of the tiling neighbours' texels around each cube in its slot (0 or 1)
+uniform int u_cube_clamp;        // 1: stay half a texel inside each cube (packs without a gutter; comparisons)
 uniform int u_layers_per_set;
 uniform vec2 u_tf_scale_bias;    // value -> table coordinate (texel centres)
 uniform vec2 u_grad_scale_bias;  // gradient magnitude -> table coordinate
@@ -109,8 +110,8 @@ vec3 cube_colour(vec3 p, ObjectGpu ob) {
   ivec3 cell = clamp(ivec3(floor(q)), ivec3(0), u_tiling_dims - 1);
   int cube = int(texelFetch(u_tiling, cell, 0).r);
   float c = ob.extra.z;
-  vec3 local = u_atlas_gutter > 0.5 ? clamp(q - vec3(cell), vec3(0.0), vec3(1.0)) * c + u_atlas_gutter
-                                    : clamp(fract(q) * c, vec3(0.5), vec3(c - 0.5));
+  vec3 f = clamp(q - vec3(cell), vec3(0.0), vec3(1.0)) * c;
+  vec3 local = (u_cube_clamp != 0 ? clamp(f, vec3(0.5), vec3(c - 0.5)) : f) + u_atlas_gutter;
   int layer = ob.info.y * u_layers_per_set + cube / 16;
   vec3 origin = vec3(float(cube % 4), float((cube / 4) % 4), float(layer)) * u_slot_size;
   return texture(u_atlas, (origin + local) * u_inv_atlas_dims).rgb;

@@ -355,6 +355,7 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
   else glUniform3f(p.uniform("u_inv_atlas_dims"), 1, 1, 1);
   glUniform1f(p.uniform("u_slot_size"), float(s.slot_size));
   glUniform1f(p.uniform("u_atlas_gutter"), float(s.atlas_gutter));
+  glUniform1i(p.uniform("u_cube_clamp"), s.atlas_gutter == 0 || (flags_ & LIMNER_RENDERER_CLAMP_CUBES) ? 1 : 0);
   glUniform1i(p.uniform("u_layers_per_set"), GLint(s.layers_per_set));
   const float N = float(s.tf_entries), G = float(s.tf_gradient_bins);
   glUniform2f(p.uniform("u_tf_scale_bias"), (N - 1) / N, 0.5f / N);

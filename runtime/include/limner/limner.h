@@ -90,7 +90,10 @@ enum {
   LIMNER_RENDERER_NEAREST_OBJECTS = 1u << 2,
   /* for measurements: slice mode writes the object at each pixel (index + 1, 0 none) into red
    * as value / 255, green and blue 0 */
-  LIMNER_RENDERER_OBJECT_IDS = 1u << 3
+  LIMNER_RENDERER_OBJECT_IDS = 1u << 3,
+  /* for comparisons: the 1.0 cube lookup, half a texel inside each cube, even where the atlas
+   * has gutters (which let filtering cross cube faces as the tiling does) */
+  LIMNER_RENDERER_CLAMP_CUBES = 1u << 4
 };
 
 typedef struct limner_renderer_options {
