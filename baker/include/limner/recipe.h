@@ -65,6 +65,8 @@ struct RecipeSettings {
   float threshold = 0.05f;            // colour cluster fit threshold, in (0,1)
   int max_clusters = 6;               // colour clusters per fit, 1..12 (bake time grows fast with it)
   int example_pixels = 65536;         // examples are subsampled to at most this many pixels (shrink_example)
+  int colours = 2;                    // Wang cube colours per axis of every set and the shared tiling:
+                                      // 2 (16 cubes, the paper's minimum) .. 4; 3 (81) repeats less
   pack::Codec compression = pack::kCodecZstd;
 };
 

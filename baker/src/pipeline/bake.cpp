@@ -115,17 +115,17 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
         return make_error(Errc::not_found, object_tag(recipe, i) + ".cubes_from: " + o.cubes_from_pack +
                                                " has no object \"" + o.cubes_from_name + "\" with cubes (it has: " + names + ")");
       }
-      if (src->second.cubes.colours != 2)
+      if (src->second.cubes.colours != recipe.settings.colours)
         return make_error(Errc::bad_input, object_tag(recipe, i) + ".cubes_from: \"" + o.cubes_from_name + "\" has " +
-                                               std::to_string(src->second.cubes.colours) +
-                                               " colours per axis; a pack shares one 16-cube (2-colour) tiling");
+                                               std::to_string(src->second.cubes.colours) + " colours per axis; this pack's " +
+                                               "tiling (settings.colours) has " + std::to_string(recipe.settings.colours));
       w.cubes = src->second.cubes;
       w.report.source = "cubes_from";
       continue;
     }
     auto old = previous.find(o.name);
     if (old != previous.end() && (old->second.params.flags & pack::kObjectHasCubes) &&
-        old->second.params.input_hash == w.report.input_hash && old->second.cubes.colours == 2) {
+        old->second.params.input_hash == w.report.input_hash && old->second.cubes.colours == recipe.settings.colours) {
       w.cubes = old->second.cubes;
       w.report.source = "reused";
       continue;
@@ -180,7 +180,8 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
   std::array<uint32_t, 3> tdims{};
   for (size_t a = 0; a < 3; ++a) tdims[a] = uint32_t(std::ceil(double(dims[a]) / double(min_scale)));
   const uint64_t tiling_seed = derive_seed(recipe.settings.seed, 0x7111);
-  auto tiling = make_tiling(tdims, 2, tiling_seed);
+  const int colours = recipe.settings.colours;
+  auto tiling = make_tiling(tdims, uint32_t(colours), tiling_seed);
   if (!tiling.ok()) return tiling.error();
   std::vector<uint8_t> tile_bytes(tiling->cells.begin(), tiling->cells.end());
 
@@ -252,7 +253,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     SectionShape s;
     s.element_type = pack::kElemU8, s.rank = 3;
     for (size_t a = 0; a < 3; ++a) s.dims[a] = tdims[a], s.spacing[a] = spacing[a] * min_scale;
-    s.params[pack::kTilingColours] = 2;
+    s.params[pack::kTilingColours] = uint32_t(colours);
     s.params[pack::kTilingSeed] = uint32_t(tiling_seed);
     if (auto st = add(pack::kKindTiling, s, std::as_bytes(std::span(tile_bytes)), codec); !st.ok()) return st.error();
   }
@@ -260,14 +261,14 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     std::vector<const detail::CubeBlock*> blocks;
     for (const ObjectWork& w : work) blocks.push_back(&w.cubes);
     std::array<uint32_t, 3> adims{};
-    const std::vector<uint8_t> atlas = detail::assemble_atlas(blocks, slot, 2, kGutter, adims);
+    const std::vector<uint8_t> atlas = detail::assemble_atlas(blocks, slot, colours, kGutter, adims);
     SectionShape s;
     s.element_type = pack::kElemU8, s.channels = 4, s.rank = 3;
     for (size_t a = 0; a < 3; ++a) s.dims[a] = adims[a];
     s.params[pack::kAtlasSlotSize] = uint32_t(slot);
     s.params[pack::kAtlasSetCount] = uint32_t(n);
-    s.params[pack::kAtlasColours] = 2;
-    s.params[pack::kAtlasLayersPerSet] = pack::atlas_layers(2);
+    s.params[pack::kAtlasColours] = uint32_t(colours);
+    s.params[pack::kAtlasLayersPerSet] = pack::atlas_layers(uint32_t(colours));
     s.params[pack::kAtlasGutter] = uint32_t(kGutter);
     for (const ObjectWork& w : work) report.atlas_bytes += w.cubes.rgba.size();
     if (auto st = add(pack::kKindAtlas, s, std::as_bytes(std::span(atlas)), codec); !st.ok()) return st.error();
@@ -321,7 +322,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
   grid["affine"] = in.volume.grid.affine;
   grid["stored_type"] = voxel_type_name(in.volume.stored_type);
   meta["volume"] = grid;
-  meta["tiling"] = {{"dims", tdims}, {"colours", 2}, {"seed", tiling_seed}, {"cell_voxels", min_scale}};
+  meta["tiling"] = {{"dims", tdims}, {"colours", colours}, {"seed", tiling_seed}, {"cell_voxels", min_scale}};
   json objs = json::array();
   for (size_t i = 0; i < n; ++i) {
     const ObjectSpec& o = recipe.objects[i];

@@ -374,6 +374,7 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   t = Clock::now();
   CubeSynthesisOptions co;
   co.cube_size = int(C);
+  co.colours = recipe.settings.colours;
   co.seed = derive_seed(recipe.settings.seed, xxhash64(o.name.data(), o.name.size()));
   auto mode = parse_edge_mode(recipe.settings.edges);
   if (!mode.ok()) return mode.error();

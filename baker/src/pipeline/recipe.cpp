@@ -244,7 +244,9 @@ void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec
 
 void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
   if (!v.is_object()) return c.problem("settings", "expected an object");
-  c.known_keys(v, "settings", {"seed", "edges", "threshold", "compression", "max_clusters", "example_pixels"});
+  c.known_keys(v, "settings", {"seed", "edges", "threshold", "compression", "max_clusters", "example_pixels", "colours"});
+  int64_t colours = 0;
+  if (v.contains("colours") && c.integer(v["colours"], "settings.colours", 2, 4, colours)) s.colours = int(colours);
   int64_t count = 0;
   if (v.contains("max_clusters") && c.integer(v["max_clusters"], "settings.max_clusters", 1, 12, count))
     s.max_clusters = int(count);
@@ -317,6 +319,7 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
   }
   json settings = {{"seed", r.settings.seed}, {"edges", r.settings.edges}, {"threshold", r.settings.threshold},
                    {"max_clusters", r.settings.max_clusters}, {"example_pixels", r.settings.example_pixels},
+                   {"colours", r.settings.colours},
                    {"compression", r.settings.compression == pack::kCodecZstd ? "zstd" : "none"}};
   r.settings_json = settings.dump();
   r.canonical_json = root.dump();
