@@ -60,14 +60,15 @@ bool render(limner_pack* pack, limner_headless* headless, uint32_t flags, uint32
 }
 
 // Energy per phase of period P along x (axis 0) or y (axis 1), accumulated over slices.
-void accumulate(const Slice& s, int axis, int period, std::vector<double>& sum, std::vector<double>& count) {
+// Only pairs inside object `only` (index + 1) when it is not 0.
+void accumulate(const Slice& s, int axis, int period, std::vector<double>& sum, std::vector<double>& count, int only = 0) {
   sum.resize(size_t(period), 0.0);
   count.resize(size_t(period), 0.0);
   for (int y = 0; y + (axis == 1) < s.h; ++y)
     for (int x = 0; x + (axis == 0) < s.w; ++x) {
       const size_t a = (size_t(y) * size_t(s.w) + size_t(x)) * 4;
       const size_t b = axis == 0 ? a + 4 : a + size_t(s.w) * 4;
-      if (s.ids[a] == 0 || s.ids[a] != s.ids[b]) continue;
+      if (s.ids[a] == 0 || s.ids[a] != s.ids[b] || (only && s.ids[a] != only)) continue;
       double e = 0;
       for (int c = 0; c < 3; ++c) e += (double(s.rgba[a + size_t(c)]) - s.rgba[b + size_t(c)]) * (double(s.rgba[a + size_t(c)]) - s.rgba[b + size_t(c)]);
       const int phase = ((axis == 0 ? x : y) + 1) % period;
@@ -76,11 +77,13 @@ void accumulate(const Slice& s, int axis, int period, std::vector<double>& sum, 
     }
 }
 
-// Energy at `phase` over the median energy of all phases.
-double score(const std::vector<double>& sum, const std::vector<double>& count, int phase) {
+// Energy at `phase` over the median energy of all phases (every `step`-th phase from `phase`
+// when step > 1: e.g. the other voxel boundaries, to keep the voxel grid out of a cube score).
+double score(const std::vector<double>& sum, const std::vector<double>& count, int phase, int step = 1) {
   std::vector<double> e;
   for (size_t i = 0; i < sum.size(); ++i) e.push_back(count[i] > 0 ? sum[i] / count[i] : 0.0);
-  std::vector<double> sorted = e;
+  std::vector<double> sorted;
+  for (size_t i = size_t(phase) % size_t(step); i < e.size(); i += size_t(step)) sorted.push_back(e[i]);
   std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
   const double median = sorted[sorted.size() / 2];
   return median > 0 ? e[size_t(phase) % e.size()] / median : 0.0;
@@ -114,16 +117,17 @@ bool bench_pack(const std::string& path, limner_headless* headless) {
   const int cube_period = scale * kPixelsPerVoxel;
   // Unrelated periods: between 1.2 and 1.8 cube periods (away from its multiples) and coprime with
   // it and with the voxel (a shared factor would pick up part of the lattice or the voxel grid).
-  std::vector<int> periods = {cube_period};
-  for (int p = cube_period * 6 / 5 + 1; int(periods.size()) < 4; p += std::max(3, cube_period / 5)) {
+  std::vector<int> periods = {cube_period, kPixelsPerVoxel};
+  for (int p = cube_period * 6 / 5 + 1; int(periods.size()) < 5; p += std::max(3, cube_period / 5)) {
     int a = p, b = cube_period * kPixelsPerVoxel;
     while (b) std::swap(a %= b, b);
     if (a == 1) periods.push_back(p);
   }
   std::printf("%s (%u x %u x %u): axial slices z = 35%%, 50%%, 65%% at %d px per voxel, cube period %d px\n",
               path.c_str(), vi.dims[0], vi.dims[1], vi.dims[2], kPixelsPerVoxel, cube_period);
-  std::printf("| lookup | axis | cube period %d px | unrelated %d px | %d px | %d px |\n|---|---|---:|---:|---:|---:|\n",
-              periods[0], periods[1], periods[2], periods[3]);
+  std::printf("| lookup | axis | cube period %d px | same, over the other voxel boundaries | voxel period %d px | unrelated %d px | %d px | %d px |\n"
+              "|---|---|---:|---:|---:|---:|---:|---:|\n",
+              periods[0], periods[1], periods[2], periods[3], periods[4]);
   const uint32_t flags[2] = {0u, uint32_t(LIMNER_RENDERER_CLAMP_CUBES)};
   const char* names[2] = {"pack (gutter)", "1.0 (clamp inside cubes)"};
   bool good = true;
@@ -136,12 +140,30 @@ bool bench_pack(const std::string& path, limner_headless* headless) {
     }
     for (int axis = 0; axis < 2 && good; ++axis) {
       std::printf("| %s | %c |", names[f], axis == 0 ? 'x' : 'y');
-      for (int p : periods) {
+      for (size_t i = 0; i < periods.size(); ++i) {
+        const int p = periods[i];
         std::vector<double> sum, count;
         for (const Slice& s : slices) accumulate(s, axis, p, sum, count);
         // Image rows run from the top: voxel row y = 0 is the image's last row, so the cube
         // boundaries fall at phase h mod P along y (and 0 along x).
-        std::printf(" %.2f |", score(sum, count, axis == 0 ? 0 : slices[0].h % p));
+        const int phase = axis == 0 ? 0 : slices[0].h % p;
+        std::printf(" %.2f |", score(sum, count, phase));
+        if (i == 0) std::printf(" %.2f |", score(sum, count, phase, kPixelsPerVoxel));
+      }
+      std::printf("\n");
+    }
+    if (f == 0 && good) {  // per object, at the cube period: where a remaining lattice comes from
+      std::printf("per object, cube period over the other voxel boundaries (x / y):");
+      for (uint32_t o = 0; o < limner_pack_object_count(pack); ++o) {
+        double sc[2];
+        for (int axis = 0; axis < 2; ++axis) {
+          std::vector<double> sum, count;
+          for (const Slice& s : slices) accumulate(s, axis, cube_period, sum, count, int(o + 1));
+          sc[axis] = score(sum, count, axis == 0 ? 0 : slices[0].h % cube_period, kPixelsPerVoxel);
+        }
+        limner_object_info info{};
+        limner_pack_object_info(pack, o, &info);
+        std::printf(" %s %.2f / %.2f;", info.name, sc[0], sc[1]);
       }
       std::printf("\n");
     }
@@ -159,6 +181,8 @@ int main(int argc, char** argv) {
   limner_headless* headless = nullptr;
   if (!ok(limner_headless_create(64, 64, &headless), "headless context")) return 1;
   std::printf("lattice_bench on %s; target: cube period score <= 1.10\n", limner_headless_description(headless));
+  std::printf("(a period that is a multiple of the voxel also sees the voxel grid, whatever the cubes do: the second\n"
+              " column compares the cube boundaries with the other voxel boundaries only)\n");
   int failed = 0;
   for (const auto& p : packs) failed += !bench_pack(p, headless);
   limner_headless_destroy(headless);

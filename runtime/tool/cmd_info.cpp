@@ -69,6 +69,7 @@ std::string dump(const json& j, int indent = 2) { return j.dump(indent, ' ', fal
 json features_json(uint64_t bits) {
   json names = json::array();
   if (bits & pack::kFeatureZstd) names.push_back("zstd");
+  if (bits & pack::kFeatureAtlasGutter) names.push_back("atlas-gutter");
   if (uint64_t rest = bits & ~pack::kKnownFeatures) names.push_back("0x" + hex64(rest));
   return names;
 }
@@ -148,6 +149,7 @@ Result<json> describe(const PackReader& reader) {
                     {"sets", atlas->params[pack::kAtlasSetCount]},
                     {"colours", atlas->params[pack::kAtlasColours]},
                     {"layers_per_set", atlas->params[pack::kAtlasLayersPerSet]},
+                    {"gutter", atlas->params[pack::kAtlasGutter]},
                     {"dims", {atlas->dims[0], atlas->dims[1], atlas->dims[2]}}};
     colours = atlas->params[pack::kAtlasColours];
   }
@@ -228,8 +230,9 @@ void print_human(const json& d) {
   }
   if (d.contains("atlas")) {
     const auto& a = d["atlas"];
-    std::printf("\natlas: slot size %s, %s sets, %s colours per axis, %s layers per set\n", a["slot_size"].dump().c_str(),
-                a["sets"].dump().c_str(), a["colours"].dump().c_str(), a["layers_per_set"].dump().c_str());
+    std::printf("\natlas: slot size %s, %s sets, %s colours per axis, %s layers per set, gutter %s\n",
+                a["slot_size"].dump().c_str(), a["sets"].dump().c_str(), a["colours"].dump().c_str(),
+                a["layers_per_set"].dump().c_str(), a["gutter"].dump().c_str());
   }
   if (d.contains("tiling")) {
     const auto& t = d["tiling"];

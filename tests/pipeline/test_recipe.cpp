@@ -138,3 +138,22 @@ TEST_F(RecipeTest, InvalidJsonSaysSo) {
 
 }  // namespace
 }  // namespace limner
+
+namespace limner {
+namespace {
+
+TEST_F(RecipeTest, ColoursPerAxisAreTwoToFourAndPartOfTheSettingsHash) {
+  const std::string body = R"("volume": "vol.nii.gz", "labels": "lab.nii.gz", "objects": [{"name": "a", "label": 1}])";
+  auto two = parse("{" + body + "}");
+  ASSERT_TRUE(two.ok()) << two.error().message;
+  EXPECT_EQ(two->settings.colours, 2);
+  auto three = parse(R"({"settings": {"colours": 3}, )" + body + "}");
+  ASSERT_TRUE(three.ok()) << three.error().message;
+  EXPECT_EQ(three->settings.colours, 3);
+  EXPECT_NE(two->settings_json, three->settings_json);  // a rebake with other colours rebuilds the cubes
+  expect_error(R"({"settings": {"colours": 5}, )" + body + "}", "settings.colours");
+  expect_error(R"({"settings": {"colours": 1}, )" + body + "}", "settings.colours");
+}
+
+}  // namespace
+}  // namespace limner

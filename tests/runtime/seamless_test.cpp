@@ -14,7 +14,13 @@
 namespace limner::test {
 namespace {
 
-constexpr int kN = 48, kC = 8;  // 48^3 volume, cubes of 8^3 at one texel per voxel
+constexpr int kN = 48;  // 48^3 volume
+
+// Cubes of C^3 texels drawn at r voxels per cube: C / r texels per voxel.
+struct Scale {
+  int C, r;
+  int texels() const { return kN * C / r; }  // the composed texture's edge
+};
 
 template <class T>
 std::span<const std::byte> bytes(const std::vector<T>& v) {
@@ -26,8 +32,9 @@ struct Textured {
   Volume composed;  // the tiled texture at one texel per voxel, from the atlas' 8-bit texels
 };
 
-Textured textured_pack(const CubeSet& cubes, const Tiling& tiling, int gutter) {
+Textured textured_pack(const CubeSet& cubes, const Tiling& tiling, int gutter, Scale sc) {
   Textured t;
+  const int kC = sc.C;
   const CubeSet* sets[] = {&cubes};
   const int slot = kC + 2 * gutter;
   auto atlas = pack_atlas_rgba8(sets, slot, gutter);
@@ -35,7 +42,8 @@ Textured textured_pack(const CubeSet& cubes, const Tiling& tiling, int gutter) {
   const auto adims = atlas_dims(1, slot, 2);
   auto back = unpack_atlas_set(*atlas, adims, slot, 2, 0, kC, gutter);
   EXPECT_TRUE(back.ok());
-  auto composed = compose(*back, tiling, {kN, kN, kN}, float(kC));
+  const int64_t T = sc.texels();
+  auto composed = compose(*back, tiling, {T, T, T}, float(kC));
   EXPECT_TRUE(composed.ok());
   t.composed = std::move(*composed);
 
@@ -71,7 +79,7 @@ Textured textured_pack(const CubeSet& cubes, const Tiling& tiling, int gutter) {
   o.flags = pack::kObjectVisible | pack::kObjectHasCubes | pack::kObjectByValueRange;
   std::strncpy(o.name, "tissue", sizeof o.name - 1);
   o.value_min = 50, o.value_max = 150;
-  o.render_scale = float(kC);
+  o.render_scale = float(sc.r);
   o.ambient = 1, o.diffuse = 0;  // lighting off: the image is the lookup alone
   o.opacity = 1;
   o.cube_size = kC;
@@ -94,11 +102,12 @@ Textured textured_pack(const CubeSet& cubes, const Tiling& tiling, int gutter) {
 // GL-style trilinear sample of the composed texture at texel coordinates p (centres at +0.5),
 // clamped to the texture's border.
 void sample(const Volume& v, const double p[3], double out[3]) {
+  const int n = int(v.grid.dims[0]);
   int i0[3];
   double w[3];
   for (int a = 0; a < 3; ++a) {
-    const double c = std::clamp(p[a] - 0.5, 0.0, double(kN - 1));
-    i0[a] = std::min(int(c), kN - 2);
+    const double c = std::clamp(p[a] - 0.5, 0.0, double(n - 1));
+    i0[a] = std::min(int(c), n - 2);
     w[a] = c - i0[a];
   }
   for (int k = 0; k < 3; ++k) out[k] = 0;
@@ -109,7 +118,7 @@ void sample(const Volume& v, const double p[3], double out[3]) {
       const int bit = (corner >> a) & 1;
       weight *= bit ? w[a] : 1 - w[a];
       idx += size_t(i0[a] + bit) * stride;
-      stride *= kN;
+      stride *= size_t(n);
     }
     for (int k = 0; k < 3; ++k) out[k] += weight * v.data[idx * 3 + size_t(k)] * 255.0;
   }
@@ -121,7 +130,8 @@ struct Agreement {
 };
 
 // An axial slice at z = 20.3 (between texel centres), 4 px per voxel, against the reference.
-Agreement compare(const Textured& t) {
+Agreement compare(const Textured& t, Scale sc) {
+  const double texels_per_voxel = double(sc.C) / sc.r;
   const int size = 192;
   const double z = 20.3;
   const Image img = render_pack(t.pack, size, size, [&](limner_renderer* r) {
@@ -139,9 +149,10 @@ Agreement compare(const Textured& t) {
       const double p[3] = {24 + (2.0 * (x + 0.5) / size - 1) * 24, 24 + (1 - 2.0 * (y + 0.5) / size) * 24, z};
       // At the texture's own border the reference clamps while the gutter continues the texture
       // as a neighbour would: both are right, so the outer half texel is not compared.
-      if (std::min(p[0], p[1]) < 0.5 || std::max(p[0], p[1]) > kN - 0.5) continue;
+      const double tp[3] = {p[0] * texels_per_voxel, p[1] * texels_per_voxel, p[2] * texels_per_voxel};
+      if (std::min(tp[0], tp[1]) < 0.5 || std::max(tp[0], tp[1]) > sc.texels() - 0.5) continue;
       double ref[3];
-      sample(t.composed, p, ref);
+      sample(t.composed, tp, ref);
       const uint8_t* got = img.at(x, y);
       double worst = 0;
       for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(got[k] - ref[k]));
@@ -149,8 +160,8 @@ Agreement compare(const Textured& t) {
       a.within += worst <= 2.0;
       a.mean += worst;
       // Within half a texel of a cube face in x or y: where filtering crosses into the neighbour.
-      const double fx = std::fmod(p[0], kC), fy = std::fmod(p[1], kC);
-      if (std::min(fx, kC - fx) < 0.5 || std::min(fy, kC - fy) < 0.5) {
+      const double fx = std::fmod(tp[0], sc.C), fy = std::fmod(tp[1], sc.C);
+      if (std::min(fx, sc.C - fx) < 0.5 || std::min(fy, sc.C - fy) < 0.5) {
         a.mean_near_boundary += worst;
         ++near;
       }
@@ -160,26 +171,32 @@ Agreement compare(const Textured& t) {
   return a;
 }
 
-TEST(Seamless, SliceEqualsTheComposedTextureAcrossCubeBoundaries) {
-  const Volume sample = smooth_field(40, 3, 11, 0.9);
+void expect_seamless(Scale sc) {
+  const Volume sample = smooth_field(3 * sc.C, 3, 11, 0.9);
   CubeSynthesisOptions o;
-  o.cube_size = kC;
+  o.cube_size = sc.C;
   auto cubes = synthesize_cubes(sample, o);
   ASSERT_TRUE(cubes.ok()) << cubes.error().message;
-  auto tiling = make_tiling({6, 6, 6}, 2, 5);
+  const uint32_t cells = uint32_t(kN / sc.r);
+  auto tiling = make_tiling({cells, cells, cells}, 2, 5);
   ASSERT_TRUE(tiling.ok());
-  const Agreement with = compare(textured_pack(*cubes, *tiling, 1));
-  EXPECT_EQ(with.compared, 188 * 188);
+  const Agreement with = compare(textured_pack(*cubes, *tiling, 1, sc), sc);
+  EXPECT_GT(with.compared, 180 * 180);
   EXPECT_GE(with.within, with.compared * 99 / 100) << "pixels within 2/255: " << with.within << " of " << with.compared;
-  EXPECT_LT(with.mean, 0.6);
-  EXPECT_LT(with.mean_near_boundary, 0.8);
+  // llvmpipe filters with 8-bit weights: about 0.6/255 everywhere, and no more next to cube faces.
+  EXPECT_LT(with.mean, 0.8);
+  EXPECT_LT(with.mean_near_boundary, with.mean + 0.2);
   // Without the gutter (the 1.0 layout) the lookup stops half a texel short of every cube face.
-  const Agreement without = compare(textured_pack(*cubes, *tiling, 0));
-  std::printf("mean |GPU - reference| (1/255): %.3f overall, %.3f next to cube faces; without the gutter %.3f / %.3f\n",
-              with.mean, with.mean_near_boundary, without.mean, without.mean_near_boundary);
+  const Agreement without = compare(textured_pack(*cubes, *tiling, 0, sc), sc);
+  std::printf("C %d, %d voxels per cube: mean |GPU - reference| (1/255) %.3f overall, %.3f next to cube faces; "
+              "without the gutter %.3f / %.3f\n",
+              sc.C, sc.r, with.mean, with.mean_near_boundary, without.mean, without.mean_near_boundary);
   EXPECT_GT(without.mean_near_boundary, 3 * std::max(with.mean_near_boundary, 0.3))
       << "near cube faces: " << without.mean_near_boundary << " without the gutter, " << with.mean_near_boundary << " with";
 }
+
+TEST(Seamless, SliceEqualsTheComposedTextureAcrossCubeBoundaries) { expect_seamless({8, 8}); }
+TEST(Seamless, TwoTexelsPerVoxelToo) { expect_seamless({16, 8}); }
 
 }  // namespace
 }  // namespace limner::test
