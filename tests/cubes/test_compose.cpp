@@ -114,3 +114,53 @@ TEST(Atlas, PackUnpackRoundTrip) {
 
 }  // namespace
 }  // namespace limner
+
+namespace limner {
+namespace {
+
+// At any scale, compose samples the tiled texture trilinearly across cube faces, edges and
+// corners (as the runtime does through the atlas gutter), not clamped inside each cube.
+TEST(Compose, ScaledTextureFiltersAcrossCubeFaces) {
+  const Volume sample = test::smooth_field(40, 3, 8, 0.9);
+  CubeSynthesisOptions o;
+  o.cube_size = 8;
+  auto set = synthesize_cubes(sample, o);
+  ASSERT_TRUE(set.ok()) << set.error().message;
+  auto tiling = make_tiling({4, 4, 4}, 2, 9);
+  ASSERT_TRUE(tiling.ok());
+  auto exact = compose(*set, *tiling, {32, 32, 32}, 8.0f);  // one voxel per texel
+  auto scaled = compose(*set, *tiling, {80, 80, 80}, 20.0f);  // 2.5 voxels per texel
+  ASSERT_TRUE(exact.ok() && scaled.ok());
+  double worst = 0;
+  for (int64_t z = 0; z < 80; z += 3)
+    for (int64_t y = 0; y < 80; ++y)
+      for (int64_t x = 0; x < 80; ++x) {
+        const int64_t p[3] = {x, y, z};
+        int i0[3];
+        double w[3];
+        for (int a = 0; a < 3; ++a) {
+          const double t = std::clamp((double(p[a]) + 0.5) / 20.0 * 8.0 - 0.5, 0.0, 31.0);
+          i0[a] = std::min(int(t), 30);
+          w[a] = t - i0[a];
+        }
+        for (int k = 0; k < 3; ++k) {
+          double ref = 0;
+          for (int c = 0; c < 8; ++c) {
+            double weight = 1;
+            int64_t idx = 0, stride = 1;
+            for (int a = 0; a < 3; ++a) {
+              const int bit = (c >> a) & 1;
+              weight *= bit ? w[a] : 1 - w[a];
+              idx += (i0[a] + bit) * stride;
+              stride *= 32;
+            }
+            ref += weight * exact->data[size_t(idx) * 3 + size_t(k)];
+          }
+          worst = std::max(worst, std::fabs(ref - scaled->data[size_t((z * 80 + y) * 80 + x) * 3 + size_t(k)]));
+        }
+      }
+  EXPECT_LT(worst, 1e-4);
+}
+
+}  // namespace
+}  // namespace limner
