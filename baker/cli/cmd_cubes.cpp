@@ -179,7 +179,8 @@ int run_cubes(const CubesArgs& a) {
                    {"roughness", roughness},
                    {"base_overlap_max", rep.base_overlap_max},
                    {"rounds", rep.rounds},
-                   {"cubes_over_threshold", rep.cubes_over_threshold}};
+                   {"cubes_over_threshold", rep.cubes_over_threshold},
+                   {"error_threshold", rep.error_threshold}};
   nlohmann::json origins = nlohmann::json::array();
   for (const auto& org : rep.face_volume_origins) origins.push_back({org[0], org[1], org[2]});
   meta["face_volume_origins"] = origins;
@@ -294,7 +295,8 @@ void register_cubes(CLI::App& app, ExitCode& exit_code) {
     cmd->add_option("--reach-penalty", args->reach_penalty,
                     "cost per pasted voxel outside forced regions (x the sample's neighbour difference)")
         ->capture_default_str();
-    cmd->add_option("--threshold", args->threshold, "stop a cube once its normalised cut error is below this")
+    cmd->add_option("--threshold", args->threshold,
+                    "a cube is done once its cut error is at most this times the first round's median")
         ->capture_default_str();
     cmd->add_flag("--gradient-cost", args->gradient_cost, "divide the seam cost by the gradient magnitudes");
     cmd->add_flag("--no-fusion", args->no_fusion, "keep the cuts' seams as cut (no gradient-domain fusion)");

@@ -32,7 +32,8 @@ struct CubeSynthesisOptions {
   float sharpen = 0.0f;                  // unsharp-mask amount (0 = off); keeps each cube's mean
   int max_iterations = 4;                // synthesis rounds: cubes over the threshold get a new base block
   int block_candidates = 32;             // distinct random blocks compared per base block; the best is kept
-  float error_threshold = 1.6f;          // a cube is done once its normalised cut error is below this
+  float error_threshold = 1.1f;          // a cube is done once its cut error is at most this times the
+                                         // first round's median cut error
   bool gradient_normalised_cost = false; // Kwatra cost divided by the gradient magnitudes
   int colours = 2;                       // colours per axis (k); k^4 cubes
   float band_depth = 3.0f;               // deepest (voxels below the face layer) a face volume may reach
@@ -69,6 +70,7 @@ struct CubeReport {
   std::vector<double> cube_cut_error;     // per cube, normalised
   int rounds = 0;                         // synthesis rounds run (1 + rounds with cubes over the threshold)
   int cubes_over_threshold = 0;           // cubes whose best error stayed above the threshold
+  double error_threshold = 0;             // the threshold in cut-error units (options x first median)
   double base_overlap_max = 0;            // largest overlap (voxel fraction) of two cubes' base blocks
   std::vector<std::array<int64_t, 3>> base_block_origins;  // per cube
   std::vector<std::array<int64_t, 3>> face_volume_origins;  // axis-major: axis * k + colour

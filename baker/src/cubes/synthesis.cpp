@@ -57,7 +57,7 @@ struct CubesOutcome {
   std::vector<double> error;  // normalised, per cube
   std::vector<Origin> base;   // base block origin, per cube
   int attempts = 0, cuts = 0, rounds = 0, over_threshold = 0;
-  double mean_error = 0;
+  double mean_error = 0, threshold = 0;
 };
 
 // Base blocks for the cubes in `todo`, in order: the best match of a few distinct candidates.
@@ -116,9 +116,17 @@ CubesOutcome synthesize_all(const Volume& sample, const FaceVolumes& fv, const C
     out.attempts += int(todo.size());
     for (int c : cuts) out.cuts += c;
     ++out.rounds;
+    // The threshold is relative to the first round's median cut error: seams between unrelated
+    // blocks of a high-contrast CT cost several times those of an MRI, so an absolute one is
+    // either never reached or always; relative, it sends the outlier cubes back for new bases.
+    if (round == 0) {
+      std::vector<double> sorted = out.error;
+      std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+      out.threshold = double(o.error_threshold) * sorted[sorted.size() / 2];
+    }
     std::vector<int> next;
     for (int i : todo)
-      if (out.error[size_t(i)] >= double(o.error_threshold)) next.push_back(i);
+      if (out.error[size_t(i)] > out.threshold) next.push_back(i);
     todo = std::move(next);
   }
   out.over_threshold = int(todo.size());
@@ -244,6 +252,7 @@ Result<CubeSet> synthesize_cubes(const Volume& sample, const CubeSynthesisOption
   }
   rep.rounds = best.rounds;
   rep.cubes_over_threshold = best.over_threshold;
+  rep.error_threshold = best.threshold;
   rep.base_overlap_max = largest_base_overlap(best.base, C);
   rep.base_block_origins = best.base;
   rep.face_volume_origins = origins;
