@@ -3,6 +3,8 @@
 // stays a function of the source value (paper Eq. 2 and 3).
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -57,6 +59,8 @@ Image read(const std::string& path, bool alpha = false) {
 
 TEST(ShrinkExample, KeepsLabMeansAndSigmaOnRealImages) {
   const std::string data = LIMNER_SHARED_DATA;
+  if (!std::ifstream(data + "/colour/cptac_brca_he_wsi_1680x1547.png"))
+    GTEST_SKIP() << "the shared real data is not beside this checkout (" << data << ")";
   // The H&E slide restricted to its tissue (glass and padding out), as bench/color_transfer does.
   Image he = read(data + "/colour/cptac_brca_he_wsi_1680x1547.png");
   ASSERT_GT(he.width, 0);
