@@ -44,8 +44,8 @@ float scalar_at(vec3 p) {
   return texture(u_volume, p * u_inv_dims).r * u_value_scale_bias.x + u_value_scale_bias.y;
 }
 
+#if LIMNER_BOUNDARY
 uniform usampler3D u_boundary;    // BNDY: object index + 1, kBoundaryMixed (128) | margin 1..127
-uniform int u_has_boundary;
 
 // SPEC.md BNDY: of the objects at the 8 voxel centres around p, the one whose trilinearly
 // interpolated signed margin (+m at its own corners, -m at the others) is largest. One fetch
@@ -57,43 +57,50 @@ int boundary_object_at(vec3 p) {
   ivec3 hi = ivec3(u_dims) - 1;
   uvec2 first = texelFetch(u_boundary, clamp(base, ivec3(0), hi), 0).rg;
   if (first.g < 128u) return int(first.r);
-  int label[8];
-  float margin[8];
-  float weight[8];
+  // Corners 0..3 in the a-vectors, 4..7 in the b-vectors: labels and weight * margin. The
+  // interpolated signed margin of label l is 2 S(l) - sum(w m), S(l) = sum of w m over the
+  // corners holding l, so the winner is the label with the largest S(l).
+  ivec4 la, lb;
+  vec4 wa, wb;
   for (int c = 0; c < 8; ++c) {
     ivec3 corner = ivec3(c & 1, (c >> 1) & 1, c >> 2);
     uvec2 t = texelFetch(u_boundary, clamp(base + corner, ivec3(0), hi), 0).rg;
     vec3 w = mix(1.0 - f, f, vec3(corner));
-    label[c] = int(t.r);
-    margin[c] = float(t.g & 127u);
-    weight[c] = w.x * w.y * w.z;
+    float wm = w.x * w.y * w.z * float(t.g & 127u);
+    if (c < 4) {
+      la[c] = int(t.r);
+      wa[c] = wm;
+    } else {
+      lb[c - 4] = int(t.r);
+      wb[c - 4] = wm;
+    }
   }
-  int best = label[0];
-  float best_score = -1e30;
+  int best = la.x;
+  float best_score = -1.0;
   for (int i = 0; i < 8; ++i) {
-    bool seen = false;
-    for (int j = 0; j < i; ++j) seen = seen || label[j] == label[i];
-    if (seen) continue;
-    float score = 0.0;
-    for (int j = 0; j < 8; ++j) score += weight[j] * (label[j] == label[i] ? margin[j] : -margin[j]);
+    int l = i < 4 ? la[i] : lb[i - 4];
+    float score = dot(vec4(equal(la, ivec4(l))), wa) + dot(vec4(equal(lb, ivec4(l))), wb);
     if (score > best_score) {
       best_score = score;
-      best = label[i];
+      best = l;
     }
   }
   return best;
 }
+#endif
 
 // Object index + 1 at p (0 = none): the boundary field, else the mask's nearest voxel, else the
 // value range of unsegmented objects.
 int object_at(vec3 p, float value) {
   int o = 0;
-  if (u_has_boundary != 0) {
-    o = boundary_object_at(p);
-  } else if (u_has_labels != 0) {
+#if LIMNER_BOUNDARY
+  o = boundary_object_at(p);
+#else
+  if (u_has_labels != 0) {
     ivec3 voxel = clamp(ivec3(floor(p)), ivec3(0), ivec3(u_dims) - 1);
     o = int(texelFetch(u_labels, voxel, 0).r);
   }
+#endif
   if (o == 0 && u_has_value_objects != 0) {
     int n = clamp(int(value * 1024.0), 0, 1023);
     o = int(texelFetch(u_value_lut, ivec2(n, 0), 0).r);

@@ -215,7 +215,11 @@ Status Renderer::upload(const limner_renderer_options& options) {
   memory_.full_textures = uint64_t(sets.size()) * voxels * 4;
   if (auto st = gl_status("texture upload"); !st) return st;
 
-  const std::string defines = tf_2d() ? "#define LIMNER_TF_2D 1\n" : "#define LIMNER_TF_2D 0\n";
+  // The boundary-field lookup is compiled in only for packs that use it: on llvmpipe its mere
+  // presence behind a uniform branch made every frame of a pack without BNDY 1.3 to 1.6 times
+  // slower (bench/render, engine CT, same run).
+  const std::string defines = std::string(tf_2d() ? "#define LIMNER_TF_2D 1\n" : "#define LIMNER_TF_2D 0\n") +
+                              (has_boundary_ ? "#define LIMNER_BOUNDARY 1\n" : "#define LIMNER_BOUNDARY 0\n");
   if (auto st = slice_.create("fullscreen.vert", "slice.frag", defines); !st) return st;
   if (auto st = volume_.create("fullscreen.vert", "volume.frag", defines); !st) return st;
   for (Program* p : {&slice_, &volume_}) {
@@ -335,8 +339,7 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
   glUniform1i(p.uniform("u_value_lut"), kUnitValueLut);
   glActiveTexture(GL_TEXTURE0 + kUnitBoundary);
   glBindTexture(GL_TEXTURE_3D, tex_boundary_);
-  glUniform1i(p.uniform("u_boundary"), kUnitBoundary);
-  glUniform1i(p.uniform("u_has_boundary"), has_boundary_ ? 1 : 0);
+  if (has_boundary_) glUniform1i(p.uniform("u_boundary"), kUnitBoundary);
   glActiveTexture(GL_TEXTURE0 + kUnitSkip);
   glBindTexture(GL_TEXTURE_3D, tex_skip_);
   glUniform1i(p.uniform("u_skip"), kUnitSkip);

@@ -17,6 +17,7 @@ std::string shader_source(GlslDialect dialect, const char* stage_name, const std
   std::string s = glsl_prelude(dialect);
   s += defines;
   if (defines.find("LIMNER_TF_2D") == std::string::npos) s += "#define LIMNER_TF_2D 0\n";
+  if (defines.find("LIMNER_BOUNDARY") == std::string::npos) s += "#define LIMNER_BOUNDARY 0\n";
   const std::string name = stage_name;
   if (name == "fullscreen.vert") return s + "#line 1\n" + shaders::fullscreen_vert;
   s += "#line 1\n";
