@@ -145,11 +145,11 @@ struct CutResult {
 };
 // Min cut (Boykov-Kolmogorov max flow) over a dims[0] x dims[1] x dims[2] block, 6-neighbourhood,
 // cost M(s,t) = |A(s)-B(s)| + |A(t)-B(t)| summed over channels, optionally divided by the
-// gradient magnitudes along the pair's axis (Kwatra et al. 2003). `b_cost`, if not empty, adds a
-// per-voxel cost for a free voxel that takes B (a unary term: it keeps pasted regions thin).
+// gradient magnitudes along the pair's axis (Kwatra et al. 2003). `b_cost` > 0 adds that cost for
+// every free voxel that takes B (a unary term: it keeps pasted regions thin).
 CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::array<int, 3> dims, int channels,
                     std::span<const uint8_t> constraint, bool gradient_normalised,
-                    std::span<const float> b_cost = {});
+                    float b_cost = 0.0f);
 
 // ---- Gutters ----
 // In every tiling the texel just outside cube i across a face is the neighbour's face layer,
@@ -161,6 +161,17 @@ struct TexelSource {
   std::array<int, 3> texel{};
 };
 TexelSource gutter_source(int cube, std::array<int, 3> t, int cube_size, int colours);
+// gutter_source for every cube and each of the 27 directions, looked up once: for loops over
+// many texels (atlas gutters, composition across cube faces).
+class GutterTable {
+ public:
+  GutterTable(int cube_size, int colours);
+  TexelSource operator()(int cube, std::array<int, 3> t) const;
+
+ private:
+  int C_;
+  std::vector<int> beyond_;  // per cube, direction (dx + 3 dy + 9 dz, each 0 below, 1 inside, 2 above)
+};
 
 // ---- Atlas and cube packs ----
 // RGBA8 atlas of 4S x 4S x (sets * L * S) texels, cube placement by pack::atlas_slot (L layers

@@ -35,13 +35,14 @@ Result<std::vector<uint8_t>> pack_atlas_rgba8(std::span<const CubeSet* const> se
     const CubeSet& s = *sets[m];
     const int C = s.cube_size, ch = s.channels;
     const float lo = s.value_min, span = s.value_max > s.value_min ? s.value_max - s.value_min : 1.0f;
+    const GutterTable gutters(C, k);
     for (int i = 0; i < s.cube_count(); ++i) {
       const pack::AtlasSlot slot = pack::atlas_slot(uint32_t(m), uint32_t(i), S, layers);
       // The cube at [G, G+C) of its slot, its gutter around it; the rest stays 0 (SPEC.md ATLS).
       for (int z = -gutter; z < C + gutter; ++z)
         for (int y = -gutter; y < C + gutter; ++y)
           for (int x = -gutter; x < C + gutter; ++x) {
-            const TexelSource src = gutter_source(i, {x, y, z}, C, k);
+            const TexelSource src = gutters(i, {x, y, z});
             const float* t = s.cube(src.cube) + size_t((src.texel[2] * C + src.texel[1]) * C + src.texel[0]) * ch;
             uint8_t* o = atlas.data() + ((size_t(slot.z + uint32_t(z + gutter)) * dims[1] + (slot.y + uint32_t(y + gutter))) * dims[0] +
                                          (slot.x + uint32_t(x + gutter))) * 4;

@@ -95,19 +95,7 @@ Status compose_into(const CubeSet& set, const Tiling& tiling, std::array<int64_t
         e.f = float(u - e.i0);
       }
     }
-  // The cube whose texels lie beyond each face, edge and corner of every cube (gutter_source),
-  // per cube and direction (-1, 0, 1 per axis), so the scaled path does no search per voxel.
-  std::vector<int> beyond;
-  if (!exact) {
-    beyond.resize(size_t(set.cube_count()) * 27);
-    for (int i = 0; i < set.cube_count(); ++i)
-      for (int d = 0; d < 27; ++d) {
-        const std::array<int, 3> t{(d % 3 - 1) < 0 ? -1 : (d % 3 - 1) > 0 ? C : 0,
-                                   (d / 3 % 3 - 1) < 0 ? -1 : (d / 3 % 3 - 1) > 0 ? C : 0,
-                                   (d / 9 - 1) < 0 ? -1 : (d / 9 - 1) > 0 ? C : 0};
-        beyond[size_t(i) * 27 + size_t(d)] = gutter_source(i, t, C, set.colours).cube;
-      }
-  }
+  const GutterTable beyond(C, set.colours);  // the neighbours' texels across faces, edges, corners
   tbb::parallel_for(int64_t(0), size[2], [&](int64_t z) {
     for (int64_t y = 0; y < Y; ++y) {
       float* row = out.data.data() + size_t((z * Y + y) * X) * ch;
@@ -134,13 +122,8 @@ Status compose_into(const CubeSet& set, const Tiling& tiling, std::array<int64_t
         auto texel = [&](int tx, int ty, int tz) {
           if (tx >= 0 && ty >= 0 && tz >= 0 && tx < C && ty < C && tz < C)
             return set.cube(cube) + size_t((tz * C + ty) * C + tx) * ch;
-          auto side = [C](int& t) {  // -1, 0, +1 and the texel on the neighbour's side
-            if (t < 0) return t = C - 1, 0;
-            if (t >= C) return t = 0, 2;
-            return 1;
-          };
-          const int d = side(tx) + 3 * side(ty) + 9 * side(tz);
-          return set.cube(beyond[size_t(cube) * 27 + size_t(d)]) + size_t((tz * C + ty) * C + tx) * ch;
+          const TexelSource src = beyond(cube, {tx, ty, tz});
+          return set.cube(src.cube) + size_t((src.texel[2] * C + src.texel[1]) * C + src.texel[0]) * ch;
         };
         const float* c000 = texel(ax.i0, ay.i0, az.i0);
         const float* c100 = texel(ax.i1, ay.i0, az.i0);

@@ -46,12 +46,11 @@ CutStats apply_corner_volume(Block& edge, int direction, const Block& corner, in
 CutStats apply_edge_volumes(Block& face, int axis, const std::array<Block, 3>& edges, int channels,
                             const Geometry& g, bool gradient_normalised, uint64_t seed);
 // What quilting one cube needs, per face axis: the patch (its two face volumes, each on its own
-// half), the per-voxel constraint (face layers, half-ellipsoids) and the unary cost of pasting;
+// half), the per-voxel constraint (face layers, half-ellipsoids);
 // `scored` lists the voxels (voxel * 3 + axis) on which candidate base blocks are compared.
 struct CubePlan {
   std::array<Block, 3> patch;
   std::array<std::vector<uint8_t>, 3> constraint;
-  std::vector<float> reach_cost;
   std::vector<uint32_t> scored;
 };
 CubePlan plan_cube(const pack::CubeFaces& faces, const FaceVolumes& fv, int channels, const Geometry& g,

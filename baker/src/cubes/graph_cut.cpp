@@ -45,7 +45,7 @@ void for_each_neighbour_pair(const std::array<int, 3>& dims, const size_t stride
 
 CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::array<int, 3> dims, int channels,
                     std::span<const uint8_t> constraint, bool gradient_normalised,
-                    std::span<const float> b_cost) {
+                    float b_cost) {
   const size_t n = size_t(dims[0]) * dims[1] * dims[2];
   CutResult result;
   result.take_b.assign(n, 0);
@@ -95,9 +95,8 @@ CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::arr
   });
 
   // Taking B cuts the voxel's source link: the unary cost of B is source capacity.
-  if (b_cost.size() >= n)
-    for (size_t v = 0; v < n; ++v)
-      if (node[v] >= 0 && b_cost[v] > 0) to_source[size_t(node[v])] += double(b_cost[v]);
+  if (b_cost > 0)
+    for (double& w : to_source) w += double(b_cost);
 
   // Edges in source order; slot[v * 8 + k] = edge index of v's k-th edge (0..5 n-links,
   // 6 to the source, 7 to the sink), so reverse edges are found without searching.

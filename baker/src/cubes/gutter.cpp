@@ -36,4 +36,25 @@ TexelSource gutter_source(int cube, std::array<int, 3> t, int C, int colours) {
   return src;
 }
 
+GutterTable::GutterTable(int C, int colours) : C_(C) {
+  const int count = int(pack::cube_count(uint32_t(colours)));
+  beyond_.resize(size_t(count) * 27);
+  const int probe[3] = {-1, 0, C};
+  for (int i = 0; i < count; ++i)
+    for (int d = 0; d < 27; ++d)
+      beyond_[size_t(i) * 27 + size_t(d)] = gutter_source(i, {probe[d % 3], probe[d / 3 % 3], probe[d / 9]}, C, colours).cube;
+}
+
+TexelSource GutterTable::operator()(int cube, std::array<int, 3> t) const {
+  int d = 0, scale = 1;
+  for (int& c : t) {
+    const int side = c < 0 ? 0 : c >= C_ ? 2 : 1;
+    if (side == 0) c = C_ - 1;
+    if (side == 2) c = 0;
+    d += side * scale;
+    scale *= 3;
+  }
+  return {beyond_[size_t(cube) * 27 + size_t(d)], t};
+}
+
 }  // namespace limner

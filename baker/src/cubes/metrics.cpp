@@ -31,6 +31,28 @@ double pearson_sums(double n, double sa, double sb, double saa, double sbb, doub
   return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
 }
 
+// Largest Pearson autocorrelation over the axes at `lag` of a grey volume of dims d.
+double autocorrelation_of(const std::vector<double>& g, const int64_t d[3], int lag) {
+  const int64_t stride[3] = {1, d[0], d[0] * d[1]};
+  double best = 0;
+  bool any = false;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] <= lag + 4) continue;
+    double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+    for (int64_t z = 0; z < d[2] - (a == 2 ? lag : 0); ++z)
+      for (int64_t y = 0; y < d[1] - (a == 1 ? lag : 0); ++y)
+        for (int64_t x = 0; x < d[0] - (a == 0 ? lag : 0); ++x) {
+          const size_t s = size_t(x + y * stride[1] + z * stride[2]);
+          const double p = g[s], q = g[s + size_t(stride[a] * lag)];
+          n += 1, sa += p, sb += q, saa += p * p, sbb += q * q, sab += p * q;
+        }
+    const double c = pearson_sums(n, sa, sb, saa, sbb, sab);
+    best = any ? std::max(best, c) : c;
+    any = true;
+  }
+  return best;
+}
+
 }  // namespace
 
 TextureProbe probe_texture(const Volume& v, int C) {
@@ -78,33 +100,16 @@ TextureProbe probe_texture(const Volume& v, int C) {
   });
   r.worst_face = *std::max_element(r.face.begin(), r.face.end());
   r.worst_edge = *std::max_element(r.edge.begin(), r.edge.end());
-  r.autocorrelation_c = autocorrelation(v, C);
-  r.autocorrelation_2c = autocorrelation(v, 2 * C);
+  const std::vector<double> g = grey(v);
+  r.autocorrelation_c = autocorrelation_of(g, d, C);
+  r.autocorrelation_2c = autocorrelation_of(g, d, 2 * C);
   return r;
 }
 
 double autocorrelation(const Volume& v, int lag) {
   if (lag <= 0 || v.data.size() < size_t(v.grid.voxel_count()) * size_t(v.channels)) return 0.0;
-  const std::vector<double> g = grey(v);
   const int64_t d[3] = {v.grid.dims[0], v.grid.dims[1], v.grid.dims[2]};
-  const int64_t stride[3] = {1, d[0], d[0] * d[1]};
-  double best = 0;
-  bool any = false;
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] <= lag + 4) continue;
-    double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-    for (int64_t z = 0; z < d[2] - (a == 2 ? lag : 0); ++z)
-      for (int64_t y = 0; y < d[1] - (a == 1 ? lag : 0); ++y)
-        for (int64_t x = 0; x < d[0] - (a == 0 ? lag : 0); ++x) {
-          const size_t s = size_t(x + y * stride[1] + z * stride[2]);
-          const double p = g[s], q = g[s + size_t(stride[a] * lag)];
-          n += 1, sa += p, sb += q, saa += p * p, sbb += q * q, sab += p * q;
-        }
-    const double c = pearson_sums(n, sa, sb, saa, sbb, sab);
-    best = any ? std::max(best, c) : c;
-    any = true;
-  }
-  return best;
+  return autocorrelation_of(grey(v), d, lag);
 }
 
 double interior_correlation(const CubeSet& set) {

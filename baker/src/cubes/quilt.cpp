@@ -109,8 +109,8 @@ std::vector<float> smooth_line(int C, SplitMix64& rng) {
 }
 
 // Cuts `patch` into `dst`; voxels taken from the patch get `id` in `source`.
-CutStats paste(Block& dst, const Block& patch, const std::vector<uint8_t>& constraint, const std::vector<float>& cost,
-               int ch, int C, bool gradient_normalised, std::vector<uint8_t>& source, uint8_t id) {
+CutStats paste(Block& dst, const Block& patch, const std::vector<uint8_t>& constraint, float cost, int ch, int C,
+               bool gradient_normalised, std::vector<uint8_t>& source, uint8_t id) {
   const CutResult cut = graph_cut(dst, patch, {C, C, C}, ch, constraint, gradient_normalised, cost);
   const size_t n = size_t(C) * C * C;
   for (size_t v = 0; v < n; ++v)
@@ -129,7 +129,6 @@ CutStats apply_corner_volume(Block& e, int d, const Block& corner, int ch, const
   const int C = g.C;
   const size_t n = size_t(C) * C * C;
   std::vector<uint8_t> constraint(n);
-  std::vector<float> cost(n, g.reach_cost);
   Block patch(n * ch);
   for (int z = 0; z < C; ++z)
     for (int y = 0; y < C; ++y)
@@ -151,7 +150,7 @@ CutStats apply_corner_volume(Block& e, int d, const Block& corner, int ch, const
       }
   const Block original = e;
   std::vector<uint8_t> source(n, 0);
-  const CutStats stats = paste(e, patch, constraint, cost, ch, C, gradient_normalised, source, 1);
+  const CutStats stats = paste(e, patch, constraint, g.reach_cost, ch, C, gradient_normalised, source, 1);
   if (g.fuse_iterations > 0) {
     std::vector<uint8_t> fixed(n);
     for (size_t v = 0; v < n; ++v) fixed[v] = constraint[v] == kCutTakeB;
@@ -169,7 +168,6 @@ CutStats apply_edge_volumes(Block& f, int axis, const std::array<Block, 3>& edge
   CutStats stats;
   const size_t n = size_t(C) * C * C;
   std::vector<uint8_t> constraint(n), source(n, 0), fixed(n, 0);
-  std::vector<float> cost(n, g.reach_cost);
   const Block original = f;
   std::array<Block, 2> patches;  // one per line direction, in the order applied
   SplitMix64 rng(seed);
@@ -205,7 +203,7 @@ CutStats apply_edge_volumes(Block& f, int axis, const std::array<Block, 3>& edge
           else k = r < core ? kCutTakeB : r < core + g.edge_r ? kCutFree : kCutKeepA;
           constraint[v] = k;
         }
-    const CutStats s = paste(f, patch, constraint, cost, ch, C, gradient_normalised, source, uint8_t(done < 0 ? 1 : 2));
+    const CutStats s = paste(f, patch, constraint, g.reach_cost, ch, C, gradient_normalised, source, uint8_t(done < 0 ? 1 : 2));
     stats.cost += s.cost;
     stats.pairs += s.pairs;
     ++stats.cuts;
@@ -242,7 +240,6 @@ CubePlan plan_cube(const pack::CubeFaces& faces, const FaceVolumes& fv, int ch, 
   const int C = g.C;
   const size_t n = size_t(C) * C * C;
   CubePlan plan;
-  plan.reach_cost.assign(n, g.reach_cost);
   const int neg[3] = {faces.neg_x, faces.neg_y, faces.neg_z};
   const int pos[3] = {faces.pos_x, faces.pos_y, faces.pos_z};
   const float c2 = float(C) / 2.0f;
@@ -316,7 +313,7 @@ CutStats quilt_cube(Block& cube, const CubePlan& plan, int ch, const Geometry& g
   const Block base = cube;
   std::vector<uint8_t> source(n, 0);
   for (int a = 0; a < 3; ++a) {
-    const CutStats s = paste(cube, plan.patch[size_t(a)], plan.constraint[size_t(a)], plan.reach_cost, ch, C,
+    const CutStats s = paste(cube, plan.patch[size_t(a)], plan.constraint[size_t(a)], g.reach_cost, ch, C,
                              gradient_normalised, source, uint8_t(1 + a));
     stats.cost += s.cost;
     stats.pairs += s.pairs;

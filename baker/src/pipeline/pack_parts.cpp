@@ -64,13 +64,14 @@ std::vector<uint8_t> assemble_atlas(std::span<const CubeBlock* const> blocks, in
   const int G = gutter;
   for (size_t m = 0; m < blocks.size(); ++m) {
     const int C = blocks[m]->cube_size;
+    const GutterTable gutters(C, colours);
     for (uint32_t i = 0; i < cubes; ++i) {
       const pack::AtlasSlot s = pack::atlas_slot(uint32_t(m), i, uint32_t(slot), layers);
       // The cube at [G, G+C) of its slot with its gutter around it; the rest of the slot is 0.
       for (int z = -G; z < C + G; ++z)
         for (int y = -G; y < C + G; ++y)
           for (int x = -G; x < C + G; ++x) {
-            const TexelSource src = gutter_source(int(i), {x, y, z}, C, colours);
+            const TexelSource src = gutters(int(i), {x, y, z});
             const uint8_t* texel = blocks[m]->rgba.data() +
                                    (size_t(src.cube) * C * C * C + (size_t(src.texel[2]) * C + src.texel[1]) * C + src.texel[0]) * 4;
             const size_t dst = (((s.z + size_t(z + G)) * dims[1] + s.y + size_t(y + G)) * dims[0] + s.x + size_t(x + G)) * 4;
