@@ -196,9 +196,12 @@ Status hash_inputs(const Recipe& recipe, Inputs& in) {
   return {};
 }
 
-// Hash of what determines an object's cubes: its input files, cube settings, shared settings.
+// Hash of what determines an object's cubes: its input files, cube settings, shared settings,
+// and the version of the algorithms that made them (a rebake after an upgrade must not keep cubes
+// of an older synthesis or colour transfer).
 uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inputs& in) {
   json key;
+  key["algorithms"] = kCubeAlgorithmsVersion;
   key["object"] = json::parse(o.cube_settings_json);
   key["settings"] = json::parse(recipe.settings_json);
   key["name"] = o.name;  // the per-object seed derives from the name
