@@ -13,7 +13,7 @@
 
 namespace limner::rt {
 
-inline constexpr uint32_t kMaxObjects = 255;      // label texture holds object index + 1 in 8 bits
+using pack::kMaxObjects;                          // label texture holds object index + 1 in 8 bits
 inline constexpr uint32_t kValueLutSize = 1024;   // value -> object lookup for value-range objects
 
 struct Scene {

@@ -12,15 +12,19 @@ namespace limner::pack {
 inline constexpr uint8_t kIdentifier[12] = {0xAB, 'L', 'I', 'M', 'N', 'E', 'R', 0xBB, '\r', '\n', 0x1A, '\n'};
 
 inline constexpr uint16_t kVersionMajor = 1;
-inline constexpr uint16_t kVersionMinor = 1;
+inline constexpr uint16_t kVersionMinor = 2;
 inline constexpr uint64_t kSectionAlignment = 64;
+
+// Objects per pack: the runtime's label texture (LABL, BNDY byte 0) holds OBJS index + 1 in 8 bits.
+inline constexpr uint32_t kMaxObjects = 255;
 
 // Required-feature bits. A reader refuses a pack that requires a bit it does not know.
 enum Feature : uint64_t {
   kFeatureZstd = 1ull << 0,         // some section uses codec zstd
   kFeatureAtlasGutter = 1ull << 1,  // (1.1) ATLS slots hold each cube with a gutter of its tiling neighbours' texels
+  kFeatureObjectMasks = 1ull << 2,  // (1.2) MASK holds one FloatGrid level set per object, not an Int32Grid
 };
-inline constexpr uint64_t kKnownFeatures = kFeatureZstd | kFeatureAtlasGutter;
+inline constexpr uint64_t kKnownFeatures = kFeatureZstd | kFeatureAtlasGutter | kFeatureObjectMasks;
 
 constexpr uint32_t fourcc(char a, char b, char c, char d) {
   return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
@@ -30,11 +34,15 @@ constexpr uint32_t fourcc(char a, char b, char c, char d) {
 enum SectionKind : uint32_t {
   kKindMeta = fourcc('M', 'E', 'T', 'A'),     // UTF-8 JSON: provenance, recipe, input hashes, timings
   kKindVolume = fourcc('S', 'V', 'O', 'L'),   // scalar volume: u8/u16/f32, dims x,y,z (x fastest), spacing
-  kKindMask = fourcc('M', 'A', 'S', 'K'),     // label mask: OpenVDB grid stream (.vdb bytes), Int32Grid "labels"
+  kKindMask = fourcc('M', 'A', 'S', 'K'),     // object masks: OpenVDB grid stream (.vdb bytes), one level set per object
   kKindTiling = fourcc('T', 'I', 'L', 'E'),   // cube tiling: u8 or u16 cube index per cell, dims tx,ty,tz
   kKindAtlas = fourcc('A', 'T', 'L', 'S'),    // cube atlas: RGBA8, dims 4S x 4S x (M * L * S)
   kKindObjects = fourcc('O', 'B', 'J', 'S'),  // array of ObjectParams, dims[0] = count
   kKindOpacity = fourcc('O', 'T', 'F', 'N'),  // opacity transfer functions: f32, dims (entries, objects[, gradient bins])
+  // 1.2, GPU-ready: what the runtime uploads as it is stored (SPEC.md "LABL", "GRAD", "BRCK").
+  kKindLabels = fourcc('L', 'A', 'B', 'L'),     // u8 per voxel: OBJS index + 1, 0 = none (R8UI texture)
+  kKindGradients = fourcc('G', 'R', 'A', 'D'),  // RGBA8 per voxel: unit gradient * 0.5 + 0.5, |gradient| (RGBA8 texture)
+  kKindBricks = fourcc('B', 'R', 'C', 'K'),     // empty-space bricks: value range and objects present per brick
 };
 
 enum Codec : uint8_t { kCodecNone = 0, kCodecZstd = 1 };
@@ -211,5 +219,27 @@ struct BoundaryTexel {
 static_assert(sizeof(BoundaryTexel) == 2);
 static_assert(offsetof(BoundaryTexel, object) == 0);
 static_assert(offsetof(BoundaryTexel, margin_mixed) == 1);
+
+// ---- 1.2: GPU-ready sections ----
+// LABL: u8, 1 channel, rank 3, dims = SVOL dims. GRAD: u8, 4 channels, rank 3, dims = SVOL dims;
+// params[0] = the largest |gradient| before clamping, in 1/1000 (informational).
+enum GradientParam { kGradientMaxMilli = 0 };
+
+// BRCK: element type bytes, rank 3, dims = the brick grid (ceil(SVOL dims / B)), x fastest.
+// Payload: count BrickRange records, then count + 1 u32 offsets, then offsets[count] u8 objects
+// (OBJS index + 1, strictly ascending per brick). Brick b covers voxels [b*B - 1, (b+1)*B + 1)
+// clamped to the volume: its own voxels and the one-voxel reach of trilinear filtering.
+enum BrickParam { kBrickSize = 0, kBrickObjectEntries = 1 };
+inline constexpr uint32_t kMinBrickSize = 2, kMaxBrickSize = 64, kDefaultBrickSize = 8;
+struct BrickRange {
+  uint16_t value_min;  // normalised value (v - SVOL min) / (max - min) * 65535, rounded, over the brick
+  uint16_t value_max;
+};
+static_assert(sizeof(BrickRange) == 4);
+static_assert(offsetof(BrickRange, value_max) == 2);
+// Bytes of a BRCK payload for `count` bricks and `entries` object entries.
+constexpr uint64_t brick_payload_size(uint64_t count, uint64_t entries) {
+  return count * sizeof(BrickRange) + (count + 1) * sizeof(uint32_t) + entries;
+}
 
 }  // namespace limner::pack
