@@ -1,5 +1,5 @@
 # limner_runtime: the embeddable player library (C API). Depends only on limner_format,
-# GL/EGL, OpenVDB (mask section, one adapter file) and libpng; never on the baker or OpenImageIO.
+# GL/EGL and libpng: packs carry what the GPU takes, so no OpenVDB, TBB, Boost or OpenImageIO.
 
 # shaders/*.glsl become string literals in shaders_embedded.h at build time.
 file(GLOB LIMNER_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
@@ -17,10 +17,8 @@ add_library(limner_runtime STATIC ${LIMNER_RUNTIME_SOURCES} ${LIMNER_SHADER_HEAD
 target_include_directories(limner_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(limner_runtime PUBLIC limner_format OpenGL::OpenGL OpenGL::EGL
-                                     PRIVATE limner_warnings PNG::PNG OpenVDB::openvdb Threads::Threads)
+                                     PRIVATE limner_warnings PNG::PNG Threads::Threads)
 target_compile_definitions(limner_runtime PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")
-# OpenVDB's headers warn under -Wpedantic; they are system headers for this adapter only.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/mask_vdb.cpp PROPERTIES COMPILE_OPTIONS "-Wno-pedantic")
 
 file(GLOB LIMNER_PLAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tool/*.cpp)
 add_executable(limner-play ${LIMNER_PLAY_SOURCES})

@@ -24,5 +24,6 @@ int fail(const Error& error);
 void register_transfer(CLI::App& app, ExitCode& exit_code);  // transfer          (cmd_transfer.cpp)
 void register_cubes(CLI::App& app, ExitCode& exit_code);     // cubes, compose, tile (cmd_cubes.cpp)
 void register_bake(CLI::App& app, ExitCode& exit_code);      // bake              (cmd_bake.cpp)
+void register_upgrade(CLI::App& app, ExitCode& exit_code);   // upgrade           (cmd_upgrade.cpp)
 
 }  // namespace limner::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   limner::cli::register_transfer(app, exit_code);
   limner::cli::register_cubes(app, exit_code);
   limner::cli::register_bake(app, exit_code);
+  limner::cli::register_upgrade(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

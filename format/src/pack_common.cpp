@@ -54,7 +54,7 @@ bool is_known_kind(uint32_t kind) {
   switch (kind) {
     case pack::kKindMeta: case pack::kKindVolume: case pack::kKindMask: case pack::kKindTiling:
     case pack::kKindAtlas: case pack::kKindObjects: case pack::kKindOpacity: return true;
-    case pack::kKindBoundary: return true;
+    case pack::kKindBoundary: case pack::kKindLabels: case pack::kKindGradients: case pack::kKindBricks: return true;
     default: return false;
   }
 }
@@ -134,6 +134,7 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
       return need(t == pack::kElemF32 && e.channels == 1 && (e.rank == 2 || e.rank == 3),
                   "OTFN must be f32, 1 channel, rank 2 (entries, tables) or 3 (entries, gradient bins, tables)");
     case pack::kKindBoundary: return check_boundary_shape(e);
+    case pack::kKindLabels: case pack::kKindGradients: case pack::kKindBricks: return check_gpu_shape(e);
     default: return std::nullopt;
   }
 }

@@ -33,6 +33,10 @@ std::optional<std::string> check_boundary_shape(const pack::SectionEntry& e);
 std::optional<std::string> check_boundary_payload(const pack::SectionEntry& e, std::span<const std::byte> data);
 std::optional<std::string> check_boundary_across(std::span<const pack::SectionEntry> entries, uint32_t object_count);
 
+// LABL, GRAD, BRCK (pack_gpu_validate.cpp): the entry's shape, and validate()'s recomputation.
+std::optional<std::string> check_gpu_shape(const pack::SectionEntry& e);
+Status check_gpu_sections(const PackReader& reader);
+
 // Fills an entry from a shape (offset, sizes and checksum are left to the caller).
 pack::SectionEntry entry_from_shape(uint32_t kind, uint32_t id, const SectionShape& shape, pack::Codec codec);
 

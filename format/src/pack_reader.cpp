@@ -277,6 +277,10 @@ Result<std::span<const std::byte>> PackReader::raw_view(const pack::SectionEntry
   return stored_bytes(impl_->bytes, section, impl_->name(section));
 }
 
+Result<std::span<const std::byte>> PackReader::stored_view(const pack::SectionEntry& section) const {
+  return stored_bytes(impl_->bytes, section, impl_->name(section));
+}
+
 Status PackReader::verify(const pack::SectionEntry& section) const {
   auto stored = stored_bytes(impl_->bytes, section, impl_->name(section));
   if (!stored) return std::move(stored).error();
@@ -341,7 +345,7 @@ Status PackReader::validate() const {
     if (e.kind == pack::kKindObjects && e.id == 0) objects.assign(data->bytes().begin(), data->bytes().end());
   }
   if (auto why = detail::check_across_sections(impl_->entries, objects)) return corrupt(*why);
-  return {};
+  return detail::check_gpu_sections(*this);
 }
 
 }  // namespace limner

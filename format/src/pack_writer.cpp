@@ -93,6 +93,23 @@ Status PackWriter::add(uint32_t kind, uint32_t id, const SectionShape& shape, st
   return {};
 }
 
+Status PackWriter::add_stored(const pack::SectionEntry& entry, std::span<const std::byte> stored) {
+  const std::string where = fourcc_string(entry.kind) + " id " + std::to_string(entry.id);
+  pack::SectionEntry e = entry;
+  e.offset = 0;
+  if (e.stored_size != stored.size())
+    return make_error(Errc::invalid_argument, where + ": stored_size " + std::to_string(e.stored_size) + " but " +
+                                                  std::to_string(stored.size()) + " bytes given");
+  if (auto why = detail::check_entry_shape(e)) return make_error(Errc::invalid_argument, where + ": " + *why);
+  if (xxhash64(stored.data(), stored.size()) != e.checksum)
+    return make_error(Errc::checksum_mismatch, where + ": the stored bytes do not match the entry's checksum");
+  for (const auto& other : impl_->entries)
+    if (other.kind == e.kind && other.id == e.id) return make_error(Errc::invalid_argument, where + ": added twice");
+  impl_->entries.push_back(e);
+  impl_->stored.emplace_back(stored.begin(), stored.end());
+  return {};
+}
+
 Status PackWriter::add_json(uint32_t kind, uint32_t id, std::string_view json, pack::Codec codec) {
   SectionShape shape;  // bytes, rank 1
   return add(kind, id, shape, std::as_bytes(std::span(json.data(), json.size())), codec);

@@ -4,106 +4,36 @@
 #include <algorithm>
 #include <bitset>
 #include <cmath>
-#include <thread>
 
 namespace limner::rt {
-namespace {
 
-// Runs f(z) for z in [0, n) on up to hardware_concurrency threads; each z is independent.
-template <class F>
-void parallel_slices(uint32_t n, F&& f) {
-  const uint32_t threads = std::max(1u, std::min(n, std::thread::hardware_concurrency()));
-  if (threads <= 1) {
-    for (uint32_t z = 0; z < n; ++z) f(z);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (uint32_t t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      for (uint32_t z = t; z < n; z += threads) f(z);
-    });
-  for (auto& th : pool) th.join();
-}
-
-}  // namespace
-
-std::vector<uint8_t> compute_gradients(const Scene& s, float* max_magnitude) {
-  const uint32_t X = s.dims[0], Y = s.dims[1], Z = s.dims[2];
-  std::vector<uint8_t> out(s.voxel_count() * 4);
-  const float inv = 1.0f / 65535.0f;
-  const float wx = 1.0f / s.spacing[0], wy = 1.0f / s.spacing[1], wz = 1.0f / s.spacing[2];
-  auto v = [&](uint32_t x, uint32_t y, uint32_t z) { return float(s.volume_norm[s.index(x, y, z)]) * inv; };
-  auto enc = [](float c) { return uint8_t(std::clamp(std::lround((c * 0.5f + 0.5f) * 255.0f), 0l, 255l)); };
-  std::vector<float> slice_max(Z, 0.0f);
-  parallel_slices(Z, [&](uint32_t z) {
-    const uint32_t z0 = z > 0 ? z - 1 : z, z1 = z + 1 < Z ? z + 1 : z;
-    for (uint32_t y = 0; y < Y; ++y) {
-      const uint32_t y0 = y > 0 ? y - 1 : y, y1 = y + 1 < Y ? y + 1 : y;
-      for (uint32_t x = 0; x < X; ++x) {
-        const uint32_t x0 = x > 0 ? x - 1 : x, x1 = x + 1 < X ? x + 1 : x;
-        // Per voxel (the SPEC's gradient-bin unit); the direction is taken in world space.
-        const float gx = x1 > x0 ? (v(x1, y, z) - v(x0, y, z)) / float(x1 - x0) : 0.0f;
-        const float gy = y1 > y0 ? (v(x, y1, z) - v(x, y0, z)) / float(y1 - y0) : 0.0f;
-        const float gz = z1 > z0 ? (v(x, y, z1) - v(x, y, z0)) / float(z1 - z0) : 0.0f;
-        const float m = std::sqrt(gx * gx + gy * gy + gz * gz);
-        slice_max[z] = std::max(slice_max[z], m);
-        const float ux = gx * wx, uy = gy * wy, uz = gz * wz;
-        const float wm = std::sqrt(ux * ux + uy * uy + uz * uz);
-        const float im = wm > 0 ? 1.0f / wm : 0.0f;
-        uint8_t* o = &out[s.index(x, y, z) * 4];
-        o[0] = enc(ux * im);
-        o[1] = enc(uy * im);
-        o[2] = enc(uz * im);
-        o[3] = uint8_t(std::clamp(std::lround(std::min(m, 1.0f) * 255.0f), 0l, 255l));
-      }
-    }
-  });
-  if (max_magnitude) *max_magnitude = *std::max_element(slice_max.begin(), slice_max.end());
-  return out;
-}
-
-BrickGrid build_bricks(const Scene& s, uint32_t brick) {
-  BrickGrid b;
-  b.brick = brick;
-  for (int i = 0; i < 3; ++i) b.dims[i] = (s.dims[i] + brick - 1) / brick;
-  const size_t count = b.count();
-  b.vmin.assign(count, 65535);
-  b.vmax.assign(count, 0);
-  std::vector<std::vector<uint8_t>> present(count);
-  const bool has_labels = !s.labels.empty();
-  parallel_slices(b.dims[2], [&](uint32_t bz) {
-    for (uint32_t by = 0; by < b.dims[1]; ++by)
-      for (uint32_t bx = 0; bx < b.dims[0]; ++bx) {
-        const size_t bi = (size_t(bz) * b.dims[1] + by) * b.dims[0] + bx;
-        const uint32_t lo[3] = {bx * brick, by * brick, bz * brick};
-        uint32_t a[3], e[3];
-        for (int i = 0; i < 3; ++i) {
-          a[i] = lo[i] > 0 ? lo[i] - 1 : 0;
-          e[i] = std::min(lo[i] + brick + 1, s.dims[i]);  // exclusive
-        }
-        uint16_t mn = 65535, mx = 0;
+BrickGrid merge_bricks(const BrickGrid& g, const std::array<uint32_t, 3>& volume_dims, uint32_t factor) {
+  if (factor <= 1) return g;
+  BrickGrid m;
+  m.brick = g.brick * factor;
+  m.dims = brick_grid_dims(volume_dims, m.brick);
+  const size_t count = m.count();
+  m.ranges.assign(count, pack::BrickRange{65535, 0});
+  m.offsets.assign(count + 1, 0);
+  std::vector<uint8_t> merged;
+  for (uint32_t z = 0; z < m.dims[2]; ++z)
+    for (uint32_t y = 0; y < m.dims[1]; ++y)
+      for (uint32_t x = 0; x < m.dims[0]; ++x) {
+        const size_t mi = (size_t(z) * m.dims[1] + y) * m.dims[0] + x;
         std::bitset<256> seen;
-        for (uint32_t z = a[2]; z < e[2]; ++z)
-          for (uint32_t y = a[1]; y < e[1]; ++y) {
-            const size_t row = s.index(0, y, z);
-            for (uint32_t x = a[0]; x < e[0]; ++x) {
-              const uint16_t v = s.volume_norm[row + x];
-              mn = std::min(mn, v);
-              mx = std::max(mx, v);
-              if (has_labels) seen.set(s.labels[row + x]);
+        for (uint32_t fz = z * factor; fz < std::min((z + 1) * factor, g.dims[2]); ++fz)
+          for (uint32_t fy = y * factor; fy < std::min((y + 1) * factor, g.dims[1]); ++fy)
+            for (uint32_t fx = x * factor; fx < std::min((x + 1) * factor, g.dims[0]); ++fx) {
+              const size_t fi = (size_t(fz) * g.dims[1] + fy) * g.dims[0] + fx;
+              m.ranges[mi].value_min = std::min(m.ranges[mi].value_min, g.ranges[fi].value_min);
+              m.ranges[mi].value_max = std::max(m.ranges[mi].value_max, g.ranges[fi].value_max);
+              for (uint32_t k = g.offsets[fi]; k < g.offsets[fi + 1]; ++k) seen.set(g.objects[k]);
             }
-          }
-        b.vmin[bi] = mn;
-        b.vmax[bi] = mx;
         for (uint32_t o = 1; o < 256; ++o)
-          if (seen.test(o)) present[bi].push_back(uint8_t(o));
+          if (seen.test(o)) m.objects.push_back(uint8_t(o));
+        m.offsets[mi + 1] = uint32_t(m.objects.size());
       }
-  });
-  b.object_offsets.resize(count + 1, 0);
-  for (size_t i = 0; i < count; ++i) b.object_offsets[i + 1] = b.object_offsets[i] + uint32_t(present[i].size());
-  b.objects.reserve(b.object_offsets[count]);
-  for (auto& p : present) b.objects.insert(b.objects.end(), p.begin(), p.end());
-  return b;
+  return m;
 }
 
 std::vector<uint8_t> compute_skip_distances(const Scene& s, const BrickGrid& b,
@@ -142,12 +72,12 @@ std::vector<uint8_t> compute_skip_distances(const Scene& s, const BrickGrid& b,
     bool active = false;
     auto consider = [&](uint8_t object_plus_one) {
       const auto& a = objects[object_plus_one - 1];
-      if (a.active && tf_nonzero(a.table, b.vmin[i], b.vmax[i])) active = true;
+      if (a.active && tf_nonzero(a.table, b.ranges[i].value_min, b.ranges[i].value_max)) active = true;
     };
-    for (uint32_t k = b.object_offsets[i]; k < b.object_offsets[i + 1] && !active; ++k) consider(b.objects[k]);
+    for (uint32_t k = b.offsets[i]; k < b.offsets[i + 1] && !active; ++k) consider(b.objects[k]);
     if (!active && !runs.empty()) {
-      const uint32_t lo = uint32_t(uint64_t(b.vmin[i]) * kValueLutSize / 65536);
-      const uint32_t hi = std::min<uint32_t>(kValueLutSize - 1, uint32_t(uint64_t(b.vmax[i]) * kValueLutSize / 65536) + 1);
+      const uint32_t lo = uint32_t(uint64_t(b.ranges[i].value_min) * kValueLutSize / 65536);
+      const uint32_t hi = std::min<uint32_t>(kValueLutSize - 1, uint32_t(uint64_t(b.ranges[i].value_max) * kValueLutSize / 65536) + 1);
       const uint32_t lo2 = lo > 0 ? lo - 1 : 0;
       for (const Run& r : runs)
         if (r.last >= lo2 && r.first <= hi) {

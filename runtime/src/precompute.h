@@ -1,29 +1,19 @@
-// CPU precomputation for the GPU: gradients and the empty-space brick grid.
+// What the runtime still computes for the GPU, from small tables only: empty-space skip
+// distances over the pack's brick grid (they depend on which objects are shown), and coarser
+// brick grids merged from it. Everything per voxel comes baked in the pack (GRAD, LABL, BRCK).
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
+#include "limner/pack_gpu.h"
 #include "scene.h"
 
 namespace limner::rt {
 
-// RGBA8 per voxel: rgb = unit world-space gradient * 0.5 + 0.5, a = |gradient| of the normalised
-// value per voxel, clamped to 1 (SPEC OTFN gradient bins). Central differences, clamped borders.
-std::vector<uint8_t> compute_gradients(const Scene& scene, float* max_magnitude = nullptr);
-
-// Coarse min/max grid over bricks of `brick` voxels (each brick also covers a one-voxel border,
-// the reach of trilinear filtering), with the segmented objects present in each brick.
-struct BrickGrid {
-  uint32_t brick = 8;
-  std::array<uint32_t, 3> dims{};
-  std::vector<uint16_t> vmin, vmax;        // normalised value range per brick
-  std::vector<uint32_t> object_offsets;    // CSR over bricks: objects (index + 1) present
-  std::vector<uint8_t> objects;
-  size_t count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
-};
-BrickGrid build_bricks(const Scene& scene, uint32_t brick);
+// The grid of bricks `factor` times larger: min of minima, max of maxima, union of objects
+// (SPEC.md BRCK: exactly what the baker would write for that brick size).
+BrickGrid merge_bricks(const BrickGrid& grid, const std::array<uint32_t, 3>& volume_dims, uint32_t factor);
 
 // What the skipping pass needs to know of each object.
 struct ObjectActivity {

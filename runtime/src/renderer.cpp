@@ -64,9 +64,10 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Scene scene, const limner_ren
   if (auto st = r->upload(options); !st) return st.error();
   // The voxel arrays live on the GPU now; keep only what updates need.
   auto& s = r->scene_;
-  s.volume_u8 = {};
+  s.volume = {};
   s.volume_norm = {};
   s.labels = {};
+  s.gradients = {};
   s.boundary = {};
   s.tiling = {};
   s.atlas = {};
@@ -135,23 +136,25 @@ Status Renderer::upload(const limner_renderer_options& options) {
   const std::array<uint32_t, 3> one{1, 1, 1};
   const uint8_t zero4[4] = {0, 0, 0, 0};
 
+  // The volume as stored; the shader maps a texel t to the normalised value t * scale + bias.
   const double range = double(s.value_max) - s.value_min;
   if (s.element_type == pack::kElemU8) {
-    tex_volume_ = make_texture_3d(GL_R8, GL_RED, GL_UNSIGNED_BYTE, s.dims, s.volume_u8.data(), true, voxels, &memory_.volume);
+    tex_volume_ = make_texture_3d(GL_R8, GL_RED, GL_UNSIGNED_BYTE, s.dims, s.volume.data(), true, voxels, &memory_.volume);
     value_scale_ = float(255.0 / range);
+    value_bias_ = float(-s.value_min / range);
+  } else if (s.element_type == pack::kElemU16) {
+    tex_volume_ = make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume.data(), true, voxels * 2, &memory_.volume);
+    value_scale_ = float(65535.0 / range);
     value_bias_ = float(-s.value_min / range);
   } else {
     tex_volume_ = make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume_norm.data(), true, voxels * 2, &memory_.volume);
     value_scale_ = 1;
     value_bias_ = 0;
   }
-  {
-    std::vector<uint8_t> gradients = compute_gradients(s);
-    tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, gradients.data(), true, voxels * 4, &memory_.gradients);
-  }
-  has_labels_ = !s.labels.empty();
+  tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients.data(), true, voxels * 4, &memory_.gradients);
+  has_labels_ = s.labels.size() != 0;
   // The boundary field replaces the label texture (its object channel is the labels).
-  has_boundary_ = !s.boundary.empty() && !(flags_ & LIMNER_RENDERER_NEAREST_OBJECTS);
+  has_boundary_ = s.boundary.size() != 0 && !(flags_ & LIMNER_RENDERER_NEAREST_OBJECTS);
   if (has_boundary_)
     tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.boundary.data(), false, voxels * 2, &memory_.labels);
   else
@@ -195,8 +198,13 @@ Status Renderer::upload(const limner_renderer_options& options) {
   glTexImage2D(GL_TEXTURE_2D, 0, GL_R8UI, kValueLutSize, 1, 0, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.value_lut.data());
   memory_.bricks += kValueLutSize;
 
-  const uint32_t brick = options.brick_size >= 2 && options.brick_size <= 64 ? options.brick_size : 8;
-  bricks_ = build_bricks(s, brick);
+  // The pack's bricks, or coarser ones merged from them (a multiple of the pack's size).
+  const uint32_t pack_brick = s.bricks.brick;
+  if (options.brick_size != 0 && (options.brick_size % pack_brick != 0 || options.brick_size > pack::kMaxBrickSize))
+    return make_error(Errc::invalid_argument, "brick_size " + std::to_string(options.brick_size) +
+                                                  " is not a multiple of the pack's brick size " + std::to_string(pack_brick) +
+                                                  " up to " + std::to_string(pack::kMaxBrickSize));
+  bricks_ = options.brick_size == 0 ? s.bricks : merge_bricks(s.bricks, s.dims, options.brick_size / pack_brick);
   std::vector<uint8_t> skip(bricks_.count(), 0);
   tex_skip_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, bricks_.dims, skip.data(), false, skip.size(), &memory_.bricks);
 

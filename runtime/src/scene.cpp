@@ -57,29 +57,13 @@ Status load_volume(const PackReader& reader, Scene& s) {
   if (hi == lo) hi = lo + 1;
   s.value_min = lo;
   s.value_max = hi;
-  const double scale = 65535.0 / (double(hi) - lo);
-  s.volume_norm.resize(n);
-  auto norm = [&](double v) {
-    const double q = (v - lo) * scale + 0.5;
-    return uint16_t(std::clamp(q, 0.0, 65535.0));
-  };
-  const std::byte* src = static_cast<const std::byte*>(data->data());
-  if (e->element_type == pack::kElemU8) {
-    s.volume_u8.resize(n);
-    std::memcpy(s.volume_u8.data(), src, n);
-    for (uint64_t i = 0; i < n; ++i) s.volume_norm[i] = norm(s.volume_u8[i]);
-  } else if (e->element_type == pack::kElemU16) {
-    for (uint64_t i = 0; i < n; ++i) {
-      uint16_t v;
-      std::memcpy(&v, src + 2 * i, 2);
-      s.volume_norm[i] = norm(v);
-    }
+  // u8 and u16 are uploaded as stored (the shader maps texels to normalised values); only f32,
+  // which ES cannot filter as R32F, is normalised here.
+  if (e->element_type == pack::kElemF32) {
+    StoredVolume v{s.dims, s.spacing, e->element_type, lo, hi, data->bytes()};
+    s.volume_norm = normalised_values(v);
   } else {
-    for (uint64_t i = 0; i < n; ++i) {
-      float v;
-      std::memcpy(&v, src + 4 * i, 4);
-      s.volume_norm[i] = std::isfinite(v) ? norm(v) : 0;
-    }
+    s.volume = std::move(*data);
   }
   return {};
 }
@@ -238,38 +222,58 @@ Status load_opacity(const PackReader& reader, Scene& s) {
   return {};
 }
 
-Status load_mask(const PackReader& reader, Scene& s) {
-  const auto* e = reader.find(pack::kKindMask);
-  if (!e) return {};
-  auto data = read_checked(reader, *e);
-  if (!data) return data.error();
-  std::vector<std::pair<uint32_t, uint8_t>> lut;
-  for (size_t i = 0; i < s.objects.size(); ++i)
-    if (!(s.objects[i].flags & pack::kObjectByValueRange)) lut.emplace_back(s.objects[i].label, uint8_t(i + 1));
-  auto st = densify_mask(static_cast<const std::byte*>(data->data()), data->size(), s.dims, lut, s.labels);
-  if (!st) return Error{st.error().code, "MASK section: " + st.error().message};
+// A pack of format 1.0 or 1.1 lacks what the GPU takes (GRAD, BRCK, LABL); upgrade adds it.
+Error needs_upgrade(const PackReader& reader, const std::string& what) {
+  const std::string name = reader.path().empty() ? "OLD.limner" : reader.path();
+  return make_error(Errc::unsupported_version,
+                    "pack format " + std::to_string(reader.version_major()) + "." + std::to_string(reader.version_minor()) +
+                        " has no " + what + " section (GPU-ready data, format 1.2); run `limner-bake upgrade " + name +
+                        " NEW.limner` to add it without re-baking");
+}
+
+// LABL, GRAD and BRCK: decompressed and shape-checked, then uploaded as they are.
+Status load_gpu_sections(const PackReader& reader, Scene& s) {
+  const auto count = uint32_t(s.objects.size());
+  bool segmented = false;
+  for (const auto& o : s.objects) segmented |= !(o.flags & pack::kObjectByValueRange);
+  if (segmented || reader.find(pack::kKindMask)) {
+    if (!reader.find(pack::kKindLabels)) return needs_upgrade(reader, "LABL");
+    auto labels = read_labels(reader, s.dims, count);
+    if (!labels) return std::move(labels).error();
+    s.labels = std::move(labels->data);
+  }
+  if (!reader.find(pack::kKindGradients)) return needs_upgrade(reader, "GRAD");
+  auto gradients = read_gradients(reader, s.dims);
+  if (!gradients) return std::move(gradients).error();
+  s.gradients = std::move(gradients->data);
+  if (!reader.find(pack::kKindBricks)) return needs_upgrade(reader, "BRCK");
+  auto bricks = read_bricks(reader, s.dims, count);
+  if (!bricks) return std::move(bricks).error();
+  s.bricks = std::move(*bricks);
   return {};
 }
 
-// The boundary field is uploaded as stored; its object channel must agree with the mask.
+// The boundary field is uploaded as stored.
 Status load_boundary(const PackReader& reader, Scene& s) {
   const auto* e = reader.find(pack::kKindBoundary);
   if (!e) return {};
-  if (s.labels.empty()) return section_error(Errc::corrupt, e->kind, "present but the pack has no MASK section");
+  if (s.labels.size() == 0) return section_error(Errc::corrupt, e->kind, "present but the pack has no LABL section");
   if (e->element_type != pack::kElemU8 || e->channels != 2 || e->dims[0] != s.dims[0] || e->dims[1] != s.dims[1] ||
       e->dims[2] != s.dims[2] || e->raw_size != uint64_t(s.voxel_count()) * 2)
     return section_error(Errc::corrupt, e->kind, "needs u8 x 2 channels with the SVOL dims");
   auto data = read_checked(reader, *e);
   if (!data) return data.error();
-  const auto* texels = static_cast<const uint8_t*>(data->data());
+  // Byte 0 must be LABL's object: a field that disagrees would draw other objects' outlines.
+  const auto texels = data->as<uint8_t>();
+  const auto labels = s.labels.as<uint8_t>();
   for (size_t i = 0; i < s.voxel_count(); ++i)
-    if (texels[2 * i] != s.labels[i] || (texels[2 * i + 1] & pack::kBoundaryMarginMask) == 0)
+    if (texels[2 * i] != labels[i] || (texels[2 * i + 1] & pack::kBoundaryMarginMask) == 0)
       return section_error(Errc::corrupt, e->kind,
                            "voxel " + std::to_string(i) + " (byte " + std::to_string(2 * i) + "): object " +
                                std::to_string(texels[2 * i]) + ", margin " +
-                               std::to_string(texels[2 * i + 1] & pack::kBoundaryMarginMask) + ", but MASK says object " +
-                               std::to_string(s.labels[i]) + " (margins are 1..127)");
-  s.boundary.assign(texels, texels + 2 * s.voxel_count());
+                               std::to_string(texels[2 * i + 1] & pack::kBoundaryMarginMask) + ", but LABL says object " +
+                               std::to_string(labels[i]) + " (margins are 1..127)");
+  s.boundary = std::move(*data);
   return {};
 }
 
@@ -295,7 +299,7 @@ void build_value_lut(Scene& s, const std::vector<bool>* visible) {
 
 Result<Scene> load_scene(const PackReader& reader) {
   Scene s;
-  for (auto step : {load_volume, load_objects, load_atlas_and_tiling, load_opacity, load_mask, load_boundary}) {
+  for (auto step : {load_volume, load_objects, load_atlas_and_tiling, load_opacity, load_gpu_sections, load_boundary}) {
     auto st = step(reader, s);
     if (!st) return st.error();
   }

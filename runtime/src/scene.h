@@ -9,6 +9,7 @@
 
 #include "limner/pack.h"
 #include "limner/pack_format.h"
+#include "limner/pack_gpu.h"
 #include "limner/result.h"
 
 namespace limner::rt {
@@ -22,14 +23,18 @@ struct Scene {
   std::array<float, 3> spacing{1, 1, 1};
   float value_min = 0, value_max = 1;
   uint8_t element_type = pack::kElemU8;
-  std::vector<uint8_t> volume_u8;     // element type u8: the data as stored
-  std::vector<uint16_t> volume_norm;  // every type: (v - min) / (max - min) in 0..65535
+  SectionData volume;                 // u8 / u16 as stored (a view of the mapped file when codec none)
+  std::vector<uint16_t> volume_norm;  // f32 packs only: normalised to 0..65535 (ES has no filterable R32F)
 
-  // MASK, densified: object index + 1 per voxel, 0 = background. Empty when unsegmented.
-  std::vector<uint8_t> labels;
+  // LABL (segmented packs): object index + 1 per voxel, 0 = background. Empty when unsegmented.
+  SectionData labels;
+  // GRAD: RGBA8 per voxel, uploaded as stored.
+  SectionData gradients;
+  // BRCK: value range and objects per brick, for empty-space skipping.
+  BrickGrid bricks;
 
   // BNDY (optional): object index + 1 and kBoundaryMixed | margin per voxel, as stored (RG8).
-  std::vector<uint8_t> boundary;
+  SectionData boundary;
 
   // TILE
   std::array<uint32_t, 3> tiling_dims{};
@@ -65,11 +70,5 @@ Result<Scene> load_scene(const PackReader& reader);
 // Value -> object table over the objects shown: `visible` per object, or the pack's visible flags
 // (SPEC: the first visible value-range record whose range holds the value).
 void build_value_lut(Scene& scene, const std::vector<bool>* visible);
-
-// The MASK adapter (mask_vdb.cpp, the only file that includes OpenVDB): fills `labels` from the
-// grid stream, mapping each label through `label_to_object` (object index + 1, 0 = none).
-Status densify_mask(const std::byte* data, size_t size, const std::array<uint32_t, 3>& dims,
-                    const std::vector<std::pair<uint32_t, uint8_t>>& label_to_object,
-                    std::vector<uint8_t>& labels);
 
 }  // namespace limner::rt

@@ -50,7 +50,7 @@ TEST(Version, NewerMajorIsRefusedNamingBothVersions) {
   reseal(b);
   const Error e = open_error(b);
   EXPECT_EQ(e.code, Errc::unsupported_version);
-  EXPECT_TRUE(contains(e.message, "pack format 2.0 is newer than this reader (1.1)")) << e.message;
+  EXPECT_TRUE(contains(e.message, "pack format 2.0 is newer than this reader (1.2)")) << e.message;
 }
 
 TEST(Version, AtlasGutterIsARequiredFeature) {

@@ -18,7 +18,7 @@ gtest_discover_tests(limner_runtime_tests PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_S
 # The tool on good and bad packs: errors must be non-zero exits with a message, never crashes.
 add_test(NAME runtime_cli_render_errors
          COMMAND ${CMAKE_COMMAND} -DPLAY=$<TARGET_FILE:limner-play> -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>
-                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DGOLDEN=${PROJECT_SOURCE_DIR}/tests/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
+                 -DBAKE=$<TARGET_FILE:limner-bake> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DGOLDEN=${PROJECT_SOURCE_DIR}/tests/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
 set_tests_properties(runtime_cli_render_errors PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 
 # The windowed viewer under a virtual X server (Xvfb, from scripts/setup), when one is installed.

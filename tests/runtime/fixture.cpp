@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "limner/pack.h"
+#include "limner/pack_gpu.h"
 
 namespace limner::test {
 namespace {
@@ -100,6 +101,9 @@ Fixture make_fixture(const FixtureOptions& o) {
     m.value_range[0] = m.value_range[1] = 0;
     must(w.add(pack::kKindMask, 0, m, bytes_of(vdb_label_stream(mask, f.dims)), pack::kCodecZstd));
   }
+  const StoredVolume stored{f.dims, {1, 1, 1}, pack::kElemU8, 10, 200, std::as_bytes(std::span(f.volume))};
+  must(add_gpu_sections(w, stored, o.segmented ? std::span<const uint8_t>(f.labels) : std::span<const uint8_t>{},
+                        pack::kCodecZstd));
   SectionShape tile;
   tile.element_type = pack::kElemU8;
   tile.rank = 3;

@@ -8,6 +8,7 @@
 #include "gl_env.h"
 #include "limner/boundary_field.h"
 #include "limner/pack.h"
+#include "limner/pack_gpu.h"
 
 namespace limner::test {
 namespace {
@@ -49,6 +50,8 @@ std::vector<std::byte> shapes_pack(bool with_boundary, bool tamper = false) {
   mask.element_type = pack::kElemBytes, mask.value_range[1] = 0;
   const std::vector<int32_t> labels(objects.begin(), objects.end());
   EXPECT_TRUE(w.add(pack::kKindMask, 0, mask, bytes(vdb_label_stream(labels, dims)), pack::kCodecZstd).ok());
+  const StoredVolume stored{dims, {1, 1, 1}, pack::kElemU8, 0, 255, bytes(volume)};
+  EXPECT_TRUE(add_gpu_sections(w, stored, objects, pack::kCodecZstd).ok());
   std::vector<pack::ObjectParams> params(4);
   for (uint32_t i = 0; i < 4; ++i) {
     std::memset(&params[i], 0, sizeof params[i]);

@@ -10,6 +10,7 @@
 #include "gl_env.h"
 #include "limner/cubes.h"
 #include "limner/pack.h"
+#include "limner/pack_gpu.h"
 
 namespace limner::test {
 namespace {
@@ -55,6 +56,8 @@ Textured textured_pack(const CubeSet& cubes, const Tiling& tiling, int gutter, S
   vs.dims[0] = vs.dims[1] = vs.dims[2] = kN;
   vs.value_range[0] = 0, vs.value_range[1] = 200;
   EXPECT_TRUE(w.add(pack::kKindVolume, 0, vs, bytes(volume)).ok());
+  const StoredVolume stored{{kN, kN, kN}, {1, 1, 1}, pack::kElemU8, 0, 200, bytes(volume)};
+  EXPECT_TRUE(add_gpu_sections(w, stored, {}, pack::kCodecZstd).ok());
   SectionShape ts;
   ts.element_type = pack::kElemU8;
   ts.rank = 3;

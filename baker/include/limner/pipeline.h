@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "limner/pack.h"
 #include "limner/recipe.h"
 #include "limner/result.h"
 #include "limner/volume.h"
@@ -116,6 +117,21 @@ Result<std::vector<std::byte>> encode_label_mask(std::array<int64_t, 3> dims, st
                                                  std::array<float, 3> spacing);
 // Reads such a stream back into a dense array over `dims` (tests, reuse checks).
 Result<std::vector<int32_t>> decode_label_mask(std::span<const std::byte> vdb_bytes, std::array<int64_t, 3> dims);
+
+// ---- limner-bake upgrade (baker/src/pipeline/upgrade.cpp) ----
+// A 1.0 / 1.1 pack as a validated 1.2 pack: MASK rewritten per object, LABL, GRAD and BRCK
+// added (with `codec`), every other section's entry and bytes copied unchanged.
+Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::Codec codec);
+
+struct UpgradeOptions {
+  bool force = false;  // replace an existing output
+};
+struct UpgradeReport {
+  uint64_t old_bytes = 0, new_bytes = 0;
+  std::vector<std::string> written;  // the sections made anew (FourCCs)
+};
+// Nothing is written unless the whole upgraded pack validates; the output appears atomically.
+Result<UpgradeReport> upgrade_pack(const std::string& in, const std::string& out, const UpgradeOptions& options);
 
 // ---- the bake ----
 struct BakeOptions {

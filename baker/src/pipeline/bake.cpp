@@ -22,6 +22,7 @@
 #include "limner/color_transfer.h"
 #include "limner/cubes.h"
 #include "limner/pack.h"
+#include "limner/pack_gpu.h"
 #include "limner/pipeline.h"
 #include "limner/progress.h"
 #include "limner/tiling.h"
@@ -235,6 +236,12 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     report.volume_bytes = ev.bytes.size();
     // Uncompressed, so the runtime can upload it in place (SPEC.md SVOL).
     if (auto st = add(pack::kKindVolume, s, ev.bytes, pack::kCodecNone); !st.ok()) return st.error();
+    // What the GPU takes besides (LABL, GRAD, BRCK), so that a player derives nothing at load.
+    const auto t_gpu = Clock::now();
+    const StoredVolume stored{{s.dims[0], s.dims[1], s.dims[2]}, spacing, ev.element_type, ev.min, ev.max, ev.bytes};
+    const std::vector<uint8_t> labels(in.object_of_voxel.begin(), in.object_of_voxel.end());
+    if (auto st = add_gpu_sections(writer, stored, labels, codec); !st.ok()) return st.error();
+    stage_done("gpu sections", t_gpu);
   }
   if (!in.object_of_voxel.empty()) {
     std::vector<int32_t> labels(in.object_of_voxel.begin(), in.object_of_voxel.end());

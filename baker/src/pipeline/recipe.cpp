@@ -1,5 +1,6 @@
 // Recipe parsing and validation: every problem is collected with its JSON path, so the author
 // fixes them all in one go, before any heavy work starts.
+#include "limner/pack_format.h"
 #include "limner/recipe.h"
 
 #include <nlohmann/json.hpp>
@@ -309,7 +310,9 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
       for (int32_t l : r.objects[i].labels)
         if (!labels.insert(l).second) c.problem(p, "label " + std::to_string(l) + " belongs to an earlier object");
     }
-    if (r.objects.size() > 65535) c.problem("objects", "too many objects");
+    if (r.objects.size() > pack::kMaxObjects)
+      c.problem("objects", std::to_string(r.objects.size()) + " objects; a pack holds at most " +
+                               std::to_string(pack::kMaxObjects) + " (LABL stores an object in one byte)");
   }
 
   if (!c.problems().empty()) {

@@ -85,6 +85,8 @@ class PackReader {
 
   // Zero-copy view of a codec-none section's bytes (Errc::invalid_argument for zstd).
   Result<std::span<const std::byte>> raw_view(const pack::SectionEntry& section) const;
+  // The section's bytes as stored, any codec (for copying a section unchanged into a new pack).
+  Result<std::span<const std::byte>> stored_view(const pack::SectionEntry& section) const;
   // Decoded payload: a view for codec none, a fresh buffer for zstd (checks raw_size).
   Result<SectionData> read(const pack::SectionEntry& section, bool verify_checksum = false) const;
   Status verify(const pack::SectionEntry& section) const;  // xxHash64 of stored bytes
@@ -114,6 +116,9 @@ class PackWriter {
   Status add(uint32_t kind, uint32_t id, const SectionShape& shape, std::span<const std::byte> bytes,
              pack::Codec codec = pack::kCodecNone);
   Status add_json(uint32_t kind, uint32_t id, std::string_view json, pack::Codec codec = pack::kCodecZstd);
+  // Copies a section of another pack as it is stored: its entry (but the offset) and its bytes,
+  // byte for byte, after checking the entry's shape and its checksum against the bytes.
+  Status add_stored(const pack::SectionEntry& entry, std::span<const std::byte> stored);
 
   std::vector<std::byte> finish_memory();          // the complete pack
   Status write_file(const std::string& path);      // atomic

@@ -98,7 +98,7 @@ enum {
 
 typedef struct limner_renderer_options {
   float sample_distance; /* ray step in voxels; 0 = 0.5 */
-  uint32_t brick_size;   /* edge of the empty-space bricks in voxels; 0 = 8 */
+  uint32_t brick_size;   /* edge of the empty-space bricks in voxels: 0 = the pack's (BRCK), else a multiple of it */
   uint32_t flags;        /* LIMNER_RENDERER_* */
 } limner_renderer_options;
 

@@ -1,0 +1,133 @@
+// limner-bake upgrade: a 1.0 / 1.1 pack becomes a 1.2 pack without re-synthesis. Every section
+// but MASK is copied byte for byte (entry and stored bytes); MASK is rewritten in the per-object
+// form, and LABL, GRAD and BRCK are added (SPEC.md section 5, "1.2").
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "limner/pack_gpu.h"
+#include "limner/pipeline.h"
+
+namespace limner {
+namespace {
+
+bool is_gpu_section(uint32_t kind) {
+  return kind == pack::kKindLabels || kind == pack::kKindGradients || kind == pack::kKindBricks;
+}
+
+// OBJS records of the old pack (their first 160 bytes, SPEC.md OBJS).
+std::vector<pack::ObjectParams> old_objects(const PackReader& old, const SectionData* objs) {
+  std::vector<pack::ObjectParams> out;
+  const auto* e = old.find(pack::kKindObjects);
+  if (!e || !objs || e->dims[0] == 0) return out;
+  const size_t record = objs->size() / e->dims[0];
+  out.resize(e->dims[0]);
+  for (size_t i = 0; i < out.size(); ++i) std::memcpy(&out[i], objs->bytes().data() + i * record, sizeof(pack::ObjectParams));
+  return out;
+}
+
+// The old Int32Grid "labels" mask as OBJS index + 1 per voxel (0 for labels no record names).
+Result<std::vector<uint8_t>> old_labels(const PackReader& old, const pack::SectionEntry& mask,
+                                        const std::array<uint32_t, 3>& dims,
+                                        const std::vector<pack::ObjectParams>& objects) {
+  auto bytes = old.read(mask);
+  if (!bytes) return std::move(bytes).error();
+  auto labels = decode_label_mask(bytes->bytes(), {dims[0], dims[1], dims[2]});
+  if (!labels) return Error{labels.error().code, "MASK section: " + labels.error().message};
+  std::map<int32_t, uint8_t> object_of_label;
+  for (size_t i = 0; i < objects.size(); ++i)
+    if (!(objects[i].flags & pack::kObjectByValueRange)) object_of_label[int32_t(objects[i].label)] = uint8_t(i + 1);
+  std::vector<uint8_t> out(labels->size(), 0);
+  for (size_t i = 0; i < out.size(); ++i)
+    if (auto it = object_of_label.find((*labels)[i]); it != object_of_label.end()) out[i] = it->second;
+  return out;
+}
+
+// TODO(i10-mask): the per-object level sets; until then the 1.0 stream is re-encoded.
+Result<std::vector<std::byte>> object_mask_stream(const std::array<uint32_t, 3>& dims, std::span<const uint8_t> labels,
+                                                  const std::vector<pack::ObjectParams>& objects,
+                                                  const std::array<float, 3>& spacing) {
+  std::vector<int32_t> l(labels.size());
+  for (size_t i = 0; i < l.size(); ++i) l[i] = labels[i] ? int32_t(objects[labels[i] - 1].label) : 0;
+  return encode_label_mask({dims[0], dims[1], dims[2]}, l, spacing);
+}
+
+}  // namespace
+
+Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::Codec codec) {
+  if (old.find(pack::kKindGradients) || old.find(pack::kKindBricks))
+    return make_error(Errc::invalid_argument, "pack is already format " + std::to_string(old.version_major()) + "." +
+                                                  std::to_string(old.version_minor()) +
+                                                  " with GPU-ready sections; nothing to upgrade");
+  if (auto st = old.validate(); !st) return std::move(st).error();
+  const auto* svol = old.find(pack::kKindVolume);
+  if (!svol) return make_error(Errc::corrupt, "pack has no SVOL section to derive GRAD and BRCK from");
+  const std::array<uint32_t, 3> dims{svol->dims[0], svol->dims[1], svol->dims[2]};
+  auto volume = old.read(*svol);
+  if (!volume) return std::move(volume).error();
+  std::optional<SectionData> objs;
+  if (const auto* e = old.find(pack::kKindObjects)) {
+    auto d = old.read(*e);
+    if (!d) return std::move(d).error();
+    objs = std::move(*d);
+  }
+  const std::vector<pack::ObjectParams> objects = old_objects(old, objs ? &*objs : nullptr);
+
+  std::vector<uint8_t> labels;
+  PackWriter writer;
+  for (const auto& e : old.sections()) {
+    if (is_gpu_section(e.kind)) continue;
+    if (e.kind == pack::kKindMask && e.id == 0) {
+      auto l = old_labels(old, e, dims, objects);
+      if (!l) return std::move(l).error();
+      labels = std::move(*l);
+      auto mask = object_mask_stream(dims, labels, objects, {svol->spacing[0], svol->spacing[1], svol->spacing[2]});
+      if (!mask) return std::move(mask).error();
+      SectionShape s;
+      s.element_type = pack::kElemBytes, s.rank = 3;
+      for (int a = 0; a < 3; ++a) s.dims[a] = dims[a], s.spacing[a] = svol->spacing[a];
+      if (auto st = writer.add(pack::kKindMask, 0, s, *mask, codec); !st) return std::move(st).error();
+      continue;
+    }
+    auto stored = old.stored_view(e);
+    if (!stored) return std::move(stored).error();
+    if (auto st = writer.add_stored(e, *stored); !st) return std::move(st).error();
+  }
+  StoredVolume v{dims, {svol->spacing[0], svol->spacing[1], svol->spacing[2]}, svol->element_type,
+                 svol->value_range[0], svol->value_range[1], volume->bytes()};
+  if (auto st = add_gpu_sections(writer, v, labels, codec); !st) return std::move(st).error();
+  std::vector<std::byte> out = writer.finish_memory();
+  // Re-validate before anything reaches the disk: a bad upgrade must not replace a good pack.
+  auto check = PackReader::open_memory(out);
+  if (!check) return Error{check.error().code, "upgraded pack: " + check.error().message};
+  if (auto st = check->validate(); !st) return Error{st.error().code, "upgraded pack: " + st.error().message};
+  return out;
+}
+
+Result<UpgradeReport> upgrade_pack(const std::string& in, const std::string& out, const UpgradeOptions& options) {
+  std::error_code ec;
+  if (!options.force && std::filesystem::exists(out, ec))
+    return make_error(Errc::invalid_argument, out + ": exists; pass --force to replace it");
+  auto old = PackReader::open(in);
+  if (!old) return Error{old.error().code, in + ": " + old.error().message};
+  auto bytes = upgrade_pack_memory(*old, pack::kCodecZstd);
+  if (!bytes) return Error{bytes.error().code, in + ": " + bytes.error().message};
+  auto reread = PackReader::open_memory(*bytes);
+  if (!reread) return reread.error();
+  PackWriter writer;  // the validated sections again, byte for byte, written atomically
+  for (const auto& e : reread->sections()) {
+    auto stored = reread->stored_view(e);
+    if (!stored) return stored.error();
+    if (auto st = writer.add_stored(e, *stored); !st) return st.error();
+  }
+  if (auto st = writer.write_file(out); !st) return Error{st.error().code, out + ": " + st.error().message};
+  UpgradeReport r;
+  r.old_bytes = old->header().file_size;
+  r.new_bytes = bytes->size();
+  for (const auto& e : reread->sections())
+    if (is_gpu_section(e.kind) || e.kind == pack::kKindMask) r.written.push_back(fourcc_string(e.kind));
+  return r;
+}
+
+}  // namespace limner
