@@ -17,7 +17,7 @@ add_library(limner_runtime STATIC ${LIMNER_RUNTIME_SOURCES} ${LIMNER_SHADER_HEAD
 target_include_directories(limner_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(limner_runtime PUBLIC limner_format OpenGL::OpenGL OpenGL::EGL
-                                     PRIVATE limner_warnings PNG::PNG OpenVDB::openvdb Threads::Threads)
+                                     PRIVATE limner_warnings PNG::PNG glm::glm OpenVDB::openvdb Threads::Threads)
 target_compile_definitions(limner_runtime PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")
 # OpenVDB's headers warn under -Wpedantic; they are system headers for this adapter only.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/mask_vdb.cpp PROPERTIES COMPILE_OPTIONS "-Wno-pedantic")

@@ -6,6 +6,9 @@
 #include <new>
 #include <string>
 
+#include <glm/geometric.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
 #include "c_api_internal.h"
 #include "renderer.h"
 #include "scene.h"
@@ -172,7 +175,7 @@ limner_status limner_set_camera(limner_renderer* r, const limner_camera* camera)
   LIMNER_NEED(camera && finite3(camera->eye) && finite3(camera->target) && finite3(camera->up) &&
                   std::isfinite(camera->fov_y_degrees),
               "limner_set_camera: camera must be finite");
-  LIMNER_NEED(limner::rt::length(limner::rt::vec3_from(camera->eye) - limner::rt::vec3_from(camera->target)) > 0,
+  LIMNER_NEED(glm::length(glm::make_vec3(camera->eye) - glm::make_vec3(camera->target)) > 0,
               "limner_set_camera: eye and target coincide");
   R.view.camera = *camera;
   return LIMNER_OK;
@@ -196,9 +199,9 @@ limner_status limner_set_orbit(limner_renderer* r, float yaw, float pitch, float
 limner_status limner_set_plane(limner_renderer* r, const float point[3], const float normal[3]) {
   LIMNER_RENDERER(r);
   LIMNER_NEED(finite3(point) && finite3(normal), "limner_set_plane: point and normal must be finite");
-  LIMNER_NEED(limner::rt::length(limner::rt::vec3_from(normal)) > 1e-9f, "limner_set_plane: zero normal");
-  R.view.plane_point = limner::rt::vec3_from(point);
-  R.view.plane_normal = limner::rt::normalize(limner::rt::vec3_from(normal));
+  LIMNER_NEED(glm::length(glm::make_vec3(normal)) > 1e-9f, "limner_set_plane: zero normal");
+  R.view.plane_point = glm::make_vec3(point);
+  R.view.plane_normal = glm::normalize(glm::make_vec3(normal));
   return LIMNER_OK;
 }
 
@@ -239,9 +242,9 @@ limner_status limner_set_sample_distance(limner_renderer* r, float voxels) {
 
 limner_status limner_set_light(limner_renderer* r, const float direction[3], int view_relative) {
   LIMNER_RENDERER(r);
-  LIMNER_NEED(finite3(direction) && limner::rt::length(limner::rt::vec3_from(direction)) > 1e-9f,
+  LIMNER_NEED(finite3(direction) && glm::length(glm::make_vec3(direction)) > 1e-9f,
               "limner_set_light: direction must be finite and non-zero");
-  R.view.light = limner::rt::vec3_from(direction);
+  R.view.light = glm::make_vec3(direction);
   R.view.light_view_relative = view_relative != 0;
   return LIMNER_OK;
 }
@@ -304,9 +307,9 @@ limner_status limner_set_clip_plane(limner_renderer* r, int slot, const float po
     c.enabled = false;
     return LIMNER_OK;
   }
-  LIMNER_NEED(finite3(point) && finite3(normal) && limner::rt::length(limner::rt::vec3_from(normal)) > 1e-9f,
+  LIMNER_NEED(finite3(point) && finite3(normal) && glm::length(glm::make_vec3(normal)) > 1e-9f,
               "limner_set_clip_plane: needs a finite point and a non-zero normal");
-  c = {limner::rt::vec3_from(point), limner::rt::normalize(limner::rt::vec3_from(normal)), true};
+  c = {glm::make_vec3(point), glm::normalize(glm::make_vec3(normal)), true};
   return LIMNER_OK;
 }
 
@@ -320,8 +323,8 @@ limner_status limner_set_cutaway_ellipsoid(limner_renderer* r, const float cente
   LIMNER_NEED(finite3(center) && finite3(radii) && radii[0] > 0 && radii[1] > 0 && radii[2] > 0 && std::isfinite(falloff) &&
                   falloff >= 0,
               "limner_set_cutaway_ellipsoid: needs a finite centre, positive radii and falloff >= 0");
-  R.view.ellipsoid_center = limner::rt::vec3_from(center);
-  R.view.ellipsoid_radii = limner::rt::vec3_from(radii);
+  R.view.ellipsoid_center = glm::make_vec3(center);
+  R.view.ellipsoid_radii = glm::make_vec3(radii);
   R.view.ellipsoid_falloff = falloff;
   R.view.ellipsoid_enabled = true;
   return LIMNER_OK;

@@ -8,6 +8,12 @@
 #include <cstring>
 #include <set>
 
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_access.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat4x4.hpp>
+
 namespace limner::rt {
 namespace {
 
@@ -26,6 +32,13 @@ Status check_context() {
     return make_error(Errc::gl_error, std::string("OpenGL 3.3 core or newer is needed; the current context is ") +
                                           reinterpret_cast<const char*>(version));
   return {};
+}
+
+// glm::lookAt, with another up when `up` is parallel to the view direction.
+glm::mat4 look_at(Vec3 eye, Vec3 target, Vec3 up) {
+  const Vec3 f = glm::normalize(target - eye);
+  if (glm::length(glm::cross(f, up)) < 1e-6f) up = std::fabs(f.z) < 0.9f ? Vec3{0, 0, 1} : Vec3{0, 1, 0};
+  return glm::lookAt(eye, target, up);
 }
 
 Status gl_status(const char* what) {
@@ -86,7 +99,7 @@ Vec3 Renderer::extent() const {
 
 void Renderer::set_orbit(float yaw_degrees, float pitch_degrees, float distance_scale) {
   const float fov = view.camera.fov_y_degrees > 0 ? view.camera.fov_y_degrees : 30.0f;
-  const float radius = 0.5f * length(extent());
+  const float radius = 0.5f * glm::length(extent());
   const float distance = radius / std::sin(fov * 0.5f * kPi / 180.0f) * 1.02f * (distance_scale > 0 ? distance_scale : 1.0f);
   const float yaw = yaw_degrees * kPi / 180.0f, pitch = std::clamp(pitch_degrees, -89.0f, 89.0f) * kPi / 180.0f;
   const Vec3 dir{std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch)};
@@ -364,7 +377,7 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
   glUniform2f(p.uniform("u_tf_scale_bias"), (N - 1) / N, 0.5f / N);
   if (s.tf_gradient_bins > 1) glUniform2f(p.uniform("u_grad_scale_bias"), (G - 1) / G, 0.5f / G);
   else glUniform2f(p.uniform("u_grad_scale_bias"), 0.0f, 0.5f);
-  const Vec3 l = normalize(light_world);
+  const Vec3 l = glm::normalize(light_world);
   glUniform3f(p.uniform("u_light"), l.x, l.y, l.z);
   glUniform4fv(p.uniform("u_background"), 1, view.background.data());
 }
@@ -385,16 +398,16 @@ Status Renderer::render(int width, int height) {
   const Vec3 ext = extent();
 
   if (view.mode == LIMNER_MODE_SLICE) {
-    const Vec3 n = normalize(view.plane_normal);
+    const Vec3 n = glm::normalize(view.plane_normal);
     const Vec3 hint = std::fabs(n.z) > 0.9f ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
-    Vec3 u = normalize(cross(hint, n));
-    Vec3 v = cross(n, u);
+    Vec3 u = glm::normalize(glm::cross(hint, n));
+    Vec3 v = glm::cross(n, u);
     const float rot = view.rotation_degrees * kPi / 180.0f;
     const Vec3 ur = u * std::cos(rot) + v * std::sin(rot), vr = v * std::cos(rot) - u * std::sin(rot);
     u = ur;
     v = vr;
     const Vec3 c0 = center();
-    Vec3 c = c0 - n * dot(c0 - view.plane_point, n);
+    Vec3 c = c0 - n * glm::dot(c0 - view.plane_point, n);
     c = c + u * view.pan_x + v * view.pan_y;
     const float base = 0.5f * std::max({ext.x, ext.y, ext.z}) / std::max(view.zoom, 1e-3f);
     const float half_u = aspect >= 1 ? base * aspect : base, half_v = aspect >= 1 ? base : base / aspect;
@@ -405,21 +418,21 @@ Status Renderer::render(int width, int height) {
     glUniform3f(slice_.uniform("u_plane_v"), v.x * half_v, v.y * half_v, v.z * half_v);
     glUniform1i(slice_.uniform("u_object_ids"), (flags_ & LIMNER_RENDERER_OBJECT_IDS) ? 1 : 0);
   } else {
-    const Vec3 eye = vec3_from(view.camera.eye), target = vec3_from(view.camera.target);
-    Vec3 up = vec3_from(view.camera.up);
-    if (length(up) < 1e-6f) up = {0, 0, 1};
+    const Vec3 eye = glm::make_vec3(view.camera.eye), target = glm::make_vec3(view.camera.target);
+    Vec3 up = glm::make_vec3(view.camera.up);
+    if (glm::length(up) < 1e-6f) up = {0, 0, 1};
     const float fov = view.camera.fov_y_degrees > 0 ? std::clamp(view.camera.fov_y_degrees, 1.0f, 170.0f) : 30.0f;
-    const float radius = 0.5f * length(ext);
-    const float distance = length(center() - eye);
+    const float radius = 0.5f * glm::length(ext);
+    const float distance = glm::length(center() - eye);
     const float near_plane = std::max(distance - 1.5f * radius, 0.01f * radius);
     const float far_plane = distance + 1.5f * radius;
-    const Mat4 view_m = look_at(eye, target, up);
-    const Mat4 proj = perspective(fov * kPi / 180.0f, aspect, near_plane, far_plane);
-    const Mat4 inv = inverse(multiply(proj, view_m));
-    const Vec3 right{view_m[0], view_m[4], view_m[8]}, cam_up{view_m[1], view_m[5], view_m[9]}, back{view_m[2], view_m[6], view_m[10]};
+    const glm::mat4 view_m = look_at(eye, target, up);
+    const glm::mat4 proj = glm::perspective(fov * kPi / 180.0f, aspect, near_plane, far_plane);
+    const glm::mat4 inv = glm::inverse(proj * view_m);
+    const Vec3 right(glm::row(view_m, 0)), cam_up(glm::row(view_m, 1)), back(glm::row(view_m, 2));
     const Vec3 l = view.light_view_relative ? right * view.light.x + cam_up * view.light.y + back * view.light.z : view.light;
     bind_common(volume_, l);
-    glUniformMatrix4fv(volume_.uniform("u_inv_view_proj"), 1, GL_FALSE, inv.data());
+    glUniformMatrix4fv(volume_.uniform("u_inv_view_proj"), 1, GL_FALSE, glm::value_ptr(inv));
     glUniform1f(volume_.uniform("u_step"), view.sample_distance);
     glUniform3i(volume_.uniform("u_brick_dims"), GLint(bricks_.dims[0]), GLint(bricks_.dims[1]), GLint(bricks_.dims[2]));
     glUniform1f(volume_.uniform("u_brick"), float(bricks_.brick));
@@ -432,11 +445,11 @@ Status Renderer::render(int width, int height) {
     const Vec3 sp{scene_.spacing[0], scene_.spacing[1], scene_.spacing[2]};
     for (const auto& cp : view.clips) {
       if (!cp.enabled) continue;
-      const Vec3 nn = normalize(cp.normal);
+      const Vec3 nn = glm::normalize(cp.normal);
       planes[count * 4 + 0] = nn.x * sp.x;
       planes[count * 4 + 1] = nn.y * sp.y;
       planes[count * 4 + 2] = nn.z * sp.z;
-      planes[count * 4 + 3] = -dot(nn, cp.point);
+      planes[count * 4 + 3] = -glm::dot(nn, cp.point);
       ++count;
     }
     glUniform4fv(volume_.uniform("u_clip"), LIMNER_MAX_CLIP_PLANES, planes);

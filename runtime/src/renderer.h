@@ -11,26 +11,29 @@
 #include "precompute.h"
 #include "scene.h"
 #include "shader_program.h"
-#include "vec_math.h"
+
+#include <glm/vec3.hpp>
 
 namespace limner::rt {
 
+using Vec3 = glm::vec3;  // default-constructed uninitialised: every member below says its value
+
 struct ClipPlane {
-  Vec3 point, normal;
+  Vec3 point{0}, normal{0};
   bool enabled = false;
 };
 
 struct ViewState {
   limner_mode mode = LIMNER_MODE_VOLUME;
   limner_camera camera{};
-  Vec3 plane_point, plane_normal{0, 0, 1};
+  Vec3 plane_point{0}, plane_normal{0, 0, 1};
   float pan_x = 0, pan_y = 0, zoom = 1, rotation_degrees = 0;
   float sample_distance = 0.5f;
   Vec3 light{-0.4f, 0.6f, 1.0f};
   bool light_view_relative = true;
   std::array<float, 4> background{0, 0, 0, 1};
   std::array<ClipPlane, LIMNER_MAX_CLIP_PLANES> clips{};
-  Vec3 ellipsoid_center, ellipsoid_radii{1, 1, 1};
+  Vec3 ellipsoid_center{0}, ellipsoid_radii{1, 1, 1};
   float ellipsoid_falloff = 0.2f;
   bool ellipsoid_enabled = false;
 };
