@@ -1,5 +1,12 @@
-# limner_runtime: the embeddable player library (C API). Depends only on limner_format,
-# GL/EGL, OpenVDB (mask section, one adapter file) and libpng; never on the baker or OpenImageIO.
+# The runtime in three targets:
+#   limner_runtime_core  OBJECT: every runtime source, compiled once with hidden visibility; the
+#                        tests and benches that reach inside (shaders, std140 layout) link it.
+#   limner_runtime       SHARED liblimner_runtime.so.<SOVERSION>: those objects plus limner_format,
+#                        exporting only the C API (LIMNER_API in limner.h). What apps embed.
+#   limner-play          the tool, on the shared library's C API (plus limner_format for `info`).
+# The library depends only on limner_format, GL/EGL (GLVND), zstd, xxHash, GLM and libpng; never on
+# the baker, OpenImageIO, OpenVDB, oneTBB, Boost, blosc, GLFW or Dear ImGui (tests/install checks).
+# OpenVDB remains only for mask_vdb.cpp until the pack carries GPU-ready labels (issue 10).
 
 # shaders/*.glsl become string literals in shaders_embedded.h at build time.
 file(GLOB LIMNER_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
@@ -12,22 +19,57 @@ add_custom_command(
   COMMENT "Embedding GLSL shaders"
   VERBATIM)
 
+# limner/version.h: LIMNER_VERSION_MAJOR/MINOR/PATCH/STRING/NUMBER from project(VERSION).
+set(LIMNER_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include)
+configure_file(include/limner/version.h.in ${LIMNER_GENERATED_INCLUDE}/limner/version.h @ONLY)
+
 file(GLOB LIMNER_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(limner_runtime STATIC ${LIMNER_RUNTIME_SOURCES} ${LIMNER_SHADER_HEADER})
-target_include_directories(limner_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(limner_runtime PUBLIC limner_format OpenGL::OpenGL OpenGL::EGL
-                                     PRIVATE limner_warnings PNG::PNG glm::glm OpenVDB::openvdb Threads::Threads)
-target_compile_definitions(limner_runtime PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")
-# OpenVDB's headers warn under -Wpedantic; they are system headers for this adapter only.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/mask_vdb.cpp PROPERTIES COMPILE_OPTIONS "-Wno-pedantic")
+add_library(limner_runtime_core OBJECT ${LIMNER_RUNTIME_SOURCES} ${LIMNER_SHADER_HEADER})
+set_target_properties(limner_runtime_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(limner_runtime_core
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${LIMNER_GENERATED_INCLUDE}
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(limner_runtime_core PUBLIC limner_format OpenGL::OpenGL OpenGL::EGL PNG::PNG glm::glm
+                                                 OpenVDB::openvdb Threads::Threads
+                                          PRIVATE limner_warnings)
+# OpenVDB's headers warn under -Wpedantic; they are system headers for this adapter only. Default
+# visibility: OpenVDB's grid registry relies on its template statics being one per process, and a
+# hidden copy here crashes openvdb::initialize() in the tests that also write masks.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/mask_vdb.cpp PROPERTIES
+                            COMPILE_OPTIONS "-Wno-pedantic;-fvisibility=default;-fno-visibility-inlines-hidden")
+
+# SONAME: before 1.0 a minor release may change the ABI, so the SONAME carries MAJOR.MINOR
+# (liblimner_runtime.so.0.1); from 1.0 on only MAJOR (liblimner_runtime.so.1).
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(LIMNER_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(LIMNER_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
+set(LIMNER_SOVERSION ${LIMNER_SOVERSION} PARENT_SCOPE)
+add_library(limner_runtime SHARED)
+add_library(Limner::runtime ALIAS limner_runtime)
+target_link_libraries(limner_runtime PRIVATE limner_runtime_core limner_format)
+target_include_directories(limner_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${LIMNER_GENERATED_INCLUDE}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The version script exports limner_* only (also hiding limner_format's symbols and template
+# instantiations of std:: and openvdb::); --as-needed: no NEEDED entry for a library nothing calls.
+set(LIMNER_RUNTIME_MAP ${PROJECT_SOURCE_DIR}/cmake/limner_runtime.map)
+target_link_options(limner_runtime PRIVATE LINKER:--version-script=${LIMNER_RUNTIME_MAP} LINKER:--as-needed
+                                           LINKER:--no-undefined)
+set_property(TARGET limner_runtime APPEND PROPERTY LINK_DEPENDS ${LIMNER_RUNTIME_MAP})
+set_target_properties(limner_runtime PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${LIMNER_SOVERSION}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  EXPORT_NAME runtime)
 
 file(GLOB LIMNER_PLAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tool/*.cpp)
 add_executable(limner-play ${LIMNER_PLAY_SOURCES})
 target_link_libraries(limner-play PRIVATE limner_runtime limner_format limner_warnings CLI11::CLI11
-                                          nlohmann_json::nlohmann_json glfw)
+                                          nlohmann_json::nlohmann_json glfw OpenGL::OpenGL)
 if(TARGET PkgConfig::IMGUI)
   target_link_libraries(limner-play PRIVATE PkgConfig::IMGUI)
   target_compile_definitions(limner-play PRIVATE LIMNER_HAVE_IMGUI=1)
 endif()
-target_compile_definitions(limner-play PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")
+# Installed tools find the library beside them: PREFIX/bin/../lib.
+set_target_properties(limner-play PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

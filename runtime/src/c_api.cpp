@@ -67,6 +67,25 @@ limner_status finish_open(limner::Result<limner::PackReader> reader, limner_pack
   return LIMNER_OK;
 }
 
+// limner_status mirrors limner::Errc value by value: fail(const Error&) and limner_status_string
+// convert by number.
+#define LIMNER_SAME_CODE(status, errc) static_assert(int(status) == int(limner::Errc::errc), #status " != Errc::" #errc)
+LIMNER_SAME_CODE(LIMNER_OK, ok);
+LIMNER_SAME_CODE(LIMNER_ERROR_IO, io_error);
+LIMNER_SAME_CODE(LIMNER_ERROR_NOT_A_PACK, not_a_pack);
+LIMNER_SAME_CODE(LIMNER_ERROR_TRUNCATED, truncated);
+LIMNER_SAME_CODE(LIMNER_ERROR_CORRUPT, corrupt);
+LIMNER_SAME_CODE(LIMNER_ERROR_CHECKSUM, checksum_mismatch);
+LIMNER_SAME_CODE(LIMNER_ERROR_UNSUPPORTED_VERSION, unsupported_version);
+LIMNER_SAME_CODE(LIMNER_ERROR_UNSUPPORTED_FEATURE, unsupported_feature);
+LIMNER_SAME_CODE(LIMNER_ERROR_OUT_OF_MEMORY, out_of_memory);
+LIMNER_SAME_CODE(LIMNER_ERROR_INVALID_ARGUMENT, invalid_argument);
+LIMNER_SAME_CODE(LIMNER_ERROR_NOT_FOUND, not_found);
+LIMNER_SAME_CODE(LIMNER_ERROR_BAD_INPUT, bad_input);
+LIMNER_SAME_CODE(LIMNER_ERROR_GL, gl_error);
+LIMNER_SAME_CODE(LIMNER_ERROR_CANCELLED, cancelled);
+#undef LIMNER_SAME_CODE
+
 bool finite3(const float* v) { return v && std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 #define LIMNER_NEED(cond, msg) \
@@ -76,7 +95,9 @@ bool finite3(const float* v) { return v && std::isfinite(v[0]) && std::isfinite(
 
 extern "C" {
 
-const char* limner_version_string(void) { return LIMNER_VERSION_STRING; }
+const char* limner_version(void) { return LIMNER_VERSION_STRING; }
+
+uint32_t limner_version_number(void) { return LIMNER_VERSION_NUMBER; }
 
 const char* limner_status_string(limner_status status) { return limner::errc_name(limner::Errc(int(status))); }
 

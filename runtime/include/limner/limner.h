@@ -18,12 +18,26 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "limner/version.h"
+
+/* The library is built with hidden visibility; only what is marked LIMNER_API is exported. */
+#ifndef LIMNER_API
+#if defined(__GNUC__) || defined(__clang__)
+#define LIMNER_API __attribute__((visibility("default")))
+#else
+#define LIMNER_API
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/* "MAJOR.MINOR.PATCH" of the runtime library. */
-const char* limner_version_string(void);
+/* "MAJOR.MINOR.PATCH" of the runtime library that is running (LIMNER_VERSION_STRING is the
+ * version of the headers). */
+LIMNER_API const char* limner_version(void);
+/* The same as MAJOR * 10000 + MINOR * 100 + PATCH (compare with LIMNER_VERSION_NUMBER). */
+LIMNER_API uint32_t limner_version_number(void);
 
 /* ---- Errors (values equal limner::Errc) ---- */
 typedef enum limner_status {
@@ -44,18 +58,18 @@ typedef enum limner_status {
 } limner_status;
 
 /* Short stable name of a status ("corrupt", "gl_error", ...). */
-const char* limner_status_string(limner_status status);
+LIMNER_API const char* limner_status_string(limner_status status);
 /* Message of the last failure on this thread ("" if none). Valid until the next failing call. */
-const char* limner_last_error(void);
+LIMNER_API const char* limner_last_error(void);
 
 /* ---- Packs ---- */
 typedef struct limner_pack limner_pack;
 
 /* Opens (memory-maps) a pack and checks its header and section table. */
-limner_status limner_pack_open(const char* path, limner_pack** out_pack);
+LIMNER_API limner_status limner_pack_open(const char* path, limner_pack** out_pack);
 /* Same over caller-owned bytes that stay alive and unchanged until limner_pack_close. */
-limner_status limner_pack_open_memory(const void* data, size_t size, limner_pack** out_pack);
-void limner_pack_close(limner_pack* pack); /* NULL is fine */
+LIMNER_API limner_status limner_pack_open_memory(const void* data, size_t size, limner_pack** out_pack);
+LIMNER_API void limner_pack_close(limner_pack* pack); /* NULL is fine */
 
 typedef struct limner_volume_info {
   uint32_t dims[3];
@@ -64,7 +78,7 @@ typedef struct limner_volume_info {
   uint32_t element_type; /* 1 u8, 2 u16, 6 f32 (limner::pack::ElementType) */
   int has_mask;          /* 1: segmented (MASK section); 0: objects select by value range */
 } limner_volume_info;
-limner_status limner_pack_volume_info(const limner_pack* pack, limner_volume_info* out_info);
+LIMNER_API limner_status limner_pack_volume_info(const limner_pack* pack, limner_volume_info* out_info);
 
 typedef struct limner_object_info {
   char name[48];
@@ -74,10 +88,10 @@ typedef struct limner_object_info {
   uint32_t atlas_set, cube_size, opacity_tf;
 } limner_object_info;
 /* Number of objects (OBJS records); 0 if the pack has none or they cannot be read. */
-uint32_t limner_pack_object_count(const limner_pack* pack);
-limner_status limner_pack_object_info(const limner_pack* pack, uint32_t index, limner_object_info* out_info);
+LIMNER_API uint32_t limner_pack_object_count(const limner_pack* pack);
+LIMNER_API limner_status limner_pack_object_info(const limner_pack* pack, uint32_t index, limner_object_info* out_info);
 /* Index of the object named `name`, or -1. */
-int32_t limner_pack_find_object(const limner_pack* pack, const char* name);
+LIMNER_API int32_t limner_pack_find_object(const limner_pack* pack, const char* name);
 
 /* ---- Renderer ---- */
 typedef struct limner_renderer limner_renderer;
@@ -104,12 +118,12 @@ typedef struct limner_renderer_options {
 
 /* Uploads the pack to GL on the current context (verifying section checksums). The pack may be
  * closed afterwards. options may be NULL. Refuses a context older than OpenGL 3.3. */
-limner_status limner_renderer_create(const limner_pack* pack, const limner_renderer_options* options,
+LIMNER_API limner_status limner_renderer_create(const limner_pack* pack, const limner_renderer_options* options,
                                      limner_renderer** out_renderer);
-void limner_renderer_destroy(limner_renderer* renderer); /* with its context current; NULL is fine */
+LIMNER_API void limner_renderer_destroy(limner_renderer* renderer); /* with its context current; NULL is fine */
 
 typedef enum limner_mode { LIMNER_MODE_SLICE = 0, LIMNER_MODE_VOLUME = 1 } limner_mode;
-limner_status limner_set_mode(limner_renderer* renderer, limner_mode mode);
+LIMNER_API limner_status limner_set_mode(limner_renderer* renderer, limner_mode mode);
 
 /* Perspective camera for volume mode (world space). fov_y_degrees 0 = 30. */
 typedef struct limner_camera {
@@ -118,30 +132,30 @@ typedef struct limner_camera {
   float up[3]; /* zero = +z */
   float fov_y_degrees;
 } limner_camera;
-limner_status limner_set_camera(limner_renderer* renderer, const limner_camera* camera);
-limner_status limner_get_camera(const limner_renderer* renderer, limner_camera* out_camera);
+LIMNER_API limner_status limner_set_camera(limner_renderer* renderer, const limner_camera* camera);
+LIMNER_API limner_status limner_get_camera(const limner_renderer* renderer, limner_camera* out_camera);
 /* Orbit around the volume centre: yaw about +z and pitch above the xy plane (degrees), distance
  * in multiples of the distance that frames the whole volume (0 = 1). */
-limner_status limner_set_orbit(limner_renderer* renderer, float yaw_degrees, float pitch_degrees,
+LIMNER_API limner_status limner_set_orbit(limner_renderer* renderer, float yaw_degrees, float pitch_degrees,
                                float distance_scale);
 
 /* Slice plane (world space). The normal need not be unit length. */
-limner_status limner_set_plane(limner_renderer* renderer, const float point[3], const float normal[3]);
+LIMNER_API limner_status limner_set_plane(limner_renderer* renderer, const float point[3], const float normal[3]);
 /* Axis-aligned plane: axis 0 = x (sagittal), 1 = y (coronal), 2 = z (axial); position is a
  * fraction 0..1 of the volume extent along that axis. */
-limner_status limner_set_plane_axis(limner_renderer* renderer, int axis, float position);
-limner_status limner_get_plane(const limner_renderer* renderer, float out_point[3], float out_normal[3]);
+LIMNER_API limner_status limner_set_plane_axis(limner_renderer* renderer, int axis, float position);
+LIMNER_API limner_status limner_get_plane(const limner_renderer* renderer, float out_point[3], float out_normal[3]);
 /* Slice view: the plane seen face on, zoom 1 frames the whole volume; pan in mm along the image
  * axes; rotation of the image about the plane normal in degrees. */
-limner_status limner_set_slice_view(limner_renderer* renderer, float pan_x, float pan_y, float zoom,
+LIMNER_API limner_status limner_set_slice_view(limner_renderer* renderer, float pan_x, float pan_y, float zoom,
                                     float rotation_degrees);
 
-limner_status limner_set_sample_distance(limner_renderer* renderer, float voxels);
+LIMNER_API limner_status limner_set_sample_distance(limner_renderer* renderer, float voxels);
 /* Direction towards the light. view_relative 1: in camera space (x right, y up, z towards the
  * viewer); 0: world space. Default (-0.4, 0.6, 1) view relative. */
-limner_status limner_set_light(limner_renderer* renderer, const float direction[3], int view_relative);
+LIMNER_API limner_status limner_set_light(limner_renderer* renderer, const float direction[3], int view_relative);
 /* Colour behind the volume (straight RGBA, 0..1). Default opaque black. */
-limner_status limner_set_background(limner_renderer* renderer, const float rgba[4]);
+LIMNER_API limner_status limner_set_background(limner_renderer* renderer, const float rgba[4]);
 
 /* Per-object parameters (paper 5.2: render scale, two lighting weights, silhouette). */
 typedef struct limner_object_params {
@@ -154,30 +168,30 @@ typedef struct limner_object_params {
   float silhouette_strength;  /* 0 = none, 1 = full */
   int cutaway;                /* 1: the cutaway ellipsoid removes this object */
 } limner_object_params;
-uint32_t limner_renderer_object_count(const limner_renderer* renderer);
-limner_status limner_get_object_params(const limner_renderer* renderer, uint32_t object,
+LIMNER_API uint32_t limner_renderer_object_count(const limner_renderer* renderer);
+LIMNER_API limner_status limner_get_object_params(const limner_renderer* renderer, uint32_t object,
                                        limner_object_params* out_params);
-limner_status limner_set_object_params(limner_renderer* renderer, uint32_t object,
+LIMNER_API limner_status limner_set_object_params(limner_renderer* renderer, uint32_t object,
                                        const limner_object_params* params);
 /* Replaces opacity table `table` (entries for normalised values 0..1; for a 2D table,
  * entries x gradient bins, value fastest). count must equal the table's size. */
-limner_status limner_set_opacity_table(limner_renderer* renderer, uint32_t table, const float* values,
+LIMNER_API limner_status limner_set_opacity_table(limner_renderer* renderer, uint32_t table, const float* values,
                                        size_t count);
 /* Size of one opacity table: entries and gradient bins (1 for a 1D table), and table count. */
-limner_status limner_get_opacity_table_shape(const limner_renderer* renderer, uint32_t* entries,
+LIMNER_API limner_status limner_get_opacity_table_shape(const limner_renderer* renderer, uint32_t* entries,
                                              uint32_t* gradient_bins, uint32_t* tables);
 
 /* Cutaways (volume mode). Up to 4 clip planes remove everything on the side the normal points
  * to; the ellipsoid removes objects with cutaway = 1 inside it, fading over `falloff` (a fraction
  * of the radii) outside its surface. */
 enum { LIMNER_MAX_CLIP_PLANES = 4 };
-limner_status limner_set_clip_plane(limner_renderer* renderer, int slot, const float point[3],
+LIMNER_API limner_status limner_set_clip_plane(limner_renderer* renderer, int slot, const float point[3],
                                     const float normal[3], int enabled);
-limner_status limner_set_cutaway_ellipsoid(limner_renderer* renderer, const float center[3],
+LIMNER_API limner_status limner_set_cutaway_ellipsoid(limner_renderer* renderer, const float center[3],
                                            const float radii[3], float falloff, int enabled);
 
 /* Draws one frame of width x height pixels into the bound draw framebuffer (viewport 0,0,w,h). */
-limner_status limner_render(limner_renderer* renderer, int width, int height);
+LIMNER_API limner_status limner_render(limner_renderer* renderer, int width, int height);
 
 /* GPU texture memory the renderer allocated, section by section, in bytes. */
 typedef struct limner_memory_report {
@@ -195,22 +209,22 @@ typedef struct limner_memory_report {
   uint64_t full_textures;
   uint32_t textured_sets;
 } limner_memory_report;
-limner_status limner_renderer_memory(const limner_renderer* renderer, limner_memory_report* out_report);
+LIMNER_API limner_status limner_renderer_memory(const limner_renderer* renderer, limner_memory_report* out_report);
 
 /* ---- Headless context (EGL, Mesa surfaceless; llvmpipe without a GPU) ----
  * Creates an OpenGL 3.3 core context with an RGBA8 framebuffer object of width x height, makes
  * it current on this thread and binds the framebuffer. */
 typedef struct limner_headless limner_headless;
-limner_status limner_headless_create(int width, int height, limner_headless** out_headless);
-limner_status limner_headless_resize(limner_headless* headless, int width, int height);
+LIMNER_API limner_status limner_headless_create(int width, int height, limner_headless** out_headless);
+LIMNER_API limner_status limner_headless_resize(limner_headless* headless, int width, int height);
 /* RGBA8 pixels, width * height * 4 bytes, first row = top of the image. Waits for the GPU. */
-limner_status limner_headless_read_rgba(limner_headless* headless, uint8_t* out_pixels);
+LIMNER_API limner_status limner_headless_read_rgba(limner_headless* headless, uint8_t* out_pixels);
 /* "OpenGL 4.5 (Core Profile) Mesa ... | llvmpipe ..." */
-const char* limner_headless_description(const limner_headless* headless);
-void limner_headless_destroy(limner_headless* headless);
+LIMNER_API const char* limner_headless_description(const limner_headless* headless);
+LIMNER_API void limner_headless_destroy(limner_headless* headless);
 
 /* Writes RGBA8 pixels (first row = top) as PNG, atomically (temporary file, then rename). */
-limner_status limner_write_png(const char* path, int width, int height, const uint8_t* rgba);
+LIMNER_API limner_status limner_write_png(const char* path, int width, int height, const uint8_t* rgba);
 
 #ifdef __cplusplus
 }

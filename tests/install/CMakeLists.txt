@@ -1,0 +1,17 @@
+# The runtime as others get it: its ELF contract (exports, SONAME, dependencies), its version,
+# an install into a prefix that an out-of-tree app builds against, and the player's .deb.
+if(NOT TARGET limner_runtime)
+  return()
+endif()
+
+add_test(NAME install_runtime_exports_only_c_api
+         COMMAND ${CMAKE_COMMAND} -DMODE=exports -DLIB=$<TARGET_FILE:limner_runtime> -DSOVERSION=${LIMNER_SOVERSION}
+                 -DHEADER=${PROJECT_SOURCE_DIR}/runtime/include/limner/limner.h -P ${CMAKE_CURRENT_SOURCE_DIR}/check_elf.cmake)
+add_test(NAME install_runtime_light_dependencies
+         COMMAND ${CMAKE_COMMAND} -DMODE=dependencies -DLIB=$<TARGET_FILE:limner_runtime> -DPLAY=$<TARGET_FILE:limner-play>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_elf.cmake)
+
+add_executable(limner_version_test version_test.c)
+target_link_libraries(limner_version_test PRIVATE limner_runtime)
+target_compile_definitions(limner_version_test PRIVATE EXPECTED_VERSION="${PROJECT_VERSION}")
+add_test(NAME install_version_matches_project COMMAND limner_version_test)
