@@ -103,3 +103,5 @@ endif()
 if(LIMNER_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# cmake --install, find_package(Limner CONFIG), limner.pc and the player's .deb (CPack).
+include(LimnerInstall)

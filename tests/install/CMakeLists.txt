@@ -15,3 +15,17 @@ add_executable(limner_version_test version_test.c)
 target_link_libraries(limner_version_test PRIVATE limner_runtime)
 target_compile_definitions(limner_version_test PRIVATE EXPECTED_VERSION="${PROJECT_VERSION}")
 add_test(NAME install_version_matches_project COMMAND limner_version_test)
+
+# Install, then build samples/embed out of tree against the prefix and run it headless. Needs
+# every installed target built (as `cmake --build` does).
+if(TARGET limner-bake)
+  add_test(NAME install_embed_out_of_tree
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/embed_work
+                   -DSAMPLE=${PROJECT_SOURCE_DIR}/samples/embed -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>
+                   -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                   -DSOVERSION=${LIMNER_SOVERSION} -DVERSION=${PROJECT_VERSION}
+                   -DVERSION_TEST_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/version_test.c
+                   -DFORMAT_APP=${CMAKE_CURRENT_SOURCE_DIR}/format_app
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_embed_test.cmake)
+  set_tests_properties(install_embed_out_of_tree PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
+endif()
