@@ -29,3 +29,12 @@ if(TARGET limner-bake)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_embed_test.cmake)
   set_tests_properties(install_embed_out_of_tree PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
 endif()
+
+# The player's .deb (CPack, dpkg-shlibdeps from dpkg-dev): contents and Depends.
+find_program(DPKG_SHLIBDEPS dpkg-shlibdeps)
+if(DPKG_SHLIBDEPS AND TARGET limner-play)
+  add_test(NAME install_player_deb
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/deb_work
+                   -DCPACK=${CMAKE_CPACK_COMMAND} -DSOVERSION=${LIMNER_SOVERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.cmake)
+  set_tests_properties(install_player_deb PROPERTIES TIMEOUT 300)
+endif()
