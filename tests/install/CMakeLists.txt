@@ -18,6 +18,12 @@ add_test(NAME install_version_matches_project COMMAND limner_version_test)
 
 # Install, then build samples/embed out of tree against the prefix and run it headless. Needs
 # every installed target built (as `cmake --build` does).
+# Under LIMNER_SANITIZE the installed library needs the sanitizer runtimes: the apps built against
+# it out of tree get the same flags.
+set(LIMNER_APP_FLAGS "")
+if(LIMNER_SANITIZE)
+  set(LIMNER_APP_FLAGS "-fsanitize=address,undefined")
+endif()
 if(TARGET limner-bake)
   add_test(NAME install_embed_out_of_tree
            COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/embed_work
@@ -25,7 +31,7 @@ if(TARGET limner-bake)
                    -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                    -DSOVERSION=${LIMNER_SOVERSION} -DVERSION=${PROJECT_VERSION}
                    -DVERSION_TEST_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/version_test.c
-                   -DFORMAT_APP=${CMAKE_CURRENT_SOURCE_DIR}/format_app
+                   -DFORMAT_APP=${CMAKE_CURRENT_SOURCE_DIR}/format_app "-DAPP_FLAGS=${LIMNER_APP_FLAGS}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_embed_test.cmake)
   set_tests_properties(install_embed_out_of_tree PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1" TIMEOUT 300)
 endif()

@@ -35,7 +35,8 @@ step("installed limner-bake --version" ${prefix}/bin/limner-bake --version)
 
 step("configure samples/embed against the prefix"
      ${CMAKE_COMMAND} -S ${SAMPLE} -B ${WORK}/embed -G Ninja -DCMAKE_BUILD_TYPE=Release
-     -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix})
+     -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix}
+     "-DCMAKE_CXX_FLAGS=${APP_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${APP_FLAGS}")
 file(READ ${WORK}/embed/CMakeCache.txt cache)
 if(NOT cache MATCHES "Limner_DIR:PATH=${prefix}/")
   message(FATAL_ERROR "samples/embed did not find Limner in ${prefix}")
@@ -59,7 +60,8 @@ endif()
 
 step("configure format_app against the prefix"
      ${CMAKE_COMMAND} -S ${FORMAT_APP} -B ${WORK}/format_app -G Ninja -DCMAKE_BUILD_TYPE=Release
-     -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix})
+     -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix}
+     "-DCMAKE_CXX_FLAGS=${APP_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${APP_FLAGS}")
 step("build format_app" ${CMAKE_COMMAND} --build ${WORK}/format_app)
 step("run format_app" ${WORK}/format_app/format_app ${WORK}/fixture.limner)
 if(NOT step_output MATCHES "^[1-9][0-9]* sections")
@@ -69,7 +71,7 @@ endif()
 set(ENV{PKG_CONFIG_PATH} ${prefix}/${LIBDIR}/pkgconfig)
 step("pkg-config limner" pkg-config --cflags --libs limner)
 string(STRIP "${step_output}" flags)
-separate_arguments(flags UNIX_COMMAND "${flags}")
+separate_arguments(flags UNIX_COMMAND "${flags} ${APP_FLAGS}")
 step("cc against limner.pc" ${CC} ${VERSION_TEST_SOURCE} -DEXPECTED_VERSION="${VERSION}" ${flags} -o ${WORK}/version_test)
 set(ENV{LD_LIBRARY_PATH} ${prefix}/${LIBDIR})
 step("run the pkg-config build" ${WORK}/version_test)
