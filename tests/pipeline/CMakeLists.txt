@@ -16,3 +16,7 @@ add_test(NAME pipeline_cli_help COMMAND limner-bake bake --help)
 add_test(NAME pipeline_cli_version COMMAND limner-bake --version)
 add_test(NAME pipeline_cli_missing_recipe COMMAND limner-bake bake no_such_recipe.json --out x.limner)
 set_tests_properties(pipeline_cli_missing_recipe PROPERTIES WILL_FAIL TRUE)
+# The MASK section's per-object level sets (encode/decode, refusals), with OpenVDB to look inside.
+add_executable(test_mask_vdb test_mask_vdb.cpp)
+target_link_libraries(test_mask_vdb PRIVATE limner_baker limner_warnings OpenVDB::openvdb TBB::tbb GTest::gtest_main)
+gtest_discover_tests(test_mask_vdb)

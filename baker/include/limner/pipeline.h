@@ -110,11 +110,26 @@ struct SampleChoice {
 SampleChoice search_sample(const VolumeCells& cells, std::span<const uint8_t> region,
                            const TextureFeatures& target, const SampleSearch& options);
 
-// ---- label mask as an OpenVDB grid (baker/src/pipeline/mask_vdb.cpp) ----
-// Int32Grid "labels", index space = voxel (i,j,k), background 0, written with openvdb::io::Stream.
+// ---- object masks as OpenVDB level sets (baker/src/pipeline/mask_vdb.cpp, SPEC.md "MASK") ----
+struct MaskObject {
+  std::string name;    // the grid's name (ObjectParams.name); a name used twice gets "#2", "#3"...
+  uint32_t label = 0;  // ObjectParams.label, stored as the grid's int metadata "limner_label"
+};
+// The 1.2 MASK payload: one FloatGrid level set per object that has voxels, in `objects` order.
+// object_of_voxel: per voxel (x fastest) the index into `objects` + 1, 0 = none. Values are signed
+// distances in world units (spacing) to the object's voxel faces, negative exactly at its voxels.
+Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims, std::span<const uint16_t> object_of_voxel,
+                                                   std::span<const MaskObject> objects, std::array<float, 3> spacing);
+// Reads such a stream back to the dense index + 1 per voxel; refuses grids that are not FloatGrid
+// level sets with a known, unique limner_label, values outside `dims`, and overlapping objects.
+Result<std::vector<uint16_t>> decode_object_masks(std::span<const std::byte> vdb_bytes, std::array<int64_t, 3> dims,
+                                                  std::span<const MaskObject> objects);
+
+// Legacy 1.0/1.1 MASK: one Int32Grid "labels" holding ObjectParams.label per voxel, background 0.
+// The encoder only writes fixtures of old packs; decode reads them for `limner-bake upgrade`.
 Result<std::vector<std::byte>> encode_label_mask(std::array<int64_t, 3> dims, std::span<const int32_t> labels,
                                                  std::array<float, 3> spacing);
-// Reads such a stream back into a dense array over `dims` (tests, reuse checks).
+// A dense label array over `dims`; an active voxel outside `dims` is an error.
 Result<std::vector<int32_t>> decode_label_mask(std::span<const std::byte> vdb_bytes, std::array<int64_t, 3> dims);
 
 // ---- the bake ----
