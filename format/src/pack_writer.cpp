@@ -36,6 +36,7 @@ uint64_t features_of(std::span<const pack::SectionEntry> entries) {
   for (const auto& e : entries) {
     if (e.codec == pack::kCodecZstd) f |= pack::kFeatureZstd;
     if (e.kind == pack::kKindAtlas && e.params[pack::kAtlasGutter] > 0) f |= pack::kFeatureAtlasGutter;
+    if (e.kind == pack::kKindMask) f |= pack::kFeatureObjectMasks;  // this writer writes 1.2 packs
   }
   return f;
 }

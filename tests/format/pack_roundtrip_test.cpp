@@ -133,7 +133,9 @@ TEST_P(RoundTrip, EveryKindInMemory) {
   auto r = PackReader::open_memory(file);
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_TRUE(r->validate().ok()) << r->validate().error().message;
-  EXPECT_EQ(r->header().required_features, codec == pack::kCodecZstd ? uint64_t(pack::kFeatureZstd) : 0u);
+  // A MASK from this (1.2) writer holds per-object level sets: bit 2.
+  EXPECT_EQ(r->header().required_features,
+            (codec == pack::kCodecZstd ? uint64_t(pack::kFeatureZstd) : 0u) | uint64_t(pack::kFeatureObjectMasks));
   EXPECT_EQ(r->header().file_size, file.size());
   EXPECT_EQ(r->header().table_offset % 64, 0u);
   ASSERT_EQ(r->sections().size(), all.size());

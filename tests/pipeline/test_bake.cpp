@@ -94,6 +94,11 @@ class BakeTest : public ::testing::Test {
     EXPECT_TRUE(d.ok());
     return json::parse(std::string(reinterpret_cast<const char*>(d->data()), d->size()));
   }
+  static std::vector<MaskObject> mask_objects(const std::vector<pack::ObjectParams>& objs) {
+    std::vector<MaskObject> out;
+    for (const pack::ObjectParams& o : objs) out.push_back({o.name, o.label});
+    return out;
+  }
   static std::vector<pack::ObjectParams> objects_of(const PackReader& p) {
     auto d = p.read(*p.find(pack::kKindObjects));
     std::vector<pack::ObjectParams> out(d->size() / sizeof(pack::ObjectParams));
@@ -153,7 +158,8 @@ TEST_F(BakeTest, TwoObjectPackMatchesTheRecipe) {
   const pack::SectionEntry* m = p->find(pack::kKindMask);
   ASSERT_NE(m, nullptr);
   auto mb = p->read(*m);
-  auto mask = decode_label_mask(mb->bytes(), {kX, kY, kZ});
+  EXPECT_TRUE(p->header().required_features & pack::kFeatureObjectMasks);
+  auto mask = decode_object_masks(mb->bytes(), {kX, kY, kZ}, mask_objects(objs));
   ASSERT_TRUE(mask.ok()) << mask.error().message;
   for (int64_t z = 0; z < kZ; ++z)
     for (int64_t y = 0; y < kY; ++y)
@@ -204,7 +210,11 @@ TEST_F(BakeTest, SameSeedSamePackWhateverTheThreads) {
   }
   // A VDB stream carries a fresh archive UUID, so the mask is compared decoded.
   auto ma = a->read(*a->find(pack::kKindMask)), mb = b->read(*b->find(pack::kKindMask));
-  EXPECT_EQ(*decode_label_mask(ma->bytes(), {kX, kY, kZ}), *decode_label_mask(mb->bytes(), {kX, kY, kZ}));
+  const auto objects = mask_objects(objects_of(*a));
+  auto da = decode_object_masks(ma->bytes(), {kX, kY, kZ}, objects);
+  auto db = decode_object_masks(mb->bytes(), {kX, kY, kZ}, objects);
+  ASSERT_TRUE(da.ok() && db.ok());
+  EXPECT_EQ(*da, *db);
 }
 
 TEST_F(BakeTest, RefusesToOverwriteWithoutForce) {

@@ -237,13 +237,14 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     if (auto st = add(pack::kKindVolume, s, ev.bytes, pack::kCodecNone); !st.ok()) return st.error();
   }
   if (!in.object_of_voxel.empty()) {
-    std::vector<int32_t> labels(in.object_of_voxel.begin(), in.object_of_voxel.end());
-    auto vdb = encode_label_mask(dims, labels, spacing);
+    std::vector<MaskObject> mask_objects;  // named and labelled as in OBJS
+    for (const pack::ObjectParams& p : params) mask_objects.push_back({p.name, p.label});
+    auto vdb = encode_object_masks(dims, in.object_of_voxel, mask_objects, spacing);
     if (!vdb.ok()) return vdb.error();
     SectionShape s;
     s.element_type = pack::kElemBytes, s.rank = 3;
     for (size_t a = 0; a < 3; ++a) s.dims[a] = uint32_t(dims[a]), s.spacing[a] = spacing[a];
-    if (auto st = add(pack::kKindMask, s, *vdb, pack::kCodecNone); !st.ok()) return st.error();
+    if (auto st = add(pack::kKindMask, s, *vdb, codec); !st.ok()) return st.error();
     const auto t_field = Clock::now();
     if (auto st = detail::add_boundary_field(writer, dims, spacing, in.object_of_voxel, n, codec); !st.ok())
       return st.error();
