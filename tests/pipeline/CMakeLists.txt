@@ -20,3 +20,35 @@ set_tests_properties(pipeline_cli_missing_recipe PROPERTIES WILL_FAIL TRUE)
 add_executable(test_mask_vdb test_mask_vdb.cpp)
 target_link_libraries(test_mask_vdb PRIVATE limner_baker limner_warnings OpenVDB::openvdb TBB::tbb GTest::gtest_main)
 gtest_discover_tests(test_mask_vdb)
+# An ordinary VDB client reads the MASK section: pyopenvdb (Debian python3-openvdb, scripts/setup)
+# checks every object's grid against the label volume, on synthetic labels and the brain sample.
+add_executable(mask_vdb_export mask_vdb_export.cpp)
+target_include_directories(mask_vdb_export PRIVATE ${CMAKE_SOURCE_DIR}/baker/src)
+target_link_libraries(mask_vdb_export PRIVATE limner_baker limner_format limner_warnings TBB::tbb
+                      nlohmann_json::nlohmann_json)
+# Debian's module is built for /usr/bin/python3, which may not be the first python3 on PATH.
+set(LIMNER_PYOPENVDB_PYTHON "")
+foreach(py /usr/bin/python3 python3)
+  execute_process(COMMAND ${py} -c "import pyopenvdb, numpy" RESULT_VARIABLE py_rc OUTPUT_QUIET ERROR_QUIET)
+  if(py_rc EQUAL 0)
+    set(LIMNER_PYOPENVDB_PYTHON ${py})
+    break()
+  endif()
+endforeach()
+set(check_masks ${CMAKE_CURRENT_SOURCE_DIR}/check_vdb_masks.py)
+set(mask_out ${CMAKE_CURRENT_BINARY_DIR}/mask_vdb)
+file(MAKE_DIRECTORY ${mask_out}/synthetic ${mask_out}/perturbed ${mask_out}/brain)
+if(LIMNER_PYOPENVDB_PYTHON)
+  add_test(NAME mask_vdb_pyopenvdb_synthetic
+           COMMAND ${LIMNER_PYOPENVDB_PYTHON} ${check_masks} $<TARGET_FILE:mask_vdb_export> ${mask_out}/synthetic)
+  add_test(NAME mask_vdb_pyopenvdb_catches_a_wrong_count
+           COMMAND ${LIMNER_PYOPENVDB_PYTHON} ${check_masks} --perturb $<TARGET_FILE:mask_vdb_export> ${mask_out}/perturbed)
+  # Real labels: the brain sample's AAL atlas (Debian mricron-data) grouped into its 7 objects.
+  add_test(NAME mask_vdb_pyopenvdb_brain
+           COMMAND ${LIMNER_PYOPENVDB_PYTHON} ${check_masks} $<TARGET_FILE:mask_vdb_export> ${mask_out}/brain
+                   ${CMAKE_SOURCE_DIR}/samples/brain/brain.json)
+  set_tests_properties(mask_vdb_pyopenvdb_brain PROPERTIES TIMEOUT 300)
+else()
+  add_test(NAME mask_vdb_pyopenvdb_synthetic
+           COMMAND sh -c "echo 'no python3 imports pyopenvdb and numpy: run scripts/setup (python3-openvdb)' >&2; exit 1")
+endif()
