@@ -4,6 +4,7 @@
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <sstream>
@@ -168,6 +169,10 @@ TEST(ObjectMasks, EncoderRefusesLabelsWithoutObjects) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("object 2 of 1"), std::string::npos) << r.error().message;
   EXPECT_FALSE(encode_object_masks({2, 2, 2}, labels, objects_named({"only"}), {1, 1, 1}).ok());
+  const std::vector<uint16_t> fine{0, 1, 1, 0};
+  EXPECT_FALSE(encode_object_masks({2, 2, 1}, fine, objects_named({"only"}), {1, 0, 1}).ok());
+  EXPECT_FALSE(encode_object_masks({2, 2, 1}, fine, objects_named({"only"}), {1, NAN, 1}).ok());
+  EXPECT_TRUE(encode_object_masks({2, 2, 1}, fine, objects_named({"only"}), {1, 1, 1}).ok());
 }
 
 void expect_refused(const openvdb::GridPtrVec& grids, Dims d, const std::string& part) {

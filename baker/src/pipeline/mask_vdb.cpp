@@ -4,8 +4,8 @@
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -76,6 +76,9 @@ Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims, 
     return make_error(Errc::invalid_argument, "object masks: the object per voxel does not match the dims");
   if (dims[0] > INT32_MAX || dims[1] > INT32_MAX || dims[2] > INT32_MAX || objects.size() >= UINT16_MAX)
     return make_error(Errc::invalid_argument, "object masks: dims or object count too large");
+  for (float h : spacing)
+    if (!(h > 0) || !std::isfinite(h))
+      return make_error(Errc::invalid_argument, "object masks: spacing " + std::to_string(h) + " is not finite and > 0");
   for (const MaskObject& o : objects)
     if (o.label > uint32_t(INT32_MAX))
       return make_error(Errc::invalid_argument, "object masks: label " + std::to_string(o.label) + " exceeds int32");
