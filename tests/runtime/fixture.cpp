@@ -44,7 +44,6 @@ Fixture make_fixture(const FixtureOptions& o) {
   const auto [X, Y, Z] = f.dims;
   f.volume.assign(size_t(X) * Y * Z, 10);
   f.labels.assign(f.volume.size(), 0);
-  std::vector<int32_t> mask(f.volume.size(), 0);
   for (uint32_t z = 0; z < Z; ++z)
     for (uint32_t y = 0; y < Y; ++y)
       for (uint32_t x = 0; x < X; ++x) {
@@ -53,11 +52,9 @@ Fixture make_fixture(const FixtureOptions& o) {
         if (d(10) < 7) {
           f.volume[i] = 200;
           f.labels[i] = 1;
-          mask[i] = 5;
         } else if (d(22) < 7) {
           f.volume[i] = 120;
           f.labels[i] = 2;
-          mask[i] = 9;
         }
       }
   // Atlas 16 x 16 x 8 (S = 4, two sets of one layer). Set 0 red-dominant, set 1 green-dominant.
@@ -99,7 +96,7 @@ Fixture make_fixture(const FixtureOptions& o) {
     SectionShape m = vol;
     m.element_type = pack::kElemBytes;
     m.value_range[0] = m.value_range[1] = 0;
-    must(w.add(pack::kKindMask, 0, m, bytes_of(vdb_label_stream(mask, f.dims)), pack::kCodecZstd));
+    must(w.add(pack::kKindMask, 0, m, bytes_of(mask_stream(f.labels, f.dims, f.objects)), pack::kCodecZstd));
   }
   const StoredVolume stored{f.dims, {1, 1, 1}, pack::kElemU8, 10, 200, std::as_bytes(std::span(f.volume))};
   must(add_gpu_sections(w, stored, o.segmented ? std::span<const uint8_t>(f.labels) : std::span<const uint8_t>{},

@@ -1,5 +1,5 @@
-// Small synthetic packs for the runtime tests, built with PackWriter (and OpenVDB for the mask,
-// in fixture_mask.cpp only).
+// Small synthetic packs for the runtime tests, built with PackWriter (and the baker's MASK
+// encoder, in fixture_mask.cpp only).
 #pragma once
 
 #include <array>
@@ -37,8 +37,9 @@ struct Fixture {
 
 Fixture make_fixture(const FixtureOptions& options = {});
 
-// OpenVDB Int32Grid "labels" stream of a dense label volume (0 = background).
-std::vector<std::byte> vdb_label_stream(const std::vector<int32_t>& labels, const std::array<uint32_t, 3>& dims);
+// The MASK payload (1.2, one level set per object) of a dense OBJS index + 1 volume (0 = none).
+std::vector<std::byte> mask_stream(const std::vector<uint8_t>& object_of_voxel, const std::array<uint32_t, 3>& dims,
+                                   const std::vector<pack::ObjectParams>& objects);
 
 // Writes bytes to a file (for the CLI tests).
 void write_file(const std::string& path, const std::vector<std::byte>& bytes);

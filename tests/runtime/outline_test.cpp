@@ -46,12 +46,6 @@ std::vector<std::byte> shapes_pack(bool with_boundary, bool tamper = false) {
   std::vector<uint8_t> volume(objects.size());
   for (size_t i = 0; i < volume.size(); ++i) volume[i] = uint8_t(40 + 50 * objects[i]);
   EXPECT_TRUE(w.add(pack::kKindVolume, 0, vol, bytes(volume)).ok());
-  SectionShape mask = vol;
-  mask.element_type = pack::kElemBytes, mask.value_range[1] = 0;
-  const std::vector<int32_t> labels(objects.begin(), objects.end());
-  EXPECT_TRUE(w.add(pack::kKindMask, 0, mask, bytes(vdb_label_stream(labels, dims)), pack::kCodecZstd).ok());
-  const StoredVolume stored{dims, {1, 1, 1}, pack::kElemU8, 0, 255, bytes(volume)};
-  EXPECT_TRUE(add_gpu_sections(w, stored, objects, pack::kCodecZstd).ok());
   std::vector<pack::ObjectParams> params(4);
   for (uint32_t i = 0; i < 4; ++i) {
     std::memset(&params[i], 0, sizeof params[i]);
@@ -60,6 +54,11 @@ std::vector<std::byte> shapes_pack(bool with_boundary, bool tamper = false) {
     std::snprintf(params[i].name, sizeof params[i].name, "shape%u", i + 1);
     params[i].render_scale = 1, params[i].ambient = 1, params[i].opacity = 1;
   }
+  SectionShape mask = vol;
+  mask.element_type = pack::kElemBytes, mask.value_range[1] = 0;
+  EXPECT_TRUE(w.add(pack::kKindMask, 0, mask, bytes(mask_stream(objects, dims, params)), pack::kCodecZstd).ok());
+  const StoredVolume stored{dims, {1, 1, 1}, pack::kElemU8, 0, 255, bytes(volume)};
+  EXPECT_TRUE(add_gpu_sections(w, stored, objects, pack::kCodecZstd).ok());
   SectionShape objs;
   objs.element_type = pack::kElemStruct, objs.dims[0] = 4;
   EXPECT_TRUE(w.add(pack::kKindObjects, 0, objs, bytes(params)).ok());

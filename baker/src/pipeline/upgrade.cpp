@@ -44,13 +44,14 @@ Result<std::vector<uint8_t>> old_labels(const PackReader& old, const pack::Secti
   return out;
 }
 
-// TODO(i10-mask): the per-object level sets; until then the 1.0 stream is re-encoded.
+// The 1.2 MASK (one level set per object, named and labelled as in OBJS) of the labels.
 Result<std::vector<std::byte>> object_mask_stream(const std::array<uint32_t, 3>& dims, std::span<const uint8_t> labels,
                                                   const std::vector<pack::ObjectParams>& objects,
                                                   const std::array<float, 3>& spacing) {
-  std::vector<int32_t> l(labels.size());
-  for (size_t i = 0; i < l.size(); ++i) l[i] = labels[i] ? int32_t(objects[labels[i] - 1].label) : 0;
-  return encode_label_mask({dims[0], dims[1], dims[2]}, l, spacing);
+  std::vector<MaskObject> mask_objects;
+  for (const auto& o : objects) mask_objects.push_back({std::string(o.name, strnlen(o.name, sizeof o.name)), o.label});
+  const std::vector<uint16_t> object_of_voxel(labels.begin(), labels.end());
+  return encode_object_masks({dims[0], dims[1], dims[2]}, object_of_voxel, mask_objects, spacing);
 }
 
 }  // namespace
