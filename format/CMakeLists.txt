@@ -1,5 +1,14 @@
-# limner_format: the pack format. Depends on zstd and xxHash only.
-file(GLOB LIMNER_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(limner_format STATIC ${LIMNER_FORMAT_SOURCES})
-target_include_directories(limner_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(limner_format PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH)
+# The pack format. Depends on zstd and xxHash only.
+#   limner_format_read: reading, the section views and validation (what a player links);
+#   limner_format:      the writers (PackWriter, PackStreamWriter, TempFile), on top of it.
+set(LIMNER_FORMAT_WRITE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_writer.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_write_common.cpp
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/temp_file.cpp)
+file(GLOB LIMNER_FORMAT_READ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM LIMNER_FORMAT_READ_SOURCES ${LIMNER_FORMAT_WRITE_SOURCES})
+
+add_library(limner_format_read STATIC ${LIMNER_FORMAT_READ_SOURCES})
+target_include_directories(limner_format_read PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(limner_format_read PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH)
+
+add_library(limner_format STATIC ${LIMNER_FORMAT_WRITE_SOURCES})
+target_link_libraries(limner_format PUBLIC limner_format_read PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH)

@@ -1,4 +1,4 @@
-// Shared pieces: FourCC names, hashing, section shape rules, the header, zstd compression.
+// Shared pieces of reading: FourCC names, hashing, section shape rules, the header checksum.
 #include <xxhash.h>
 #include <zstd.h>
 
@@ -96,7 +96,8 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
                   "MASK must be bytes (an OpenVDB stream), 1 channel, rank 3 (dims = volume dims)");
     case pack::kKindTiling: {
       const uint32_t k = e.params[pack::kTilingColours];
-      if (k < 1 || k > 16) return "TILE colours per axis (params[2]) must be 1..16, is " + std::to_string(k);
+      if (k < pack::kMinColours || k > pack::kMaxColours)
+        return "TILE colours per axis (params[2]) must be 1..16, is " + std::to_string(k);
       const uint8_t want = pack::cube_count(k) <= 256 ? pack::kElemU8 : pack::kElemU16;
       return need(t == want && e.channels == 1 && e.rank == 3,
                   std::string("TILE with ") + std::to_string(pack::cube_count(k)) + " cubes must be " +
@@ -112,7 +113,7 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
         return "ATLS gutter (params[4]) must be 0 or 1, is " + std::to_string(gutter);
       if (slot < 1 + 2 * gutter)
         return "ATLS slot size " + std::to_string(slot) + " cannot hold a cube with a gutter of " + std::to_string(gutter);
-      if (slot < 1 || sets < 1 || k < 1 || k > 16)
+      if (slot < 1 || sets < 1 || k < pack::kMinColours || k > pack::kMaxColours)
         return "ATLS params need slot size >= 1, sets >= 1, colours 1..16 (are " + std::to_string(slot) + ", " +
                std::to_string(sets) + ", " + std::to_string(k) + ")";
       if (layers != pack::atlas_layers(k))
@@ -168,62 +169,12 @@ std::optional<std::string> check_entry_shape(const pack::SectionEntry& e) {
   return check_kind_shape(e);
 }
 
-pack::SectionEntry entry_from_shape(uint32_t kind, uint32_t id, const SectionShape& shape, pack::Codec codec) {
-  pack::SectionEntry e{};
-  e.kind = kind;
-  e.id = id;
-  e.codec = codec;
-  e.element_type = shape.element_type;
-  e.channels = shape.channels;
-  e.rank = shape.rank;
-  for (int i = 0; i < 4; ++i) e.dims[i] = shape.dims[i];
-  for (int i = 0; i < 3; ++i) e.spacing[i] = shape.spacing[i];
-  e.value_range[0] = shape.value_range[0];
-  e.value_range[1] = shape.value_range[1];
-  for (int i = 0; i < 6; ++i) e.params[i] = shape.params[i];
-  return e;
-}
-
-Result<std::vector<std::byte>> zstd_compress(std::span<const std::byte> bytes, int level) {
-  try {
-    std::vector<std::byte> out(ZSTD_compressBound(bytes.size()));
-    ZSTD_CCtx* cctx = ZSTD_createCCtx();
-    if (!cctx) return make_error(Errc::out_of_memory, "zstd: cannot create a compression context");
-    ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, level);
-    ZSTD_CCtx_setParameter(cctx, ZSTD_c_contentSizeFlag, 1);
-    const size_t n = ZSTD_compress2(cctx, out.data(), out.size(), bytes.data(), bytes.size());
-    ZSTD_freeCCtx(cctx);
-    if (ZSTD_isError(n)) return make_error(Errc::invalid_argument, std::string("zstd: ") + ZSTD_getErrorName(n));
-    out.resize(n);
-    return out;
-  } catch (const std::bad_alloc&) {
-    return make_error(Errc::out_of_memory, "zstd: out of memory compressing " + std::to_string(bytes.size()) + " bytes");
-  }
-}
-
 uint64_t header_checksum(std::span<const std::byte> header_bytes) {
   constexpr size_t kCovered = offsetof(pack::FileHeader, header_checksum);
   if (header_bytes.size() <= sizeof(pack::FileHeader)) return XXH64(header_bytes.data(), kCovered, 0);
   std::vector<std::byte> joined(header_bytes.begin(), header_bytes.begin() + kCovered);
   joined.insert(joined.end(), header_bytes.begin() + sizeof(pack::FileHeader), header_bytes.end());
   return XXH64(joined.data(), joined.size(), 0);
-}
-
-pack::FileHeader make_header(uint64_t table_offset, uint32_t count, uint64_t required_features,
-                             uint64_t table_checksum) {
-  pack::FileHeader h{};
-  std::memcpy(h.identifier, pack::kIdentifier, sizeof(h.identifier));
-  h.version_major = pack::kVersionMajor;
-  h.version_minor = pack::kVersionMinor;
-  h.header_size = sizeof(pack::FileHeader);
-  h.entry_size = sizeof(pack::SectionEntry);
-  h.table_offset = table_offset;
-  h.section_count = count;
-  h.file_size = table_offset + uint64_t(count) * sizeof(pack::SectionEntry);
-  h.required_features = required_features;
-  h.table_checksum = table_checksum;
-  h.header_checksum = header_checksum(std::as_bytes(std::span(&h, 1)));
-  return h;
 }
 
 }  // namespace detail

@@ -22,16 +22,14 @@ std::string describe_section(const pack::SectionEntry& e, size_t index, uint64_t
 // kind-specific shape rules of SPEC.md. Returns a reason (without the section prefix) or nothing.
 std::optional<std::string> check_entry_shape(const pack::SectionEntry& e);
 
-// validate(): what the decoded payload of a known kind must satisfy (SPEC.md), and the rules that
-// tie sections together (mask dims = volume dims, objects point at existing atlas sets, ...).
-std::optional<std::string> check_payload(const pack::SectionEntry& e, std::span<const std::byte> data);
-std::optional<std::string> check_across_sections(std::span<const pack::SectionEntry> entries,
-                                                 std::span<const std::byte> objects);
+// validate(): the payload rules of every known kind and the rules that tie sections together,
+// through the section views (pack_validate.cpp). Checksums are verified already.
+Status validate_payloads(const PackReader& reader);
+// META is UTF-8 (SPEC.md "META").
+bool is_utf8(std::span<const std::byte> s);
 
-// BNDY (pack_boundary.cpp): the entry's shape, its payload, and its agreement with SVOL / MASK / OBJS.
+// BNDY (pack_boundary.cpp): the entry's shape, checked at open.
 std::optional<std::string> check_boundary_shape(const pack::SectionEntry& e);
-std::optional<std::string> check_boundary_payload(const pack::SectionEntry& e, std::span<const std::byte> data);
-std::optional<std::string> check_boundary_across(std::span<const pack::SectionEntry> entries, uint32_t object_count);
 
 // Fills an entry from a shape (offset, sizes and checksum are left to the caller).
 pack::SectionEntry entry_from_shape(uint32_t kind, uint32_t id, const SectionShape& shape, pack::Codec codec);

@@ -332,16 +332,9 @@ Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool ver
 }
 
 Status PackReader::validate() const {
-  std::vector<std::byte> objects;  // OBJS payload, for the checks across sections
-  for (const auto& e : impl_->entries) {
+  for (const auto& e : impl_->entries)
     if (Status s = verify(e); !s) return std::move(s).error();
-    auto data = read(e);
-    if (!data) return std::move(data).error();
-    if (auto why = detail::check_payload(e, data->bytes())) return corrupt(impl_->name(e) + ": " + *why);
-    if (e.kind == pack::kKindObjects && e.id == 0) objects.assign(data->bytes().begin(), data->bytes().end());
-  }
-  if (auto why = detail::check_across_sections(impl_->entries, objects)) return corrupt(*why);
-  return {};
+  return detail::validate_payloads(*this);
 }
 
 }  // namespace limner

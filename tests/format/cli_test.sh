@@ -52,7 +52,7 @@ expect 4 'checksum_mismatch: .*table' "$play" validate "$scratch/table.limner"
 echo "just some text" >"$scratch/text.limner"
 expect 4 'not_a_pack' "$play" validate "$scratch/text.limner"
 
-expect 5 'pack format 2\.0 is newer than this reader \(1\.1\)' "$play" validate "$golden/future_v2_0.limner"
+expect 5 'pack format 2\.0 is newer than this reader \(1\.[0-9]+\)' "$play" validate "$golden/future_v2_0.limner"
 expect 5 'unsupported_feature' "$play" validate "$golden/future_feature.limner"
 expect 5 '"error": "unsupported_version"' "$play" info --json "$golden/future_v2_0.limner"
 

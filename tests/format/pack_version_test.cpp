@@ -50,7 +50,8 @@ TEST(Version, NewerMajorIsRefusedNamingBothVersions) {
   reseal(b);
   const Error e = open_error(b);
   EXPECT_EQ(e.code, Errc::unsupported_version);
-  EXPECT_TRUE(contains(e.message, "pack format 2.0 is newer than this reader (1.1)")) << e.message;
+  const std::string reader = std::to_string(pack::kVersionMajor) + "." + std::to_string(pack::kVersionMinor);
+  EXPECT_TRUE(contains(e.message, "pack format 2.0 is newer than this reader (" + reader + ")")) << e.message;
 }
 
 TEST(Version, AtlasGutterIsARequiredFeature) {

@@ -66,7 +66,7 @@ inline std::vector<std::byte> small_pack() {
   SectionShape vs = shape3(pack::kElemU8, 4, 3, 2);
   vs.value_range[1] = 69;
   EXPECT_TRUE(w.add(pack::kKindVolume, 0, vs, bytes_of(vol)).ok());
-  std::vector<uint8_t> tile = {0, 1, 2, 3};
+  std::vector<uint8_t> tile = {0, 1, 2, 4};  // a valid tiling: neighbouring faces match
   SectionShape ts = shape3(pack::kElemU8, 2, 2, 1);
   ts.params[pack::kTilingColours] = 2;
   EXPECT_TRUE(w.add(pack::kKindTiling, 0, ts, bytes_of(tile)).ok());

@@ -1,12 +1,20 @@
-// On-disk layout of a Limner illustration pack, declared once. See format/SPEC.md.
-// All integers and floats are little-endian; every struct is plain, packed by natural
-// alignment, and its size and field offsets are static_asserted below.
+// On-disk layout of a Limner illustration pack, declared once, with every limit a reader or
+// writer shares. See format/SPEC.md. All integers and floats are little-endian; every struct is
+// plain, packed by natural alignment, and its size and field offsets are static_asserted below.
+// Field comments give "@offset, size" in bytes.
 #pragma once
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 
 namespace limner::pack {
+
+// Readers use uncompressed payloads in place as arrays of their element type (zero copy) and
+// memcpy headers into these structs, so the host must share the file's byte order. Every
+// supported target (x86-64, AArch64, wasm) is little-endian; a big-endian port would need
+// byte-swapping readers first.
+static_assert(std::endian::native == std::endian::little, "Limner packs are little-endian; readers use them in place");
 
 // ---- File identifier (like PNG / KTX2): non-ASCII byte, name, CR LF, Ctrl-Z, LF ----
 inline constexpr uint8_t kIdentifier[12] = {0xAB, 'L', 'I', 'M', 'N', 'E', 'R', 0xBB, '\r', '\n', 0x1A, '\n'};
@@ -15,8 +23,23 @@ inline constexpr uint16_t kVersionMajor = 1;
 inline constexpr uint16_t kVersionMinor = 2;
 inline constexpr uint64_t kSectionAlignment = 64;
 
+// ---- Limits shared by every reader and writer (SPEC.md names each where its section is) ----
 // Objects per pack: the runtime's label texture (LABL, BNDY byte 0) holds OBJS index + 1 in 8 bits.
 inline constexpr uint32_t kMaxObjects = 255;
+// SVOL (and every per-voxel section): voxels per volume, so indices fit in 31 bits.
+inline constexpr uint64_t kMaxVolumeVoxels = uint64_t(1) << 31;
+// TILE cells per tiling (the baker's tiler refuses more).
+inline constexpr uint64_t kMaxTilingCells = uint64_t(1) << 28;
+// Wang colours per axis k (TILE params[2], ATLS params[2]): a set has k^4 cubes.
+inline constexpr uint32_t kMinColours = 1, kMaxColours = 16;
+// ATLS slot size S in texels (the atlas is 4S wide: 1024 at most, inside every GL 3D texture
+// limit) and cube sets M (one per textured object).
+inline constexpr uint32_t kMaxAtlasSlotSize = 256;
+inline constexpr uint32_t kMaxAtlasSets = kMaxObjects;
+// OTFN: entries per table N, gradient bins G, tables T.
+inline constexpr uint32_t kMinOpacityEntries = 2, kMaxOpacityEntries = 4096;
+inline constexpr uint32_t kMaxGradientBins = 256;
+inline constexpr uint32_t kMaxOpacityTables = 1024;
 
 // Required-feature bits. A reader refuses a pack that requires a bit it does not know.
 enum Feature : uint64_t {
@@ -70,61 +93,75 @@ constexpr uint32_t element_size(uint8_t t) {
 
 // ---- File header, at offset 0 ----
 struct FileHeader {
-  uint8_t identifier[12];
-  uint16_t version_major;
-  uint16_t version_minor;
-  uint32_t header_size;        // sizeof(FileHeader) for this version
-  uint32_t entry_size;         // sizeof(SectionEntry) for this version
-  uint64_t file_size;          // total bytes; a shorter file is truncated
-  uint64_t table_offset;       // section table, 64-byte aligned, after the last section
-  uint32_t section_count;
-  uint32_t flags;              // reserved, 0
-  uint64_t required_features;  // Feature bits a reader must know
-  uint64_t optional_features;  // Feature bits a reader may ignore
-  uint64_t table_checksum;     // xxHash64 (seed 0) of the section table bytes
-  uint8_t reserved[48];        // 0
-  uint64_t header_checksum;    // xxHash64 (seed 0) of bytes [0, 120) of this header
+  uint8_t identifier[12];      // @0, 12: kIdentifier
+  uint16_t version_major;      // @12, 2
+  uint16_t version_minor;      // @14, 2
+  uint32_t header_size;        // @16, 4: sizeof(FileHeader) for this version
+  uint32_t entry_size;         // @20, 4: sizeof(SectionEntry) for this version
+  uint64_t file_size;          // @24, 8: total bytes; a shorter file is truncated
+  uint64_t table_offset;       // @32, 8: section table, 64-byte aligned, after the last section
+  uint32_t section_count;      // @40, 4
+  uint32_t flags;              // @44, 4: reserved, 0
+  uint64_t required_features;  // @48, 8: Feature bits a reader must know
+  uint64_t optional_features;  // @56, 8: Feature bits a reader may ignore
+  uint64_t table_checksum;     // @64, 8: xxHash64 (seed 0) of the section table bytes
+  uint8_t reserved[48];        // @72, 48: 0
+  uint64_t header_checksum;    // @120, 8: xxHash64 (seed 0) of bytes [0, 120) of this header
 };
 static_assert(sizeof(FileHeader) == 128);
+static_assert(offsetof(FileHeader, identifier) == 0);
 static_assert(offsetof(FileHeader, version_major) == 12);
+static_assert(offsetof(FileHeader, version_minor) == 14);
 static_assert(offsetof(FileHeader, header_size) == 16);
+static_assert(offsetof(FileHeader, entry_size) == 20);
 static_assert(offsetof(FileHeader, file_size) == 24);
 static_assert(offsetof(FileHeader, table_offset) == 32);
 static_assert(offsetof(FileHeader, section_count) == 40);
+static_assert(offsetof(FileHeader, flags) == 44);
 static_assert(offsetof(FileHeader, required_features) == 48);
+static_assert(offsetof(FileHeader, optional_features) == 56);
 static_assert(offsetof(FileHeader, table_checksum) == 64);
+static_assert(offsetof(FileHeader, reserved) == 72);
 static_assert(offsetof(FileHeader, header_checksum) == 120);
 
 // ---- Section table entry ----
 struct SectionEntry {
-  uint32_t kind;          // SectionKind FourCC
-  uint32_t id;            // distinguishes sections of one kind (0 for singletons)
-  uint8_t codec;          // Codec
-  uint8_t element_type;   // ElementType of the raw (decoded) payload
-  uint8_t channels;       // components per element (RGBA8 atlas: 4)
-  uint8_t rank;           // number of used dims (1..4)
-  uint32_t flags;         // reserved, 0
-  uint64_t offset;        // from file start, multiple of 64
-  uint64_t stored_size;   // bytes in the file
-  uint64_t raw_size;      // bytes after decoding (== stored_size for codec none)
-  uint64_t checksum;      // xxHash64 (seed 0) of the stored bytes
-  uint32_t dims[4];       // unused dims are 1
-  float spacing[3];       // voxel size in mm (volume, mask, tiling cell = 1 voxel of the tiling grid)
-  uint32_t reserved0;
-  float value_range[2];   // min/max of the represented values (volume: data range)
-  uint32_t params[6];     // kind-specific, see SPEC.md (atlas: slot size, sets, colours per axis, ...)
-  uint64_t reserved[2];
+  uint32_t kind;          // @0, 4: SectionKind FourCC
+  uint32_t id;            // @4, 4: distinguishes sections of one kind (0 for singletons)
+  uint8_t codec;          // @8, 1: Codec
+  uint8_t element_type;   // @9, 1: ElementType of the raw (decoded) payload
+  uint8_t channels;       // @10, 1: components per element (RGBA8 atlas: 4)
+  uint8_t rank;           // @11, 1: number of used dims (1..4)
+  uint32_t flags;         // @12, 4: reserved, 0
+  uint64_t offset;        // @16, 8: from file start, multiple of 64
+  uint64_t stored_size;   // @24, 8: bytes in the file
+  uint64_t raw_size;      // @32, 8: bytes after decoding (== stored_size for codec none)
+  uint64_t checksum;      // @40, 8: xxHash64 (seed 0) of the stored bytes
+  uint32_t dims[4];       // @48, 16: unused dims are 1
+  float spacing[3];       // @64, 12: voxel size in mm (volume, mask, tiling cell = 1 voxel of the tiling grid)
+  uint32_t reserved0;     // @76, 4: 0
+  float value_range[2];   // @80, 8: min/max of the represented values (volume: data range)
+  uint32_t params[6];     // @88, 24: kind-specific, see SPEC.md (atlas: slot size, sets, colours per axis, ...)
+  uint64_t reserved[2];   // @112, 16: 0
 };
 static_assert(sizeof(SectionEntry) == 128);
+static_assert(offsetof(SectionEntry, kind) == 0);
+static_assert(offsetof(SectionEntry, id) == 4);
 static_assert(offsetof(SectionEntry, codec) == 8);
+static_assert(offsetof(SectionEntry, element_type) == 9);
+static_assert(offsetof(SectionEntry, channels) == 10);
+static_assert(offsetof(SectionEntry, rank) == 11);
+static_assert(offsetof(SectionEntry, flags) == 12);
 static_assert(offsetof(SectionEntry, offset) == 16);
 static_assert(offsetof(SectionEntry, stored_size) == 24);
 static_assert(offsetof(SectionEntry, raw_size) == 32);
 static_assert(offsetof(SectionEntry, checksum) == 40);
 static_assert(offsetof(SectionEntry, dims) == 48);
 static_assert(offsetof(SectionEntry, spacing) == 64);
+static_assert(offsetof(SectionEntry, reserved0) == 76);
 static_assert(offsetof(SectionEntry, value_range) == 80);
 static_assert(offsetof(SectionEntry, params) == 88);
+static_assert(offsetof(SectionEntry, reserved) == 112);
 
 // Kind-specific params[] indices.
 enum AtlasParam { kAtlasSlotSize = 0, kAtlasSetCount = 1, kAtlasColours = 2, kAtlasLayersPerSet = 3, kAtlasGutter = 4 };
@@ -140,30 +177,41 @@ enum ObjectFlags : uint32_t {
 };
 
 struct ObjectParams {
-  uint32_t label;             // mask label (0 = background, never an object)
-  uint32_t flags;             // ObjectFlags
-  char name[48];              // UTF-8, NUL-padded
-  float value_min, value_max; // for kObjectByValueRange (in volume value units)
-  float render_scale;         // voxels per cube edge when the tiling is applied (paper 5.2)
-  float ambient;              // lighting parameter 1: ambient weight
-  float diffuse;              // lighting parameter 2: diffuse weight
-  float opacity;              // default opacity multiplier
-  float silhouette_rgb[3];    // silhouette colour, linear 0..1
-  float silhouette_strength;  // 0 = none
-  uint32_t atlas_set;         // which cube set in the atlas
-  uint32_t cube_size;         // C of this set (<= atlas slot size)
-  uint32_t opacity_tf;        // index of the transfer function in the OTFN section
-  uint32_t texture_source;    // 0 baked, 1 cubes_from another pack, 2 flat colour
-  uint64_t input_hash;        // hash of the inputs + settings that produced the cubes (rebake reuse)
-  uint8_t reserved[40];       // 0; pads the record to 160 bytes
+  uint32_t label;             // @0, 4: mask label (0 = background, never an object)
+  uint32_t flags;             // @4, 4: ObjectFlags
+  char name[48];              // @8, 48: UTF-8, NUL-terminated and NUL-padded
+  float value_min, value_max; // @56, @60, 4 each: for kObjectByValueRange (in volume value units)
+  float render_scale;         // @64, 4: voxels per cube edge when the tiling is applied (paper 5.2)
+  float ambient;              // @68, 4: lighting parameter 1: ambient weight
+  float diffuse;              // @72, 4: lighting parameter 2: diffuse weight
+  float opacity;              // @76, 4: default opacity multiplier
+  float silhouette_rgb[3];    // @80, 12: silhouette colour, linear 0..1
+  float silhouette_strength;  // @92, 4: 0 = none
+  uint32_t atlas_set;         // @96, 4: which cube set in the atlas
+  uint32_t cube_size;         // @100, 4: C of this set (<= atlas slot size)
+  uint32_t opacity_tf;        // @104, 4: index of the transfer function in the OTFN section
+  uint32_t texture_source;    // @108, 4: 0 baked, 1 cubes_from another pack, 2 flat colour
+  uint64_t input_hash;        // @112, 8: hash of the inputs + settings that produced the cubes (rebake reuse)
+  uint8_t reserved[40];       // @120, 40: 0; pads the record to 160 bytes
 };
 static_assert(sizeof(ObjectParams) == 160);
+static_assert(offsetof(ObjectParams, label) == 0);
+static_assert(offsetof(ObjectParams, flags) == 4);
 static_assert(offsetof(ObjectParams, name) == 8);
 static_assert(offsetof(ObjectParams, value_min) == 56);
+static_assert(offsetof(ObjectParams, value_max) == 60);
 static_assert(offsetof(ObjectParams, render_scale) == 64);
+static_assert(offsetof(ObjectParams, ambient) == 68);
+static_assert(offsetof(ObjectParams, diffuse) == 72);
+static_assert(offsetof(ObjectParams, opacity) == 76);
 static_assert(offsetof(ObjectParams, silhouette_rgb) == 80);
+static_assert(offsetof(ObjectParams, silhouette_strength) == 92);
 static_assert(offsetof(ObjectParams, atlas_set) == 96);
+static_assert(offsetof(ObjectParams, cube_size) == 100);
+static_assert(offsetof(ObjectParams, opacity_tf) == 104);
+static_assert(offsetof(ObjectParams, texture_source) == 108);
 static_assert(offsetof(ObjectParams, input_hash) == 112);
+static_assert(offsetof(ObjectParams, reserved) == 120);
 
 // ---- Wang cube face colours (SPEC.md "Cube index table") ----
 // A set with k colours per axis has k^4 cubes. Cube index i = in * k + j, where
@@ -213,8 +261,8 @@ static_assert((kBoundaryMixed & kBoundaryMarginMask) == 0 && (kBoundaryMixed | k
 enum BoundaryParam { kBoundarySigmaMilli = 0 };       // params[0]: the smoothing sigma in 1/1000 voxel (informational)
 
 struct BoundaryTexel {
-  uint8_t object;         // OBJS index + 1, 0 = none
-  uint8_t margin_mixed;   // kBoundaryMixed | margin
+  uint8_t object;         // @0, 1: OBJS index + 1, 0 = none
+  uint8_t margin_mixed;   // @1, 1: kBoundaryMixed | margin
 };
 static_assert(sizeof(BoundaryTexel) == 2);
 static_assert(offsetof(BoundaryTexel, object) == 0);
@@ -232,10 +280,11 @@ enum GradientParam { kGradientMaxMilli = 0 };
 enum BrickParam { kBrickSize = 0, kBrickObjectEntries = 1 };
 inline constexpr uint32_t kMinBrickSize = 2, kMaxBrickSize = 64, kDefaultBrickSize = 8;
 struct BrickRange {
-  uint16_t value_min;  // normalised value (v - SVOL min) / (max - min) * 65535, rounded, over the brick
-  uint16_t value_max;
+  uint16_t value_min;  // @0, 2: normalised value (v - SVOL min) / (max - min) * 65535, rounded, over the brick
+  uint16_t value_max;  // @2, 2
 };
 static_assert(sizeof(BrickRange) == 4);
+static_assert(offsetof(BrickRange, value_min) == 0);
 static_assert(offsetof(BrickRange, value_max) == 2);
 // Bytes of a BRCK payload for `count` bricks and `entries` object entries.
 constexpr uint64_t brick_payload_size(uint64_t count, uint64_t entries) {
