@@ -16,7 +16,7 @@ file(GLOB LIMNER_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 add_library(limner_runtime STATIC ${LIMNER_RUNTIME_SOURCES} ${LIMNER_SHADER_HEADER})
 target_include_directories(limner_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(limner_runtime PUBLIC limner_format OpenGL::OpenGL OpenGL::EGL
+target_link_libraries(limner_runtime PUBLIC limner_format_read OpenGL::OpenGL OpenGL::EGL
                                      PRIVATE limner_warnings PNG::PNG OpenVDB::openvdb Threads::Threads)
 target_compile_definitions(limner_runtime PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")
 # OpenVDB's headers warn under -Wpedantic; they are system headers for this adapter only.

@@ -8,7 +8,7 @@ const char* version_string() { return "limner-bake " LIMNER_VERSION_STRING; }
 
 int fail(const Error& error) {
   std::fprintf(stderr, "limner-bake: %s\n", error.message.c_str());
-  return kExitFailure;
+  return exit_code(error.code);
 }
 
 }  // namespace limner::cli

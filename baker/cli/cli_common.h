@@ -5,19 +5,20 @@
 
 #include <string>
 
+#include "limner/exit_codes.h"
 #include "limner/result.h"
 
 namespace limner::cli {
 
 using ExitCode = int;
 
-// Exit codes of limner-bake.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;    // bad input, failed bake
-inline constexpr int kExitUsage = 2;      // CLI11 parse errors use this too
+// Exit codes of limner-bake: the table both tools share (limner/exit_codes.h, README.md).
+using limner::kExitOk;
+using limner::kExitFailure;
+using limner::kExitUsage;
 
 const char* version_string();
-// Prints "limner-bake: <message>" on stderr and returns kExitFailure.
+// Prints "limner-bake: <message>" on stderr and returns exit_code(error.code).
 int fail(const Error& error);
 
 // Each registers its subcommand(s); the callback stores its exit code in `exit_code`.

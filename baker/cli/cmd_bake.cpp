@@ -43,8 +43,7 @@ int run_bake(const BakeArgs& a) {
   auto report = bake(*recipe, options);
   std::signal(SIGINT, previous);
   if (!report.ok()) {
-    fail(report.error());
-    return report.error().code == Errc::cancelled ? 130 : kExitFailure;
+    return fail(report.error());  // cancelled: 130
   }
   int baked = 0, reused = 0, borrowed = 0;
   for (const auto& o : report->objects) {

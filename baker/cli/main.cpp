@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : limner::kExitUsage;  // --help, --version: 0; CLI11's own codes are 100+
   }
   return exit_code;
 }

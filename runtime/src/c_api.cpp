@@ -7,6 +7,7 @@
 #include <string>
 
 #include "c_api_internal.h"
+#include "limner/pack_views.h"
 #include "renderer.h"
 #include "scene.h"
 
@@ -51,14 +52,10 @@ limner_status guarded(const char* what, F&& f) {
 limner_status finish_open(limner::Result<limner::PackReader> reader, limner_pack** out) {
   if (!reader) return fail(reader.error());
   auto pack = std::make_unique<limner_pack>(limner_pack{std::move(reader).value(), {}});
-  if (const auto* e = pack->reader.find(limner::pack::kKindObjects)) {
-    auto data = pack->reader.read(*e);
-    const size_t n = e->dims[0];
-    if (data && n > 0 && n <= limner::rt::kMaxObjects && data->size() == n * sizeof(limner::pack::ObjectParams)) {
-      pack->objects.resize(n);
-      std::memcpy(pack->objects.data(), data->data(), data->size());
-      for (auto& o : pack->objects) o.name[sizeof o.name - 1] = '\0';
-    }
+  if (pack->reader.find(limner::pack::kKindObjects)) {  // a pack whose objects cannot be read does not open
+    auto objects = limner::read_objects(pack->reader);
+    if (!objects) return fail(objects.error());
+    pack->objects = objects->to_vector();
   }
   *out = pack.release();
   return LIMNER_OK;

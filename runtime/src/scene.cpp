@@ -5,7 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <string_view>
-#include <unordered_set>
+
+#include "limner/pack_views.h"
 
 namespace limner::rt {
 namespace {
@@ -22,64 +23,33 @@ Result<SectionData> read_checked(const PackReader& reader, const pack::SectionEn
   return data;
 }
 
-// dims product with overflow checks; 0 on overflow.
-uint64_t product(const uint32_t* dims, int n) {
-  uint64_t p = 1;
-  for (int i = 0; i < n; ++i) {
-    if (dims[i] == 0) return 0;
-    if (p > (uint64_t(1) << 40) / dims[i]) return 0;
-    p *= dims[i];
-  }
-  return p;
-}
-
 Status load_volume(const PackReader& reader, Scene& s) {
-  const auto* e = reader.find(pack::kKindVolume);
-  if (!e) return make_error(Errc::not_found, "pack has no SVOL (scalar volume) section");
-  const uint64_t n = product(e->dims, 3);
-  const uint32_t es = pack::element_size(e->element_type);
-  if (n == 0 || e->channels != 1 ||
-      (e->element_type != pack::kElemU8 && e->element_type != pack::kElemU16 && e->element_type != pack::kElemF32))
-    return section_error(Errc::corrupt, e->kind, "needs u8/u16/f32, 1 channel, non-zero dims");
-  if (n > (uint64_t(1) << 31)) return section_error(Errc::corrupt, e->kind, "volume too large");
-  if (e->raw_size != n * es) return section_error(Errc::corrupt, e->kind, "raw_size does not match dims x element size");
-  auto data = read_checked(reader, *e);
-  if (!data) return data.error();
-  for (int i = 0; i < 3; ++i) {
-    s.dims[i] = e->dims[i];
-    const float sp = e->spacing[i];
-    s.spacing[i] = (std::isfinite(sp) && sp > 0) ? sp : 1.0f;
-  }
-  s.element_type = e->element_type;
-  float lo = e->value_range[0], hi = e->value_range[1];
-  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi >= lo))
-    return section_error(Errc::corrupt, e->kind, "value_range is not a finite min <= max");
+  auto v = read_volume(reader);
+  if (!v) return v.error();
+  const uint64_t n = v->voxel_count();
+  s.dims = v->dims;
+  s.spacing = v->spacing;
+  s.element_type = v->element_type;
+  float lo = v->value_min, hi = v->value_max;
   if (hi == lo) hi = lo + 1;
   s.value_min = lo;
   s.value_max = hi;
   const double scale = 65535.0 / (double(hi) - lo);
   s.volume_norm.resize(n);
-  auto norm = [&](double v) {
-    const double q = (v - lo) * scale + 0.5;
+  auto norm = [&](double x) {
+    const double q = (x - lo) * scale + 0.5;
     return uint16_t(std::clamp(q, 0.0, 65535.0));
   };
-  const std::byte* src = static_cast<const std::byte*>(data->data());
-  if (e->element_type == pack::kElemU8) {
-    s.volume_u8.resize(n);
-    std::memcpy(s.volume_u8.data(), src, n);
-    for (uint64_t i = 0; i < n; ++i) s.volume_norm[i] = norm(s.volume_u8[i]);
-  } else if (e->element_type == pack::kElemU16) {
-    for (uint64_t i = 0; i < n; ++i) {
-      uint16_t v;
-      std::memcpy(&v, src + 2 * i, 2);
-      s.volume_norm[i] = norm(v);
-    }
+  if (v->element_type == pack::kElemU8) {
+    const auto src = v->values<uint8_t>();
+    s.volume_u8.assign(src.begin(), src.end());
+    for (uint64_t i = 0; i < n; ++i) s.volume_norm[i] = norm(src[i]);
+  } else if (v->element_type == pack::kElemU16) {
+    const auto src = v->values<uint16_t>();
+    for (uint64_t i = 0; i < n; ++i) s.volume_norm[i] = norm(src[i]);
   } else {
-    for (uint64_t i = 0; i < n; ++i) {
-      float v;
-      std::memcpy(&v, src + 4 * i, 4);
-      s.volume_norm[i] = std::isfinite(v) ? norm(v) : 0;
-    }
+    const auto src = v->values<float>();
+    for (uint64_t i = 0; i < n; ++i) s.volume_norm[i] = std::isfinite(src[i]) ? norm(src[i]) : 0;
   }
   return {};
 }
@@ -99,26 +69,10 @@ Status load_objects(const PackReader& reader, Scene& s) {
     s.objects = {o};
     return {};
   }
-  const uint32_t count = e->dims[0];
-  if (count == 0 || count > kMaxObjects)
-    return section_error(Errc::corrupt, e->kind, "object count " + std::to_string(count) + " outside 1.." +
-                                                     std::to_string(kMaxObjects));
-  if (e->raw_size != uint64_t(count) * sizeof(pack::ObjectParams))
-    return section_error(Errc::corrupt, e->kind, "raw_size is not count x 160 bytes");
-  auto data = read_checked(reader, *e);
-  if (!data) return data.error();
-  s.objects.resize(count);
-  std::memcpy(s.objects.data(), data->data(), size_t(count) * sizeof(pack::ObjectParams));
-  std::unordered_set<uint32_t> labels;
-  for (uint32_t i = 0; i < count; ++i) {
-    auto& o = s.objects[i];
-    o.name[sizeof(o.name) - 1] = '\0';
-    const std::string where = "object " + std::to_string(i) + " (" + o.name + "): ";
-    if (!(o.flags & pack::kObjectByValueRange)) {
-      if (o.label == 0) return section_error(Errc::corrupt, e->kind, where + "label 0 is the background");
-      if (!labels.insert(o.label).second)
-        return section_error(Errc::corrupt, e->kind, where + "duplicate label " + std::to_string(o.label));
-    }
+  auto table = read_objects(reader);  // count, record stride, labels, finite fields
+  if (!table) return table.error();
+  s.objects = table->to_vector();
+  for (auto& o : s.objects) {
     auto fix = [](float& v, float lo, float hi, float fallback) {
       v = std::isfinite(v) ? std::clamp(v, lo, hi) : fallback;
     };
@@ -129,8 +83,6 @@ Status load_objects(const PackReader& reader, Scene& s) {
     fix(o.opacity, 0, 1024, 1.0f);
     for (float& c : o.silhouette_rgb) fix(c, 0, 1, 0);
     fix(o.silhouette_strength, 0, 1, 0);
-    if (!std::isfinite(o.value_min) || !std::isfinite(o.value_max))
-      return section_error(Errc::corrupt, e->kind, where + "value range is not finite");
   }
   return {};
 }
@@ -138,66 +90,25 @@ Status load_objects(const PackReader& reader, Scene& s) {
 Status load_atlas_and_tiling(const PackReader& reader, Scene& s) {
   bool any_cubes = false;
   for (const auto& o : s.objects) any_cubes |= (o.flags & pack::kObjectHasCubes) != 0;
-  const auto* a = reader.find(pack::kKindAtlas);
-  const auto* t = reader.find(pack::kKindTiling);
   if (!any_cubes) return {};
-  if (!a || !t) return make_error(Errc::not_found, "objects use cubes but the pack lacks an ATLS or TILE section");
-
-  // Atlas: RGBA8, 4S x 4S x (M * L * S).
-  const uint32_t S = a->params[pack::kAtlasSlotSize], M = a->params[pack::kAtlasSetCount];
-  const uint32_t k = a->params[pack::kAtlasColours];
-  uint32_t L = a->params[pack::kAtlasLayersPerSet];
-  if (S == 0 || S > 256 || M == 0 || M > 256 || k < 1 || k > 16)
-    return section_error(Errc::corrupt, a->kind, "params: slot size, set count or colours out of range");
-  if (L == 0) L = pack::atlas_layers(k);
-  if (L < pack::atlas_layers(k)) return section_error(Errc::corrupt, a->kind, "too few layers per set for its cubes");
-  if (a->element_type != pack::kElemU8 || a->channels != 4 || a->dims[0] != 4 * S || a->dims[1] != 4 * S ||
-      uint64_t(a->dims[2]) != uint64_t(M) * L * S)
-    return section_error(Errc::corrupt, a->kind, "dims must be 4S x 4S x (M*L*S) RGBA8");
-  const uint64_t atlas_bytes = product(a->dims, 3) * 4;
-  if (atlas_bytes == 0 || a->raw_size != atlas_bytes) return section_error(Errc::corrupt, a->kind, "raw_size does not match dims");
-  auto ad = read_checked(reader, *a);
-  if (!ad) return ad.error();
-  s.atlas.assign(static_cast<const uint8_t*>(ad->data()), static_cast<const uint8_t*>(ad->data()) + atlas_bytes);
-  s.atlas_dims = {a->dims[0], a->dims[1], a->dims[2]};
-  s.slot_size = S;
-  s.atlas_gutter = a->params[pack::kAtlasGutter];
-  if (s.atlas_gutter > pack::kMaxAtlasGutter) return section_error(Errc::corrupt, a->kind, "params[4]: gutter must be 0 or 1");
-  s.set_count = M;
-  s.colours = k;
-  s.layers_per_set = L;
-
-  // Tiling: u8/u16 cube index per cell.
-  const uint64_t cells = product(t->dims, 3);
-  const uint32_t es = pack::element_size(t->element_type);
-  if (cells == 0 || cells > (uint64_t(1) << 31) || t->channels != 1 ||
-      (t->element_type != pack::kElemU8 && t->element_type != pack::kElemU16) || t->raw_size != cells * es)
-    return section_error(Errc::corrupt, t->kind, "needs u8/u16 cube indices with raw_size = cells x element size");
-  auto td = read_checked(reader, *t);
-  if (!td) return td.error();
-  s.tiling_dims = {t->dims[0], t->dims[1], t->dims[2]};
-  s.tiling.resize(cells);
-  const uint32_t cubes = pack::cube_count(k);
-  const std::byte* src = static_cast<const std::byte*>(td->data());
-  for (uint64_t i = 0; i < cells; ++i) {
-    uint16_t v = 0;
-    if (es == 1) v = uint16_t(src[i]);
-    else std::memcpy(&v, src + 2 * i, 2);
-    if (v >= cubes)
-      return section_error(Errc::corrupt, t->kind, "cell " + std::to_string(i) + " holds cube " + std::to_string(v) +
-                                                       " of a " + std::to_string(cubes) + "-cube set");
-    s.tiling[i] = v;
-  }
-
-  for (size_t i = 0; i < s.objects.size(); ++i) {
-    auto& o = s.objects[i];
-    if (!(o.flags & pack::kObjectHasCubes)) continue;
-    const std::string where = "object " + std::to_string(i) + " (" + o.name + "): ";
-    if (o.atlas_set >= M) return section_error(Errc::corrupt, pack::kKindObjects, where + "atlas_set beyond the atlas");
-    if (o.cube_size == 0) o.cube_size = S - 2 * s.atlas_gutter;
-    if (uint64_t(o.cube_size) + 2 * s.atlas_gutter > S)
-      return section_error(Errc::corrupt, pack::kKindObjects, where + "cube_size (and gutter) exceeds the atlas slot size");
-  }
+  if (!reader.find(pack::kKindAtlas) || !reader.find(pack::kKindTiling))
+    return make_error(Errc::not_found, "objects use cubes but the pack lacks an ATLS or TILE section");
+  auto objects = read_objects(reader, ViewOptions{.verify_checksum = false});  // verified by load_objects
+  if (!objects) return objects.error();
+  auto a = read_atlas(reader, &*objects);  // params, dims, every object's set and cube size
+  if (!a) return a.error();
+  s.atlas.assign(a->texels().begin(), a->texels().end());
+  s.atlas_dims = a->dims;
+  s.slot_size = a->slot_size;
+  s.atlas_gutter = a->gutter;
+  s.set_count = a->set_count;
+  s.colours = a->colours;
+  s.layers_per_set = a->layers_per_set;
+  auto t = read_tiling(reader, &*a);  // cube indices < k^4, neighbouring faces match
+  if (!t) return t.error();
+  s.tiling_dims = t->dims;
+  s.tiling.resize(t->cell_count());
+  for (size_t i = 0; i < s.tiling.size(); ++i) s.tiling[i] = uint16_t(t->cube(i));
   return {};
 }
 
@@ -212,29 +123,14 @@ Status load_opacity(const PackReader& reader, Scene& s) {
     for (auto& o : s.objects) o.opacity_tf = 0;
     return {};
   }
-  uint32_t N = e->dims[0], G = 1, T = e->dims[1];
-  if (e->rank >= 3) {
-    G = e->dims[1];
-    T = e->dims[2];
-  }
-  const uint32_t d3[3] = {N, G, T};
-  const uint64_t n = product(d3, 3);
-  if (e->element_type != pack::kElemF32 || e->channels != 1 || N < 2 || N > 4096 || G > 256 || T > 1024 || n == 0 ||
-      e->raw_size != n * 4)
-    return section_error(Errc::corrupt, e->kind, "needs f32 (entries 2..4096, [gradient bins,] tables) matching raw_size");
-  auto data = read_checked(reader, *e);
-  if (!data) return data.error();
-  s.tf_entries = N;
-  s.tf_gradient_bins = G;
-  s.tf_tables = T;
-  s.tf.resize(n);
-  std::memcpy(s.tf.data(), data->data(), n * 4);
-  for (float& v : s.tf) v = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;
-  for (size_t i = 0; i < s.objects.size(); ++i)
-    if (s.objects[i].opacity_tf >= T)
-      return section_error(Errc::corrupt, pack::kKindObjects,
-                           "object " + std::to_string(i) + ": opacity_tf " + std::to_string(s.objects[i].opacity_tf) +
-                               " beyond the " + std::to_string(T) + " tables");
+  auto objects = read_objects(reader, ViewOptions{.verify_checksum = false});  // verified by load_objects
+  if (!objects) return objects.error();
+  auto v = read_opacity(reader, &*objects);  // shape limits, values in [0, 1], every opacity_tf < T
+  if (!v) return v.error();
+  s.tf_entries = v->entries;
+  s.tf_gradient_bins = v->gradient_bins;
+  s.tf_tables = v->tables;
+  s.tf.assign(v->values().begin(), v->values().end());
   return {};
 }
 
@@ -256,20 +152,24 @@ Status load_boundary(const PackReader& reader, Scene& s) {
   const auto* e = reader.find(pack::kKindBoundary);
   if (!e) return {};
   if (s.labels.empty()) return section_error(Errc::corrupt, e->kind, "present but the pack has no MASK section");
-  if (e->element_type != pack::kElemU8 || e->channels != 2 || e->dims[0] != s.dims[0] || e->dims[1] != s.dims[1] ||
-      e->dims[2] != s.dims[2] || e->raw_size != uint64_t(s.voxel_count()) * 2)
-    return section_error(Errc::corrupt, e->kind, "needs u8 x 2 channels with the SVOL dims");
-  auto data = read_checked(reader, *e);
-  if (!data) return data.error();
-  const auto* texels = static_cast<const uint8_t*>(data->data());
+  VolumeView volume;  // read_boundary checks the BNDY dims against these; SVOL is loaded already
+  volume.dims = s.dims;
+  ObjectTable objects;
+  if (reader.find(pack::kKindObjects)) {
+    auto o = read_objects(reader, ViewOptions{.verify_checksum = false});  // verified by load_objects
+    if (!o) return o.error();
+    objects = std::move(*o);
+  }
+  auto b = read_boundary(reader, volume, objects);  // dims, object bytes <= value_range max <= count, margins 1..127
+  if (!b) return b.error();
+  const auto texels = b->texels();
   for (size_t i = 0; i < s.voxel_count(); ++i)
-    if (texels[2 * i] != s.labels[i] || (texels[2 * i + 1] & pack::kBoundaryMarginMask) == 0)
+    if (texels[i].object != s.labels[i])
       return section_error(Errc::corrupt, e->kind,
                            "voxel " + std::to_string(i) + " (byte " + std::to_string(2 * i) + "): object " +
-                               std::to_string(texels[2 * i]) + ", margin " +
-                               std::to_string(texels[2 * i + 1] & pack::kBoundaryMarginMask) + ", but MASK says object " +
-                               std::to_string(s.labels[i]) + " (margins are 1..127)");
-  s.boundary.assign(texels, texels + 2 * s.voxel_count());
+                               std::to_string(texels[i].object) + ", but MASK says object " + std::to_string(s.labels[i]));
+  const auto* bytes = reinterpret_cast<const uint8_t*>(texels.data());
+  s.boundary.assign(bytes, bytes + 2 * s.voxel_count());
   return {};
 }
 

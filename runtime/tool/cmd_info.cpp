@@ -1,14 +1,16 @@
 // limner-play info / validate: what a pack holds, and whether it is sound.
 //
-// Exit codes (validate and info): 0 sound, 3 unreadable file, 4 malformed pack,
-// 5 newer format version or unsupported required feature, 6 out of memory.
+// Exit codes: the table of limner/exit_codes.h (README.md): 0 sound, 3 unreadable file,
+// 4 malformed pack, 5 newer format version or unsupported required feature, 6 out of memory.
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "limner/exit_codes.h"
 #include "limner/pack.h"
+#include "limner/pack_views.h"
 #include "play_common.h"
 
 namespace limner::play {
@@ -17,21 +19,7 @@ namespace {
 
 using json = nlohmann::ordered_json;  // keeps fields in the order written
 
-constexpr int kExitUnreadable = 3;
-constexpr int kExitMalformed = 4;
-constexpr int kExitNewer = 5;
-constexpr int kExitOutOfMemory = 6;
-
-int exit_code_for(Errc e) {
-  switch (e) {
-    case Errc::ok: return 0;
-    case Errc::io_error: return kExitUnreadable;
-    case Errc::unsupported_version:
-    case Errc::unsupported_feature: return kExitNewer;
-    case Errc::out_of_memory: return kExitOutOfMemory;
-    default: return kExitMalformed;
-  }
-}
+int exit_code_for(Errc e) { return exit_code(e); }
 
 std::string hex64(uint64_t v) {
   char buf[20];
@@ -70,6 +58,7 @@ json features_json(uint64_t bits) {
   json names = json::array();
   if (bits & pack::kFeatureZstd) names.push_back("zstd");
   if (bits & pack::kFeatureAtlasGutter) names.push_back("atlas-gutter");
+  if (bits & pack::kFeatureObjectMasks) names.push_back("object-masks");
   if (uint64_t rest = bits & ~pack::kKnownFeatures) names.push_back("0x" + hex64(rest));
   return names;
 }
@@ -99,32 +88,6 @@ json cube_json(uint32_t index, uint32_t colours) {
               {"+y", f.pos_y},  {"-z", f.neg_z}, {"+z", f.pos_z}};
 }
 
-// Counts neighbouring faces that do not match (SPEC.md, TILE validity).
-uint64_t tiling_mismatches(const pack::SectionEntry& e, std::span<const std::byte> data) {
-  const uint32_t k = e.params[pack::kTilingColours];
-  const uint64_t tx = e.dims[0], ty = e.dims[1], tz = e.dims[2];
-  const bool wide = e.element_type == pack::kElemU16;
-  auto at = [&](uint64_t i, uint64_t j, uint64_t l) -> uint32_t {
-    const uint64_t n = i + tx * (j + ty * l);
-    if (wide) {
-      uint16_t v;
-      std::memcpy(&v, data.data() + 2 * n, 2);
-      return v;
-    }
-    return std::to_integer<uint32_t>(data[n]);
-  };
-  uint64_t bad = 0;
-  for (uint64_t l = 0; l < tz; ++l)
-    for (uint64_t j = 0; j < ty; ++j)
-      for (uint64_t i = 0; i < tx; ++i) {
-        const pack::CubeFaces f = pack::cube_faces(at(i, j, l), k);
-        if (i + 1 < tx && f.pos_x != pack::cube_faces(at(i + 1, j, l), k).neg_x) ++bad;
-        if (j + 1 < ty && f.pos_y != pack::cube_faces(at(i, j + 1, l), k).neg_y) ++bad;
-        if (l + 1 < tz && f.pos_z != pack::cube_faces(at(i, j, l + 1), k).neg_z) ++bad;
-      }
-  return bad;
-}
-
 // Builds the whole description; fails only if a section needed for it cannot be decoded.
 Result<json> describe(const PackReader& reader) {
   const pack::FileHeader& h = reader.header();
@@ -143,59 +106,65 @@ Result<json> describe(const PackReader& reader) {
   for (size_t i = 0; i < reader.sections().size(); ++i) sections.push_back(section_json(reader.sections()[i], i));
   out["sections"] = sections;
 
+  // The views check what they read; a section that fails is described by its error.
+  const ViewOptions unverified{.verify_checksum = false};  // info reads, validate verifies
   uint32_t colours = 2;
-  if (const auto* atlas = reader.find(pack::kKindAtlas)) {
-    out["atlas"] = {{"slot_size", atlas->params[pack::kAtlasSlotSize]},
-                    {"sets", atlas->params[pack::kAtlasSetCount]},
-                    {"colours", atlas->params[pack::kAtlasColours]},
-                    {"layers_per_set", atlas->params[pack::kAtlasLayersPerSet]},
-                    {"gutter", atlas->params[pack::kAtlasGutter]},
-                    {"dims", {atlas->dims[0], atlas->dims[1], atlas->dims[2]}}};
-    colours = atlas->params[pack::kAtlasColours];
+  if (reader.find(pack::kKindAtlas)) {
+    if (auto atlas = read_atlas(reader, nullptr, unverified)) {
+      out["atlas"] = {{"slot_size", atlas->slot_size},   {"sets", atlas->set_count},
+                      {"colours", atlas->colours},       {"layers_per_set", atlas->layers_per_set},
+                      {"gutter", atlas->gutter},         {"dims", atlas->dims}};
+      colours = atlas->colours;
+    } else {
+      out["atlas"] = {{"error", atlas.error().message}};
+    }
   }
-  if (const auto* tiling = reader.find(pack::kKindTiling)) {
-    colours = tiling->params[pack::kTilingColours];
-    auto data = reader.read(*tiling);
-    if (!data) return std::move(data).error();
-    out["tiling"] = {{"dims", {tiling->dims[0], tiling->dims[1], tiling->dims[2]}},
-                     {"colours", colours},
-                     {"cube_count", pack::cube_count(colours)},
-                     {"seed", tiling->params[pack::kTilingSeed]},
-                     {"mismatched_faces", tiling_mismatches(*tiling, data->bytes())}};
+  if (reader.find(pack::kKindTiling)) {
+    if (auto tiling = read_tiling(reader, nullptr, unverified)) {  // cube indices and matching faces
+      colours = tiling->colours;
+      out["tiling"] = {{"dims", tiling->dims},
+                       {"colours", colours},
+                       {"cube_count", pack::cube_count(colours)},
+                       {"seed", tiling->seed},
+                       {"faces_match", true}};
+    } else {
+      out["tiling"] = {{"error", tiling.error().message}};
+    }
   }
   json cubes = json::array();
   for (uint32_t i = 0; i < pack::cube_count(colours); ++i) cubes.push_back(cube_json(i, colours));
   out["cube_faces"] = {{"colours", colours}, {"cubes", cubes}};
 
-  if (const auto* objs = reader.find(pack::kKindObjects)) {
-    auto data = reader.read(*objs);
-    if (!data) return std::move(data).error();
-    json objects = json::array();
-    const size_t count = objs->dims[0];
-    const size_t record = count ? data->size() / count : 0;
-    for (size_t i = 0; i < count && record >= sizeof(pack::ObjectParams); ++i) {
-      pack::ObjectParams o;
-      std::memcpy(&o, data->bytes().data() + i * record, sizeof(o));
-      objects.push_back({{"label", o.label},
-                         {"name", std::string(o.name, strnlen(o.name, sizeof(o.name)))},
-                         {"flags", o.flags},
-                         {"visible", bool(o.flags & pack::kObjectVisible)},
-                         {"by_value_range", bool(o.flags & pack::kObjectByValueRange)},
-                         {"has_cubes", bool(o.flags & pack::kObjectHasCubes)},
-                         {"value_range", {o.value_min, o.value_max}},
-                         {"render_scale", o.render_scale},
-                         {"ambient", o.ambient},
-                         {"diffuse", o.diffuse},
-                         {"opacity", o.opacity},
-                         {"silhouette_rgb", {o.silhouette_rgb[0], o.silhouette_rgb[1], o.silhouette_rgb[2]}},
-                         {"silhouette_strength", o.silhouette_strength},
-                         {"atlas_set", o.atlas_set},
-                         {"cube_size", o.cube_size},
-                         {"opacity_tf", o.opacity_tf},
-                         {"texture_source", o.texture_source},
-                         {"input_hash", hex64(o.input_hash)}});
+  if (reader.find(pack::kKindObjects)) {
+    auto table = read_objects(reader, unverified);  // count 1..255, record stride, labels, finite fields
+    if (!table) {
+      out["objects_error"] = table.error().message;
+    } else {
+      json objects = json::array();
+      for (uint32_t i = 0; i < table->count(); ++i) {
+        const pack::ObjectParams o = (*table)[i];
+        objects.push_back({{"label", o.label},
+                           {"name", std::string(o.name)},
+                           {"flags", o.flags},
+                           {"visible", bool(o.flags & pack::kObjectVisible)},
+                           {"by_value_range", bool(o.flags & pack::kObjectByValueRange)},
+                           {"has_cubes", bool(o.flags & pack::kObjectHasCubes)},
+                           {"value_range", {o.value_min, o.value_max}},
+                           {"render_scale", o.render_scale},
+                           {"ambient", o.ambient},
+                           {"diffuse", o.diffuse},
+                           {"opacity", o.opacity},
+                           {"silhouette_rgb", {o.silhouette_rgb[0], o.silhouette_rgb[1], o.silhouette_rgb[2]}},
+                           {"silhouette_strength", o.silhouette_strength},
+                           {"atlas_set", o.atlas_set},
+                           {"cube_size", o.cube_size},
+                           {"opacity_tf", o.opacity_tf},
+                           {"texture_source", o.texture_source},
+                           {"input_hash", hex64(o.input_hash)}});
+      }
+      out["objects"] = objects;
+      out["object_record_size"] = table->record_size();
     }
-    out["objects"] = objects;
   }
   if (const auto* meta = reader.find(pack::kKindMeta)) {
     auto data = reader.read(*meta);
@@ -228,18 +197,23 @@ void print_human(const json& d) {
                 s["element_type"].get<std::string>().c_str(), s["channels"].dump().c_str(), dims.c_str(),
                 s["stored_size"].dump().c_str(), s["raw_size"].dump().c_str(), s["checksum"].get<std::string>().c_str());
   }
-  if (d.contains("atlas")) {
+  if (d.contains("atlas") && d["atlas"].contains("error")) {
+    std::printf("\natlas: %s\n", d["atlas"]["error"].get<std::string>().c_str());
+  } else if (d.contains("atlas")) {
     const auto& a = d["atlas"];
     std::printf("\natlas: slot size %s, %s sets, %s colours per axis, %s layers per set, gutter %s\n",
                 a["slot_size"].dump().c_str(), a["sets"].dump().c_str(), a["colours"].dump().c_str(),
                 a["layers_per_set"].dump().c_str(), a["gutter"].dump().c_str());
   }
-  if (d.contains("tiling")) {
+  if (d.contains("tiling") && d["tiling"].contains("error")) {
+    std::printf("tiling: %s\n", d["tiling"]["error"].get<std::string>().c_str());
+  } else if (d.contains("tiling")) {
     const auto& t = d["tiling"];
-    std::printf("tiling: %s cells, %s colours per axis (%s cubes), seed %s, mismatched faces %s\n",
+    std::printf("tiling: %s cells, %s colours per axis (%s cubes), seed %s, neighbouring faces match\n",
                 num(t["dims"]).c_str(), t["colours"].dump().c_str(), t["cube_count"].dump().c_str(),
-                t["seed"].dump().c_str(), t["mismatched_faces"].dump().c_str());
+                t["seed"].dump().c_str());
   }
+  if (d.contains("objects_error")) std::printf("\nobjects: %s\n", d["objects_error"].get<std::string>().c_str());
   if (d.contains("objects")) {
     std::printf("\nobjects:\n");
     for (const auto& o : d["objects"])

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "limner/exit_codes.h"
 #include "play_common.h"
 
 namespace limner::play {
@@ -20,7 +21,7 @@ struct RenderArgs {
 
 int fail_with(limner_status st, const std::string& what) {
   std::fprintf(stderr, "limner-play: render: %s: %s\n", what.c_str(), limner_last_error());
-  return st == LIMNER_OK ? 1 : int(st);
+  return st == LIMNER_OK ? kExitFailure : exit_code(Errc(int(st)));
 }
 
 std::string frame_path(const std::string& out, int frame) {
@@ -38,7 +39,7 @@ int run(const RenderArgs& a) {
   if (std::sscanf(a.size.c_str(), "%dx%d%c", &width, &height, &tail) != 2 || width <= 0 || height <= 0 || width > 16384 ||
       height > 16384) {
     std::fprintf(stderr, "limner-play: render: --size needs WxH (1..16384), got '%s'\n", a.size.c_str());
-    return int(LIMNER_ERROR_INVALID_ARGUMENT);
+    return kExitUsage;
   }
   const auto t0 = std::chrono::steady_clock::now();
   limner_pack* pack = nullptr;
@@ -55,7 +56,7 @@ int run(const RenderArgs& a) {
     code = fail_with(st, "cannot load pack");
   } else {
     float yaw = 0, pitch = 0, distance = 1;
-    if (!apply_scene_options(a.scene, pack, renderer, yaw, pitch, distance)) code = int(LIMNER_ERROR_INVALID_ARGUMENT);
+    if (!apply_scene_options(a.scene, pack, renderer, yaw, pitch, distance)) code = kExitUsage;
     const int frames = a.turntable > 0 ? a.turntable : 1;
     std::vector<uint8_t> pixels(size_t(width) * size_t(height) * 4);
     for (int f = 0; f < frames && code == 0; ++f) {

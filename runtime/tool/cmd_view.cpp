@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "limner/exit_codes.h"
 #include "play_common.h"
 
 namespace limner::play {
@@ -277,18 +278,18 @@ int run(const ViewArgs& args) {
   int width = 1024, height = 768;
   if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0) {
     std::fprintf(stderr, "limner-play: view: --size needs WxH\n");
-    return int(LIMNER_ERROR_INVALID_ARGUMENT);
+    return kExitUsage;
   }
   App a;
-  if (limner_pack_open(args.pack.c_str(), &a.pack) != LIMNER_OK) {
+  if (limner_status st = limner_pack_open(args.pack.c_str(), &a.pack); st != LIMNER_OK) {
     std::fprintf(stderr, "limner-play: view: cannot open pack: %s\n", limner_last_error());
-    return 1;
+    return exit_code(Errc(int(st)));
   }
   limner_pack_volume_info(a.pack, &a.info);
   if (!glfwInit()) {
     std::fprintf(stderr, "limner-play: view: cannot initialise GLFW (no display?)\n");
     limner_pack_close(a.pack);
-    return int(LIMNER_ERROR_GL);
+    return kExitGraphics;
   }
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -299,16 +300,16 @@ int run(const ViewArgs& args) {
     std::fprintf(stderr, "limner-play: view: cannot create an OpenGL 3.3 core window\n");
     glfwTerminate();
     limner_pack_close(a.pack);
-    return int(LIMNER_ERROR_GL);
+    return kExitGraphics;
   }
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
   int code = 0;
-  if (limner_renderer_create(a.pack, nullptr, &a.r) != LIMNER_OK) {
+  if (limner_status st = limner_renderer_create(a.pack, nullptr, &a.r); st != LIMNER_OK) {
     std::fprintf(stderr, "limner-play: view: cannot load pack: %s\n", limner_last_error());
-    code = 1;
+    code = exit_code(Errc(int(st)));
   } else if (!apply_scene_options(args.scene, a.pack, a.r, a.yaw, a.pitch, a.distance)) {
-    code = int(LIMNER_ERROR_INVALID_ARGUMENT);
+    code = kExitUsage;
   }
   if (code == 0) {
     a.mode = args.scene.mode == "slice" ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME;
@@ -357,9 +358,9 @@ int run(const ViewArgs& args) {
 #endif
       if (a.dirty) {
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        if (limner_render(a.r, w, h) != LIMNER_OK) {
+        if (limner_status st = limner_render(a.r, w, h); st != LIMNER_OK) {
           std::fprintf(stderr, "limner-play: view: %s\n", limner_last_error());
-          code = 1;
+          code = exit_code(Errc(int(st)));
           break;
         }
         a.dirty = false;
@@ -379,9 +380,9 @@ int run(const ViewArgs& args) {
         glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
         for (int y = 0; y < h; ++y)
           std::copy_n(pixels.data() + size_t(h - 1 - y) * w * 4, size_t(w) * 4, flipped.data() + size_t(y) * w * 4);
-        if (limner_write_png(args.screenshot.c_str(), w, h, flipped.data()) != LIMNER_OK) {
+        if (limner_status st = limner_write_png(args.screenshot.c_str(), w, h, flipped.data()); st != LIMNER_OK) {
           std::fprintf(stderr, "limner-play: view: %s\n", limner_last_error());
-          code = 1;
+          code = exit_code(Errc(int(st)));
         }
       }
       glfwSwapBuffers(window);

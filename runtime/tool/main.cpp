@@ -1,6 +1,7 @@
 // limner-play: the player tool. Each subcommand lives in its own cmd_*.cpp.
 #include <CLI/CLI.hpp>
 
+#include "limner/exit_codes.h"
 #include "play_common.h"
 
 int main(int argc, char** argv) {
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : limner::kExitUsage;  // --help, --version: 0; CLI11's own codes are 100+
   }
   return exit_code;
 }

@@ -25,7 +25,7 @@ g=$golden/golden_v1_0.limner
 expect 0 'sound \(format 1\.0, 7 sections' "$play" validate "$g"
 expect 0 '"valid": true' "$play" validate --json "$g"
 expect 0 'OBJS .* struct' "$play" info "$g"
-expect 0 'mismatched faces 0' "$play" info "$g"
+expect 0 'neighbouring faces match' "$play" info "$g"
 expect 0 '"name": "left"' "$play" info --json "$g"
 expect 0 '"-x": 1' "$play" info --json "$g"
 expect 0 '"tool": "make_golden"' "$play" info --json "$g"

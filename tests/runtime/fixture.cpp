@@ -72,12 +72,19 @@ Fixture make_fixture(const FixtureOptions& o) {
         t[2] = uint8_t(20 + (z % 4) * 5);
         t[3] = 255;
       }
+  // A valid tiling (SPEC.md TILE: neighbouring faces match): in scanline order each cell's -x, -y
+  // and -z colours are its neighbours' +faces (pseudo-random at the boundary), its choice j random.
   f.tiling.resize(8 * 8 * 8);
   uint32_t state = 12345;
-  for (auto& c : f.tiling) {
-    state = state * 1664525u + 1013904223u;
-    c = uint16_t((state >> 16) % 16);
-  }
+  const auto next = [&state] { return (state = state * 1664525u + 1013904223u) >> 16; };
+  for (uint32_t z = 0; z < 8; ++z)
+    for (uint32_t y = 0; y < 8; ++y)
+      for (uint32_t x = 0; x < 8; ++x) {
+        const auto cell = [&](uint32_t i, uint32_t j, uint32_t k) { return pack::cube_faces(f.tiling[(k * 8 + j) * 8 + i]); };
+        const uint32_t a = x ? cell(x - 1, y, z).pos_x : next() % 2, b = y ? cell(x, y - 1, z).pos_y : next() % 2;
+        const uint32_t c = z ? cell(x, y, z - 1).pos_z : next() % 2;
+        f.tiling[(z * 8 + y) * 8 + x] = uint16_t(pack::cube_index(a, b, c, next() % 2));
+      }
   f.objects = {object("red", o.segmented ? 5 : 0, 0, o), object("green", o.segmented ? 9 : 0, 1, o)};
   if (!o.segmented) {  // value ranges: red = 150..255, green = 100..149
     f.objects[0].value_min = 150;

@@ -7,6 +7,7 @@
 #include "cubes/text.h"
 #include "limner/cubes.h"
 #include "limner/pack.h"
+#include "limner/pack_views.h"
 
 namespace limner {
 namespace {
@@ -98,51 +99,35 @@ Result<CubePack> read_cube_pack(const std::string& path) {
   auto reader = PackReader::open(path);
   if (!reader) return std::move(reader).error();
   auto bad = [&](const std::string& what) { return make_error(Errc::bad_input, text::cat(path, ": ", what)); };
-  const pack::SectionEntry* atls = reader->find(pack::kKindAtlas);
-  const pack::SectionEntry* tile = reader->find(pack::kKindTiling);
-  const pack::SectionEntry* objs = reader->find(pack::kKindObjects);
-  if (!atls || !tile || !objs) return bad("not a cube pack (needs ATLS, TILE and OBJS sections)");
-  if (atls->element_type != pack::kElemU8 || atls->channels != 4 || atls->rank != 3)
-    return bad("ATLS is not an RGBA8 volume");
-  if (objs->element_type != pack::kElemStruct || objs->dims[0] == 0 || objs->raw_size != uint64_t(objs->dims[0]) * sizeof(pack::ObjectParams))
-    return bad("OBJS does not hold ObjectParams records");
-  if ((tile->element_type != pack::kElemU8 && tile->element_type != pack::kElemU16) || tile->rank != 3)
-    return bad("TILE is not a u8/u16 volume");
-
+  auto named = [&](const Error& e) { return make_error(e.code, text::cat(path, ": ", e.message)); };
+  if (!reader->find(pack::kKindAtlas) || !reader->find(pack::kKindTiling) || !reader->find(pack::kKindObjects))
+    return bad("not a cube pack (needs ATLS, TILE and OBJS sections)");
+  // The format's views check the sections (SPEC.md): record stride, atlas params, tiling faces.
+  auto objects = read_objects(*reader);
+  if (!objects) return named(objects.error());
   CubePack out;
-  auto obj_data = reader->read(*objs, true);
-  if (!obj_data) return std::move(obj_data).error();
   bool found = false;
-  for (uint32_t i = 0; i < objs->dims[0] && !found; ++i) {
-    std::memcpy(&out.object, obj_data->bytes().data() + size_t(i) * sizeof(pack::ObjectParams), sizeof out.object);
+  for (uint32_t i = 0; i < objects->count() && !found; ++i) {
+    out.object = (*objects)[i];
     found = (out.object.flags & pack::kObjectHasCubes) != 0;
   }
   if (!found) return bad("no object with cubes in OBJS");
-
-  const int S = int(atls->params[pack::kAtlasSlotSize]), k = int(atls->params[pack::kAtlasColours]);
+  auto atlas = read_atlas(*reader, &*objects);
+  if (!atlas) return named(atlas.error());
+  const int S = int(atlas->slot_size), k = int(atlas->colours);
   if (k < 2 || k > 4) return bad(text::cat("ATLS colours per axis ", k, " (supported: 2 to 4)"));
-  auto atlas_data = reader->read(*atls, true);
-  if (!atlas_data) return std::move(atlas_data).error();
-  const auto* bytes = reinterpret_cast<const uint8_t*>(atlas_data->data());
-  auto set = unpack_atlas_set({bytes, atlas_data->size()}, {atls->dims[0], atls->dims[1], atls->dims[2]}, S, k,
-                              int(out.object.atlas_set), int(out.object.cube_size), int(atls->params[pack::kAtlasGutter]));
+  auto set = unpack_atlas_set(atlas->texels(), atlas->dims, S, k, int(out.object.atlas_set), int(out.object.cube_size),
+                              int(atlas->gutter));
   if (!set) return bad(set.error().message);
   out.set = std::move(*set);
 
-  out.tiling.dims = {tile->dims[0], tile->dims[1], tile->dims[2]};
-  out.tiling.colours = tile->params[pack::kTilingColours];
-  out.tiling.seed = tile->params[pack::kTilingSeed];
-  if (out.tiling.colours != uint32_t(k)) return bad("TILE and ATLS have different colour counts");
-  auto tile_data = reader->read(*tile, true);
-  if (!tile_data) return std::move(tile_data).error();
-  const size_t cells = out.tiling.cell_count(), elem = tile->element_type == pack::kElemU8 ? 1 : 2;
-  if (tile_data->size() != cells * elem) return bad("TILE size does not match its dims");
-  out.tiling.cells.resize(cells);
-  for (size_t i = 0; i < cells; ++i) {
-    if (elem == 1) out.tiling.cells[i] = uint16_t(std::to_integer<uint8_t>(tile_data->bytes()[i]));
-    else std::memcpy(&out.tiling.cells[i], tile_data->bytes().data() + 2 * i, 2);
-  }
-  if (Status st = validate_tiling(out.tiling); !st) return bad(st.error().message);
+  auto tiling = read_tiling(*reader, &*atlas);
+  if (!tiling) return named(tiling.error());
+  out.tiling.dims = tiling->dims;
+  out.tiling.colours = tiling->colours;
+  out.tiling.seed = tiling->seed;
+  out.tiling.cells.resize(tiling->cell_count());
+  for (size_t i = 0; i < out.tiling.cells.size(); ++i) out.tiling.cells[i] = uint16_t(tiling->cube(i));
 
   if (const pack::SectionEntry* meta = reader->find(pack::kKindMeta)) {
     auto meta_data = reader->read(*meta, true);

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 #include "limner/boundary_field.h"
 #include "limner/pack.h"
+#include "limner/pack_views.h"
 #include "pipeline_internal.h"
 
 namespace limner::detail {
@@ -85,34 +87,25 @@ std::vector<uint8_t> assemble_atlas(std::span<const CubeBlock* const> blocks, in
 Result<std::map<std::string, PackedObject>> read_packed_objects(const std::string& path) {
   auto reader = PackReader::open(path);
   if (!reader.ok()) return reader.error();
-  const pack::SectionEntry* objs = reader->find(pack::kKindObjects);
-  const pack::SectionEntry* atls = reader->find(pack::kKindAtlas);
-  if (!objs) return make_error(Errc::not_found, path + ": the pack has no OBJS section");
-  auto objects = reader->read(*objs, true);
-  if (!objects.ok()) return objects.error();
-  std::map<std::string, PackedObject> out;
-  const size_t count = objs->dims[0];
-  if (count == 0) return out;
-  const size_t record = objects->size() / count;
-  if (record < sizeof(pack::ObjectParams)) return make_error(Errc::corrupt, path + ": OBJS records too small");
-  SectionData atlas;
-  if (atls) {
-    auto a = reader->read(*atls, true);
-    if (!a.ok()) return a.error();
+  auto named = [&](const Error& e) { return make_error(e.code, path + ": " + e.message); };
+  if (!reader->find(pack::kKindObjects)) return make_error(Errc::not_found, path + ": the pack has no OBJS section");
+  auto objects = read_objects(*reader);  // the format's view: record stride, count, labels
+  if (!objects.ok()) return named(objects.error());
+  std::optional<AtlasView> atlas;
+  if (reader->find(pack::kKindAtlas)) {
+    auto a = read_atlas(*reader, &*objects);  // params and every object's set and cube size
+    if (!a.ok()) return named(a.error());
     atlas = std::move(*a);
   }
-  for (size_t i = 0; i < count; ++i) {
+  std::map<std::string, PackedObject> out;
+  for (uint32_t i = 0; i < objects->count(); ++i) {
     PackedObject po;
-    std::memcpy(&po.params, objects->bytes().data() + i * record, sizeof(pack::ObjectParams));
-    po.params.name[sizeof(po.params.name) - 1] = 0;
+    po.params = (*objects)[i];
     const std::string name(po.params.name);
     if (po.params.flags & pack::kObjectHasCubes) {
-      if (!atls) return make_error(Errc::corrupt, path + ": object \"" + name + "\" has cubes but there is no ATLS");
-      auto block = cube_block_from_atlas(
-          std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(atlas.data()), atlas.size()),
-          {atls->dims[0], atls->dims[1], atls->dims[2]}, int(atls->params[pack::kAtlasSlotSize]),
-          int(atls->params[pack::kAtlasColours]), int(po.params.atlas_set), int(po.params.cube_size),
-          int(atls->params[pack::kAtlasGutter]));
+      if (!atlas) return make_error(Errc::corrupt, path + ": object \"" + name + "\" has cubes but there is no ATLS");
+      auto block = cube_block_from_atlas(atlas->texels(), atlas->dims, int(atlas->slot_size), int(atlas->colours),
+                                         int(po.params.atlas_set), int(po.params.cube_size), int(atlas->gutter));
       if (!block.ok()) return make_error(block.error().code, path + ": object \"" + name + "\": " + block.error().message);
       po.cubes = std::move(*block);
     }

@@ -309,7 +309,9 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
       for (int32_t l : r.objects[i].labels)
         if (!labels.insert(l).second) c.problem(p, "label " + std::to_string(l) + " belongs to an earlier object");
     }
-    if (r.objects.size() > 65535) c.problem("objects", "too many objects");
+    if (r.objects.size() > pack::kMaxObjects)
+      c.problem("objects", std::to_string(r.objects.size()) + " objects, more than the " + std::to_string(pack::kMaxObjects) +
+                               " a pack holds");
   }
 
   if (!c.problems().empty()) {

@@ -15,7 +15,7 @@ Result<Tiling> make_tiling(std::array<uint32_t, 3> dims, uint32_t colours, uint6
   if (colours < 2 || colours > 16)
     return make_error(Errc::invalid_argument, text::cat("tiling colours must be in [2, 16], got ", colours));
   const uint64_t cells = uint64_t(dims[0]) * dims[1] * dims[2];
-  if (cells > (1ull << 28))
+  if (cells > pack::kMaxTilingCells)
     return make_error(Errc::invalid_argument, text::cat("tiling of ", cells, " cells is over the limit of 2^28"));
 
   Tiling t;
