@@ -73,7 +73,7 @@ typedef struct limner_object_info {
   float value_min, value_max;
   uint32_t atlas_set, cube_size, opacity_tf;
 } limner_object_info;
-/* Number of objects (OBJS records); 0 if the pack has none or they cannot be read. */
+/* Number of objects (OBJS records); 0 if the pack has none. A pack whose OBJS is unsound does not open. */
 uint32_t limner_pack_object_count(const limner_pack* pack);
 limner_status limner_pack_object_info(const limner_pack* pack, uint32_t index, limner_object_info* out_info);
 /* Index of the object named `name`, or -1. */
