@@ -1,6 +1,9 @@
 #include "fixture.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -34,6 +37,31 @@ pack::ObjectParams object(const char* name, uint32_t label, uint32_t set, const 
   p.cube_size = 4;
   p.opacity_tf = set;
   return p;
+}
+
+// The OBJS payload: the fixture's objects, any extra ones, each record padded to the record size.
+std::vector<std::byte> object_records(const std::vector<pack::ObjectParams>& objects, const FixtureOptions& o) {
+  std::vector<pack::ObjectParams> all = objects;
+  for (uint32_t i = uint32_t(all.size()); i < o.object_count; ++i) {
+    pack::ObjectParams extra{};
+    extra.label = 100 + i;
+    std::snprintf(extra.name, sizeof extra.name, "extra %u", i);
+    extra.render_scale = 1;
+    all.push_back(extra);
+  }
+  std::vector<std::byte> out(all.size() * o.object_record_size, std::byte{0xA5});
+  for (size_t i = 0; i < all.size(); ++i) std::memcpy(out.data() + i * o.object_record_size, &all[i], sizeof(all[i]));
+  return out;
+}
+
+// Rewrites the header's minor version and its checksum (a pack "written by" that minor).
+void set_minor_version(std::vector<std::byte>& bytes, uint16_t minor) {
+  pack::FileHeader h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  if (h.version_minor == minor) return;
+  h.version_minor = minor;
+  h.header_checksum = xxhash64(&h, offsetof(pack::FileHeader, header_checksum));
+  std::memcpy(bytes.data(), &h, sizeof h);
 }
 
 }  // namespace
@@ -127,8 +155,8 @@ Fixture make_fixture(const FixtureOptions& o) {
   SectionShape objs;
   objs.element_type = pack::kElemStruct;
   objs.rank = 1;
-  objs.dims[0] = uint32_t(f.objects.size());
-  must(w.add(pack::kKindObjects, 0, objs, bytes_of(f.objects)));
+  objs.dims[0] = std::max<uint32_t>(o.object_count, uint32_t(f.objects.size()));
+  must(w.add(pack::kKindObjects, 0, objs, bytes_of(object_records(f.objects, o))));
   SectionShape tf;
   tf.element_type = pack::kElemF32;
   const uint32_t N = 64, G = o.rank3_tf > 0 ? uint32_t(o.rank3_tf) : 1, T = 2;
@@ -144,6 +172,7 @@ Fixture make_fixture(const FixtureOptions& o) {
       for (uint32_t n = 0; n < N; ++n) table[(size_t(t) * G + g) * N + n] = float(n) / (N - 1) > 0.3f ? o.opacity : 0.0f;
   must(w.add(pack::kKindOpacity, 0, tf, bytes_of(table)));
   f.pack = w.finish_memory();
+  set_minor_version(f.pack, o.version_minor);
   return f;
 }
 

@@ -22,6 +22,11 @@ struct FixtureOptions {
   float ambient = 0.35f, diffuse = 0.65f;
   float opacity = 1.0f;             // table level above the threshold
   int rank3_tf = 0;                 // > 0: a 2D table with this many gradient bins
+  // OBJS as a newer minor may write it (SPEC.md OBJS): records longer than 160 bytes, the bytes
+  // past 160 filled with 0xA5, which readers must skip.
+  uint32_t object_record_size = sizeof(pack::ObjectParams);
+  uint32_t object_count = 2;        // > 2: hidden objects without cubes added (labels 100, 101, ...)
+  uint16_t version_minor = pack::kVersionMinor;  // the header's minor version (resealed)
 };
 
 struct Fixture {
