@@ -11,3 +11,11 @@ target_include_directories(fuzz_pack_reader PRIVATE ${CMAKE_SOURCE_DIR}/format/i
 target_compile_options(fuzz_pack_reader PRIVATE ${LIMNER_FUZZ_FLAGS})
 target_link_options(fuzz_pack_reader PRIVATE ${LIMNER_FUZZ_FLAGS})
 target_link_libraries(fuzz_pack_reader PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH)
+
+# libFuzzer target for the section views (pack_views.h). scripts/test runs it for 20 s with
+# pack.dict and the seeds in corpus/ (views_*.limner come from tests/format/make_fuzz_seeds.cpp).
+add_executable(fuzz_pack_views fuzz_pack_views.cpp ${LIMNER_FUZZ_FORMAT_SOURCES})
+target_include_directories(fuzz_pack_views PRIVATE ${CMAKE_SOURCE_DIR}/format/include ${CMAKE_SOURCE_DIR}/format/src)
+target_compile_options(fuzz_pack_views PRIVATE ${LIMNER_FUZZ_FLAGS})
+target_link_options(fuzz_pack_views PRIVATE ${LIMNER_FUZZ_FLAGS})
+target_link_libraries(fuzz_pack_views PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH)
