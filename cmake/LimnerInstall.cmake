@@ -1,6 +1,6 @@
 # Install rules, the exported CMake package, limner.pc and the player's Debian package.
 #   component player: bin/limner-play and the runtime's liblimner_runtime.so.<SOVERSION> (the .deb)
-#   component dev:    headers, the liblimner_runtime.so link, liblimner_format.a, the CMake package, limner.pc
+#   component dev:    headers, the liblimner_runtime.so link, liblimner_format.a and liblimner_format_read.a, the CMake package, limner.pc
 #   component baker:  bin/limner-bake
 # `cmake --install build --prefix P` installs all three.
 include(CMakePackageConfigHelpers)
@@ -24,7 +24,8 @@ endif()
 # `info` does). Its users also link zstd and xxHash, found again by LimnerConfig.cmake.
 add_library(Limner::format ALIAS limner_format)
 set_target_properties(limner_format PROPERTIES EXPORT_NAME format)
-install(TARGETS limner_format EXPORT LimnerTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+set_target_properties(limner_format_read PROPERTIES EXPORT_NAME format_read)
+install(TARGETS limner_format limner_format_read EXPORT LimnerTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/format/include/limner DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
         FILES_MATCHING PATTERN "*.h")
 

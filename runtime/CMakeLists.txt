@@ -1,10 +1,10 @@
 # The runtime in three targets:
 #   limner_runtime_core  OBJECT: every runtime source, compiled once with hidden visibility; the
 #                        tests and benches that reach inside (shaders, std140 layout) link it.
-#   limner_runtime       SHARED liblimner_runtime.so.<SOVERSION>: those objects plus limner_format,
+#   limner_runtime       SHARED liblimner_runtime.so.<SOVERSION>: those objects plus limner_format_read,
 #                        exporting only the C API (LIMNER_API in limner.h). What apps embed.
 #   limner-play          the tool, on the shared library's C API (plus limner_format for `info`).
-# The library depends only on limner_format, GL/EGL (GLVND), zstd, xxHash, GLM and libpng; never on
+# The library depends only on limner_format_read, GL/EGL (GLVND), zstd, xxHash, GLM and libpng; never on
 # the baker, OpenImageIO, OpenVDB, oneTBB, Boost, blosc, GLFW or Dear ImGui (tests/install checks).
 
 # shaders/*.glsl become string literals in shaders_embedded.h at build time.
@@ -28,7 +28,7 @@ set_target_properties(limner_runtime_core PROPERTIES CXX_VISIBILITY_PRESET hidde
 target_include_directories(limner_runtime_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${LIMNER_GENERATED_INCLUDE}
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(limner_runtime_core PUBLIC limner_format OpenGL::OpenGL OpenGL::EGL PNG::PNG glm::glm
+target_link_libraries(limner_runtime_core PUBLIC limner_format_read OpenGL::OpenGL OpenGL::EGL PNG::PNG glm::glm
                                                  Threads::Threads
                                           PRIVATE limner_warnings)
 # SONAME: before 1.0 a minor release may change the ABI, so the SONAME carries MAJOR.MINOR
@@ -41,11 +41,11 @@ endif()
 set(LIMNER_SOVERSION ${LIMNER_SOVERSION} PARENT_SCOPE)
 add_library(limner_runtime SHARED)
 add_library(Limner::runtime ALIAS limner_runtime)
-target_link_libraries(limner_runtime PRIVATE limner_runtime_core limner_format)
+target_link_libraries(limner_runtime PRIVATE limner_runtime_core limner_format_read)
 target_include_directories(limner_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${LIMNER_GENERATED_INCLUDE}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# The version script exports limner_* only (also hiding limner_format's symbols and template
+# The version script exports limner_* only (also hiding limner_format_read's symbols and template
 # instantiations of std::); --as-needed: no NEEDED entry for a library nothing calls.
 set(LIMNER_RUNTIME_MAP ${PROJECT_SOURCE_DIR}/cmake/limner_runtime.map)
 target_link_options(limner_runtime PRIVATE LINKER:--version-script=${LIMNER_RUNTIME_MAP} LINKER:--as-needed

@@ -34,12 +34,6 @@ void parallel_for(uint32_t n, F&& f) {
 
 uint8_t encode_unit(float c) { return uint8_t(std::clamp(std::lround((c * 0.5f + 0.5f) * 255.0f), 0l, 255l)); }
 
-SectionShape voxel_shape(const StoredVolume& v, uint8_t channels) {
-  SectionShape s;
-  s.element_type = pack::kElemU8, s.channels = channels, s.rank = 3;
-  for (int a = 0; a < 3; ++a) s.dims[a] = v.dims[a], s.spacing[a] = v.spacing[a];
-  return s;
-}
 
 }  // namespace
 
@@ -147,33 +141,6 @@ BrickGrid compute_bricks(std::span<const uint16_t> norm, std::span<const uint8_t
   b.objects.reserve(b.offsets[count]);
   for (const auto& p : present) b.objects.insert(b.objects.end(), p.begin(), p.end());
   return b;
-}
-
-Status add_gpu_sections(PackWriter& writer, const StoredVolume& volume, std::span<const uint8_t> labels,
-                        pack::Codec codec, uint32_t brick) {
-  if (!labels.empty() && labels.size() != volume.voxel_count())
-    return make_error(Errc::invalid_argument, "labels cover " + std::to_string(labels.size()) + " voxels, the volume " +
-                                                  std::to_string(volume.voxel_count()));
-  const std::vector<uint16_t> norm = normalised_values(volume);
-  if (!labels.empty()) {
-    SectionShape s = voxel_shape(volume, 1);
-    s.value_range[1] = float(*std::max_element(labels.begin(), labels.end()));
-    if (auto st = writer.add(pack::kKindLabels, 0, s, std::as_bytes(labels), codec); !st) return st;
-  }
-  {
-    const Gradients g = compute_gradients(norm, volume.dims, volume.spacing);
-    SectionShape s = voxel_shape(volume, 4);
-    s.params[pack::kGradientMaxMilli] = uint32_t(std::lround(g.max_magnitude * 1000.0f));
-    if (auto st = writer.add(pack::kKindGradients, 0, s, std::as_bytes(std::span(g.texels)), codec); !st) return st;
-  }
-  const BrickGrid grid = compute_bricks(norm, labels, volume.dims, brick);
-  SectionShape s;
-  s.element_type = pack::kElemBytes, s.rank = 3;
-  for (int a = 0; a < 3; ++a) s.dims[a] = grid.dims[a];
-  s.params[pack::kBrickSize] = brick;
-  s.params[pack::kBrickObjectEntries] = uint32_t(grid.objects.size());
-  const std::vector<std::byte> payload = encode_bricks(grid);
-  return writer.add(pack::kKindBricks, 0, s, payload, codec);
 }
 
 }  // namespace limner

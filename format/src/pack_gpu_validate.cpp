@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "limner/pack_gpu.h"
+#include "limner/pack_views.h"
 #include "pack_internal.h"
 
 namespace limner::detail {
@@ -17,6 +18,29 @@ const pack::SectionEntry* first_of(std::span<const pack::SectionEntry> entries, 
 
 bool same_dims(const pack::SectionEntry& a, const pack::SectionEntry& b) {
   return a.dims[0] == b.dims[0] && a.dims[1] == b.dims[1] && a.dims[2] == b.dims[2];
+}
+
+// Every LABL byte names a segmented OBJS record, and BNDY byte 0 (when present) is the same object.
+Status check_labels_against(const PackReader& reader, std::span<const uint8_t> labels) {
+  auto objects = read_objects(reader, ViewOptions{.verify_checksum = false});
+  if (!objects) return std::move(objects).error();
+  std::vector<bool> by_value(objects->count() + 1, false);
+  for (uint32_t i = 0; i < objects->count(); ++i) by_value[i + 1] = ((*objects)[i].flags & pack::kObjectByValueRange) != 0;
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (by_value[labels[i]])
+      return make_error(Errc::corrupt, "LABL section: byte " + std::to_string(i) + " names object " +
+                                           std::to_string(labels[i]) + ", a by-value-range record");
+  const auto* b = reader.find(pack::kKindBoundary);
+  if (!b) return {};
+  auto field = reader.read(*b);
+  if (!field) return std::move(field).error();
+  if (field->size() != labels.size() * 2) return make_error(Errc::corrupt, "BNDY and LABL cover different voxel counts");
+  const auto bytes = field->as<uint8_t>();
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (bytes[2 * i] != labels[i])
+      return make_error(Errc::corrupt, "BNDY section: byte " + std::to_string(2 * i) + " names object " +
+                                           std::to_string(bytes[2 * i]) + ", LABL says " + std::to_string(labels[i]));
+  return {};
 }
 
 }  // namespace
@@ -83,6 +107,7 @@ Status check_gpu_sections(const PackReader& reader) {
     if (!l) return std::move(l).error();
     label_view = std::move(*l);
     label_texels = label_view->texels();
+    if (Status st = check_labels_against(reader, label_texels); !st) return st;
   }
   if (first_of(entries, pack::kKindGradients)) {
     auto g = read_gradients(reader, dims);

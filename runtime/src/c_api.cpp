@@ -10,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "c_api_internal.h"
+#include "limner/pack_views.h"
 #include "renderer.h"
 #include "scene.h"
 
@@ -51,17 +52,17 @@ limner_status guarded(const char* what, F&& f) {
   }
 }
 
+// Every section's checksum at open, also of sections the player does not read (MASK, META): a
+// damaged pack is refused as a whole. xxHash64 costs about 3 ms per 30 MB here.
+constexpr limner::ReaderOptions kOpenOptions{.verify_checksums = true};
+
 limner_status finish_open(limner::Result<limner::PackReader> reader, limner_pack** out) {
   if (!reader) return fail(reader.error());
   auto pack = std::make_unique<limner_pack>(limner_pack{std::move(reader).value(), {}});
-  if (const auto* e = pack->reader.find(limner::pack::kKindObjects)) {
-    auto data = pack->reader.read(*e);
-    const size_t n = e->dims[0];
-    if (data && n > 0 && n <= limner::rt::kMaxObjects && data->size() == n * sizeof(limner::pack::ObjectParams)) {
-      pack->objects.resize(n);
-      std::memcpy(pack->objects.data(), data->data(), data->size());
-      for (auto& o : pack->objects) o.name[sizeof o.name - 1] = '\0';
-    }
+  if (pack->reader.find(limner::pack::kKindObjects)) {  // a pack whose objects cannot be read does not open
+    auto objects = limner::read_objects(pack->reader);
+    if (!objects) return fail(objects.error());
+    pack->objects = objects->to_vector();
   }
   *out = pack.release();
   return LIMNER_OK;
@@ -106,14 +107,14 @@ const char* limner_last_error(void) { return limner::capi::g_last_error.c_str();
 limner_status limner_pack_open(const char* path, limner_pack** out) {
   LIMNER_NEED(path && out, "limner_pack_open: NULL argument");
   *out = nullptr;
-  return guarded("limner_pack_open", [&] { return finish_open(limner::PackReader::open(path), out); });
+  return guarded("limner_pack_open", [&] { return finish_open(limner::PackReader::open(path, kOpenOptions), out); });
 }
 
 limner_status limner_pack_open_memory(const void* data, size_t size, limner_pack** out) {
   LIMNER_NEED(data && out, "limner_pack_open_memory: NULL argument");
   *out = nullptr;
   return guarded("limner_pack_open_memory", [&] {
-    return finish_open(limner::PackReader::open_memory({static_cast<const std::byte*>(data), size}), out);
+    return finish_open(limner::PackReader::open_memory({static_cast<const std::byte*>(data), size}, kOpenOptions), out);
   });
 }
 

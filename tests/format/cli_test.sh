@@ -25,7 +25,7 @@ g=$golden/golden_v1_0.limner
 expect 0 'sound \(format 1\.0, 7 sections' "$play" validate "$g"
 expect 0 '"valid": true' "$play" validate --json "$g"
 expect 0 'OBJS .* struct' "$play" info "$g"
-expect 0 'mismatched faces 0' "$play" info "$g"
+expect 0 'neighbouring faces match' "$play" info "$g"
 expect 0 '"name": "left"' "$play" info --json "$g"
 expect 0 '"-x": 1' "$play" info --json "$g"
 expect 0 '"tool": "make_golden"' "$play" info --json "$g"
@@ -52,7 +52,7 @@ expect 4 'checksum_mismatch: .*table' "$play" validate "$scratch/table.limner"
 echo "just some text" >"$scratch/text.limner"
 expect 4 'not_a_pack' "$play" validate "$scratch/text.limner"
 
-expect 5 'pack format 2\.0 is newer than this reader \(1\.2\)' "$play" validate "$golden/future_v2_0.limner"
+expect 5 'pack format 2\.0 is newer than this reader \(1\.[0-9]+\)' "$play" validate "$golden/future_v2_0.limner"
 expect 5 'unsupported_feature' "$play" validate "$golden/future_feature.limner"
 expect 5 '"error": "unsupported_version"' "$play" info --json "$golden/future_v2_0.limner"
 

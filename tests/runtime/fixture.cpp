@@ -1,6 +1,9 @@
 #include "fixture.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -37,6 +40,31 @@ pack::ObjectParams object(const char* name, uint32_t label, uint32_t set, const 
   return p;
 }
 
+// The OBJS payload: the fixture's objects, any extra ones, each record padded to the record size.
+std::vector<std::byte> object_records(const std::vector<pack::ObjectParams>& objects, const FixtureOptions& o) {
+  std::vector<pack::ObjectParams> all = objects;
+  for (uint32_t i = uint32_t(all.size()); i < o.object_count; ++i) {
+    pack::ObjectParams extra{};
+    extra.label = 100 + i;
+    std::snprintf(extra.name, sizeof extra.name, "extra %u", i);
+    extra.render_scale = 1;
+    all.push_back(extra);
+  }
+  std::vector<std::byte> out(all.size() * o.object_record_size, std::byte{0xA5});
+  for (size_t i = 0; i < all.size(); ++i) std::memcpy(out.data() + i * o.object_record_size, &all[i], sizeof(all[i]));
+  return out;
+}
+
+// Rewrites the header's minor version and its checksum (a pack "written by" that minor).
+void set_minor_version(std::vector<std::byte>& bytes, uint16_t minor) {
+  pack::FileHeader h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  if (h.version_minor == minor) return;
+  h.version_minor = minor;
+  h.header_checksum = xxhash64(&h, offsetof(pack::FileHeader, header_checksum));
+  std::memcpy(bytes.data(), &h, sizeof h);
+}
+
 }  // namespace
 
 Fixture make_fixture(const FixtureOptions& o) {
@@ -70,12 +98,19 @@ Fixture make_fixture(const FixtureOptions& o) {
         t[2] = uint8_t(20 + (z % 4) * 5);
         t[3] = 255;
       }
+  // A valid tiling (SPEC.md TILE: neighbouring faces match): in scanline order each cell's -x, -y
+  // and -z colours are its neighbours' +faces (pseudo-random at the boundary), its choice j random.
   f.tiling.resize(8 * 8 * 8);
   uint32_t state = 12345;
-  for (auto& c : f.tiling) {
-    state = state * 1664525u + 1013904223u;
-    c = uint16_t((state >> 16) % 16);
-  }
+  const auto next = [&state] { return (state = state * 1664525u + 1013904223u) >> 16; };
+  for (uint32_t z = 0; z < 8; ++z)
+    for (uint32_t y = 0; y < 8; ++y)
+      for (uint32_t x = 0; x < 8; ++x) {
+        const auto cell = [&](uint32_t i, uint32_t j, uint32_t k) { return pack::cube_faces(f.tiling[(k * 8 + j) * 8 + i]); };
+        const uint32_t a = x ? cell(x - 1, y, z).pos_x : next() % 2, b = y ? cell(x, y - 1, z).pos_y : next() % 2;
+        const uint32_t c = z ? cell(x, y, z - 1).pos_z : next() % 2;
+        f.tiling[(z * 8 + y) * 8 + x] = uint16_t(pack::cube_index(a, b, c, next() % 2));
+      }
   f.objects = {object("red", o.segmented ? 5 : 0, 0, o), object("green", o.segmented ? 9 : 0, 1, o)};
   if (!o.segmented) {  // value ranges: red = 150..255, green = 100..149
     f.objects[0].value_min = 150;
@@ -121,8 +156,8 @@ Fixture make_fixture(const FixtureOptions& o) {
   SectionShape objs;
   objs.element_type = pack::kElemStruct;
   objs.rank = 1;
-  objs.dims[0] = uint32_t(f.objects.size());
-  must(w.add(pack::kKindObjects, 0, objs, bytes_of(f.objects)));
+  objs.dims[0] = std::max<uint32_t>(o.object_count, uint32_t(f.objects.size()));
+  must(w.add(pack::kKindObjects, 0, objs, bytes_of(object_records(f.objects, o))));
   SectionShape tf;
   tf.element_type = pack::kElemF32;
   const uint32_t N = 64, G = o.rank3_tf > 0 ? uint32_t(o.rank3_tf) : 1, T = 2;
@@ -138,6 +173,7 @@ Fixture make_fixture(const FixtureOptions& o) {
       for (uint32_t n = 0; n < N; ++n) table[(size_t(t) * G + g) * N + n] = float(n) / (N - 1) > 0.3f ? o.opacity : 0.0f;
   must(w.add(pack::kKindOpacity, 0, tf, bytes_of(table)));
   f.pack = w.finish_memory();
+  set_minor_version(f.pack, o.version_minor);
   return f;
 }
 

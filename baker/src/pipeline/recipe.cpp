@@ -311,8 +311,8 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
         if (!labels.insert(l).second) c.problem(p, "label " + std::to_string(l) + " belongs to an earlier object");
     }
     if (r.objects.size() > pack::kMaxObjects)
-      c.problem("objects", std::to_string(r.objects.size()) + " objects; a pack holds at most " +
-                               std::to_string(pack::kMaxObjects) + " (LABL stores an object in one byte)");
+      c.problem("objects", std::to_string(r.objects.size()) + " objects, more than the " + std::to_string(pack::kMaxObjects) +
+                               " a pack holds");
   }
 
   if (!c.problems().empty()) {
