@@ -7,6 +7,8 @@
 #include <cstring>
 
 #include "limner/pack.h"
+#include "limner/pack_gpu.h"
+#include "limner/tiling.h"
 
 namespace limner::bench {
 namespace {
@@ -104,8 +106,10 @@ Result<std::vector<std::byte>> make_engine_pack(const EnginePackOptions& o) {
   const float render_scale = 4;
   uint32_t td[3];
   for (int i = 0; i < 3; ++i) td[i] = uint32_t(std::ceil(float(v.dims[i]) / render_scale));
-  std::vector<uint8_t> tiling(static_cast<size_t>(td[0]) * td[1] * td[2]);
-  for (size_t i = 0; i < tiling.size(); ++i) tiling[i] = uint8_t(hash(uint32_t(i) + 17) % pack::cube_count(k));
+  // A valid Wang tiling (neighbouring faces match), as the baker makes it.
+  auto tiles = make_tiling({td[0], td[1], td[2]}, k, 17);
+  if (!tiles) return tiles.error();
+  const std::vector<uint8_t> tiling(tiles->cells.begin(), tiles->cells.end());
 
   std::vector<pack::ObjectParams> objects(2);
   const char* names[2] = {"casing", "core"};
@@ -142,6 +146,9 @@ Result<std::vector<std::byte>> make_engine_pack(const EnginePackOptions& o) {
   s.value_range[0] = lo;
   s.value_range[1] = hi;
   if (auto st = w.add(pack::kKindVolume, 0, s, bytes_of(v.voxels)); !st) return st.error();
+  const StoredVolume stored{{s.dims[0], s.dims[1], s.dims[2]}, {s.spacing[0], s.spacing[1], s.spacing[2]}, pack::kElemU8,
+                            float(lo), float(hi), bytes_of(v.voxels)};
+  if (auto st = add_gpu_sections(w, stored, {}, pack::kCodecZstd); !st) return st.error();
   SectionShape t;
   t.element_type = pack::kElemU8;
   t.rank = 3;
