@@ -6,8 +6,9 @@
 //           with the baker's decoder and format's makers (the same code the 1.1 runtime ran),
 //           into an uncompressed in-memory pack that the current runtime opens.
 //   after:  format 1.2: open, decompress, upload.
-// Shader compilation counts: "cold" runs disable Mesa's shader cache and Limner's program cache,
-// "warm" runs after a priming run with both on.
+// Shader compilation counts: "cold" runs disable Mesa's shader cache and Limner's program cache
+// (runtime/src/program_cache.h), "Limner only" keeps Limner's, "warm" runs after a priming run
+// with both on.
 //
 //   first_frame [--brain PACK] [--engine PACK] [--runs N]    (engine: render_bench --save-engine-pack)
 //   first_frame --child MODE PATH before|after               (one measurement; prints seconds)
@@ -105,10 +106,14 @@ int child(const std::string& mode, const std::string& path, bool before) {
   return 0;
 }
 
-// Runs one child with the caches cold (Mesa's and Limner's off) or warm; returns its seconds.
-double run_child(const char* self, const std::string& mode, const std::string& path, bool before, bool cold) {
-  const std::string cmd = std::string(cold ? "MESA_SHADER_CACHE_DISABLE=true LIMNER_PROGRAM_CACHE=off " : "") + "'" + self +
-                          "' --child " + mode + " '" + path + "' " + (before ? "before" : "after");
+enum class Caches { cold, limner_only, warm };  // cold: Mesa's and Limner's off; warm: both on
+
+// Runs one child under `caches`; returns its seconds (-1 on failure).
+double run_child(const char* self, const std::string& mode, const std::string& path, bool before, Caches caches) {
+  const char* env = caches == Caches::cold          ? "MESA_SHADER_CACHE_DISABLE=true LIMNER_PROGRAM_CACHE=off "
+                    : caches == Caches::limner_only ? "MESA_SHADER_CACHE_DISABLE=true "
+                                                    : "";
+  const std::string cmd = std::string(env) + "'" + self + "' --child " + mode + " '" + path + "' " + (before ? "before" : "after");
   FILE* p = popen(cmd.c_str(), "r");
   double seconds = -1, context = 0;
   if (p) {
@@ -116,6 +121,14 @@ double run_child(const char* self, const std::string& mode, const std::string& p
     pclose(p);
   }
   return seconds;
+}
+
+double median_of(const char* self, const std::string& mode, const std::string& path, bool before, Caches caches, int runs) {
+  if (caches != Caches::cold) run_child(self, mode, path, before, caches);  // prime the caches
+  std::vector<double> v;
+  for (int r = 0; r < runs; ++r) v.push_back(run_child(self, mode, path, before, caches));
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
 }
 
 }  // namespace
@@ -136,28 +149,28 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("open to first frame, 512x512, fresh process each, median of %d (seconds; targets: slice <= 0.15, volume <= 0.3)\n\n", runs);
-  std::printf("| pack | mode | before (1.1 path), cold | before, warm | after (1.2), cold | after, warm | warm ratio after/before |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|\n");
+  std::printf("| pack | mode | before (1.1 path), cold | before, warm | after (1.2), cold | after, Limner's program cache only | after, warm | warm ratio after/before |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& [name, path] : {std::pair<std::string, std::string>{"brain", brain}, {"engine", engine}}) {
     if (path.empty() || access(path.c_str(), R_OK) != 0) {
-      std::printf("| %s | (no pack at '%s') | | | | | |\n", name.c_str(), path.c_str());
+      std::printf("| %s | (no pack at '%s') | | | | | | |\n", name.c_str(), path.c_str());
       continue;
     }
     for (const std::string mode : {"slice", "volume"}) {
-      double t[4];
-      int k = 0;
-      for (bool before : {true, false})
-        for (bool cold : {true, false}) {
-          if (!cold) run_child(argv[0], mode, path, before, false);  // prime the caches
-          std::vector<double> v;
-          for (int r = 0; r < runs; ++r) v.push_back(run_child(argv[0], mode, path, before, cold));
-          std::sort(v.begin(), v.end());
-          t[k++] = v[v.size() / 2];
-        }
-      std::printf("| %s | %s | %.3f | %.3f | %.3f | %.3f | %.2f |\n", name.c_str(), mode.c_str(), t[0], t[1], t[2], t[3],
-                  t[3] / t[1]);
+      const double before_cold = median_of(argv[0], mode, path, true, Caches::cold, runs);
+      const double before_warm = median_of(argv[0], mode, path, true, Caches::warm, runs);
+      const double after_cold = median_of(argv[0], mode, path, false, Caches::cold, runs);
+      const double after_limner = median_of(argv[0], mode, path, false, Caches::limner_only, runs);
+      const double after_warm = median_of(argv[0], mode, path, false, Caches::warm, runs);
+      std::printf("| %s | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n", name.c_str(), mode.c_str(), before_cold,
+                  before_warm, after_cold, after_limner, after_warm, after_warm / before_warm);
       std::fflush(stdout);
     }
+  }
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    double load = 0;
+    if (std::fscanf(f, "%lf", &load) == 1) std::printf("\nload average %.2f (other processes share these cores)\n", load);
+    std::fclose(f);
   }
   return 0;
 }

@@ -141,7 +141,7 @@ Status Renderer::upload(const limner_renderer_options& options) {
   GLint max3d = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
   auto fits = [&](const std::array<uint32_t, 3>& d) { return d[0] <= uint32_t(max3d) && d[1] <= uint32_t(max3d) && d[2] <= uint32_t(max3d); };
-  if (!fits(s.dims) || (!s.atlas.empty() && (!fits(s.atlas_dims) || !fits(s.tiling_dims))))
+  if (!fits(s.dims) || (s.atlas.size() != 0 && (!fits(s.atlas_dims) || !fits(s.tiling_dims))))
     return make_error(Errc::gl_error, "a volume, tiling or atlas dimension exceeds this GL's GL_MAX_3D_TEXTURE_SIZE " +
                                           std::to_string(max3d));
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -241,13 +241,16 @@ Status Renderer::upload(const limner_renderer_options& options) {
   // slower (bench/render, engine CT, same run).
   const std::string defines = std::string(tf_2d() ? "#define LIMNER_TF_2D 1\n" : "#define LIMNER_TF_2D 0\n") +
                               (has_boundary_ ? "#define LIMNER_BOUNDARY 1\n" : "#define LIMNER_BOUNDARY 0\n");
-  if (auto st = slice_.create("fullscreen.vert", "slice.frag", defines); !st) return st;
-  if (auto st = volume_.create("fullscreen.vert", "volume.frag", defines); !st) return st;
-  for (Program* p : {&slice_, &volume_}) {
-    const GLuint block = glGetUniformBlockIndex(p->id(), "Objects");
-    if (block == GL_INVALID_INDEX) return make_error(Errc::gl_error, "shader lacks the Objects uniform block");
-    glUniformBlockBinding(p->id(), block, 0);
-  }
+  defines_ = defines;  // the programs are built on first use: a slice never waits for the volume shader
+  return gl_status("texture setup");
+}
+
+Status Renderer::ensure_program(Program& program, const char* fragment_stage) {
+  if (program.id() != 0) return {};
+  if (auto st = program.create("fullscreen.vert", fragment_stage, defines_); !st) return st;
+  const GLuint block = glGetUniformBlockIndex(program.id(), "Objects");
+  if (block == GL_INVALID_INDEX) return make_error(Errc::gl_error, "shader lacks the Objects uniform block");
+  glUniformBlockBinding(program.id(), block, 0);
   return gl_status("shader setup");
 }
 
@@ -395,6 +398,8 @@ Status Renderer::render(int width, int height) {
     return make_error(Errc::invalid_argument, "render size " + std::to_string(width) + "x" + std::to_string(height) + " outside 1..16384");
   while (glGetError() != GL_NO_ERROR) {
   }
+  if (auto st = view.mode == LIMNER_MODE_SLICE ? ensure_program(slice_, "slice.frag") : ensure_program(volume_, "volume.frag"); !st)
+    return st;
   if (objects_dirty_) update_objects();
   glViewport(0, 0, width, height);
   glDisable(GL_DEPTH_TEST);

@@ -68,6 +68,7 @@ class Renderer {
   void update_objects();
   bool tf_2d() const { return scene_.tf_gradient_bins > 1; }  // value x gradient tables
   void bind_common(Program& program, Vec3 light_world);
+  Status ensure_program(Program& program, const char* fragment_stage);
   GLuint make_texture_3d(GLenum internal, GLenum format, GLenum type, const std::array<uint32_t, 3>& dims,
                          const void* data, bool linear, uint64_t bytes, uint64_t* counter);
 
@@ -80,7 +81,8 @@ class Renderer {
   float value_scale_ = 1, value_bias_ = 0;
   float min_value_ = 0;
 
-  Program slice_, volume_;
+  Program slice_, volume_;  // built by ensure_program on first use
+  std::string defines_;     // their #defines, fixed at upload
   GLuint vao_ = 0, ubo_ = 0;
   GLuint tex_volume_ = 0, tex_gradient_ = 0, tex_labels_ = 0, tex_tiling_ = 0, tex_atlas_ = 0, tex_tf_ = 0,
          tex_value_lut_ = 0, tex_skip_ = 0, tex_boundary_ = 0;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <string_view>
+#include <new>
+#include <thread>
 
 #include "limner/pack_views.h"
 
@@ -79,7 +81,7 @@ Status load_atlas_and_tiling(const PackReader& reader, Scene& s) {
   if (!objects) return objects.error();
   auto a = read_atlas(reader, &*objects);  // params, dims, every object's set and cube size
   if (!a) return a.error();
-  s.atlas.assign(a->texels().begin(), a->texels().end());
+  s.atlas = std::move(a->data);
   s.atlas_dims = a->dims;
   s.slot_size = a->slot_size;
   s.atlas_gutter = a->gutter;
@@ -147,11 +149,9 @@ Status load_gpu_sections(const PackReader& reader, Scene& s) {
   return {};
 }
 
-// The boundary field is uploaded as stored.
-Status load_boundary(const PackReader& reader, Scene& s) {
-  const auto* e = reader.find(pack::kKindBoundary);
-  if (!e) return {};
-  if (s.labels.size() == 0) return section_error(Errc::corrupt, e->kind, "present but the pack has no LABL section");
+// The boundary field, read and shape-checked (read_boundary); checked against LABL once both are in.
+Status read_boundary_field(const PackReader& reader, Scene& s) {
+  if (!reader.find(pack::kKindBoundary)) return {};
   VolumeView volume;  // read_boundary checks the BNDY dims against these; SVOL is loaded already
   volume.dims = s.dims;
   ObjectTable objects;
@@ -162,15 +162,21 @@ Status load_boundary(const PackReader& reader, Scene& s) {
   }
   auto b = read_boundary(reader, volume, objects);  // dims, object bytes <= value_range max <= count, margins 1..127
   if (!b) return b.error();
-  // Byte 0 must be LABL's object: a field that disagrees would draw other objects' outlines.
-  const auto texels = b->texels();
+  s.boundary = std::move(b->data);
+  return {};
+}
+
+// Byte 0 must be LABL's object: a field that disagrees would draw other objects' outlines.
+Status check_boundary_field(const Scene& s) {
+  if (s.boundary.size() == 0) return {};
+  if (s.labels.size() == 0) return section_error(Errc::corrupt, pack::kKindBoundary, "present but the pack has no LABL section");
+  const auto texels = s.boundary.as<pack::BoundaryTexel>();
   const auto labels = s.labels.as<uint8_t>();
   for (size_t i = 0; i < s.voxel_count(); ++i)
     if (texels[i].object != labels[i])
-      return section_error(Errc::corrupt, e->kind,
+      return section_error(Errc::corrupt, pack::kKindBoundary,
                            "voxel " + std::to_string(i) + " (byte " + std::to_string(2 * i) + "): object " +
                                std::to_string(texels[i].object) + ", but LABL says object " + std::to_string(labels[i]));
-  s.boundary = std::move(b->data);
   return {};
 }
 
@@ -196,10 +202,26 @@ void build_value_lut(Scene& s, const std::vector<bool>* visible) {
 
 Result<Scene> load_scene(const PackReader& reader) {
   Scene s;
-  for (auto step : {load_volume, load_objects, load_atlas_and_tiling, load_opacity, load_gpu_sections, load_boundary}) {
+  for (auto step : {load_volume, load_objects, load_opacity}) {
     auto st = step(reader, s);
     if (!st) return st.error();
   }
+  // Decompression is most of the load: the per-voxel sections on a second thread, the atlas and
+  // the boundary field here. Each step fills its own fields of `s`.
+  Status gpu;
+  std::thread worker([&] {
+    try {
+      gpu = load_gpu_sections(reader, s);
+    } catch (const std::bad_alloc&) {  // nothing may escape a thread; the caller reports it
+      gpu = make_error(Errc::out_of_memory, "out of memory decoding LABL, GRAD or BRCK");
+    }
+  });
+  Status here = load_atlas_and_tiling(reader, s);
+  if (here) here = read_boundary_field(reader, s);
+  worker.join();
+  if (!gpu) return gpu.error();
+  if (!here) return here.error();
+  if (auto st = check_boundary_field(s); !st) return st.error();
   build_value_lut(s, nullptr);
   return s;
 }

@@ -44,7 +44,7 @@ struct Scene {
   std::array<uint32_t, 3> atlas_dims{};
   uint32_t slot_size = 0, set_count = 0, colours = 0, layers_per_set = 0;
   uint32_t atlas_gutter = 0;  // ATLS params[4]: texels of neighbour gutter around each cube
-  std::vector<uint8_t> atlas;  // RGBA8
+  SectionData atlas;           // RGBA8, as stored (a view when codec none)
 
   // OBJS
   std::vector<pack::ObjectParams> objects;

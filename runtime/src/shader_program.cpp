@@ -3,6 +3,7 @@
 #include <cstring>
 #include <vector>
 
+#include "program_cache.h"
 #include "shaders_embedded.h"
 
 namespace limner::rt {
@@ -69,6 +70,7 @@ Result<GLuint> Program::build(const std::string& vertex, const std::string& frag
   GLuint program = glCreateProgram();
   glAttachShader(program, *vs);
   glAttachShader(program, *fs);
+  glProgramParameteri(program, GL_PROGRAM_BINARY_RETRIEVABLE_HINT, GL_TRUE);  // for the program cache
   glLinkProgram(program);
   glDeleteShader(*vs);
   glDeleteShader(*fs);
@@ -83,11 +85,16 @@ Result<GLuint> Program::build(const std::string& vertex, const std::string& frag
 }
 
 Status Program::create(const char* vertex_stage, const char* fragment_stage, const std::string& defines) {
-  auto p = build(shader_source(GlslDialect::core330, vertex_stage, defines),
-                 shader_source(GlslDialect::core330, fragment_stage, defines),
-                 std::string(fragment_stage) + ".glsl");
+  const std::string vertex = shader_source(GlslDialect::core330, vertex_stage, defines);
+  const std::string fragment = shader_source(GlslDialect::core330, fragment_stage, defines);
+  if (GLuint cached = load_cached_program(vertex, fragment)) {
+    id_ = cached;
+    return {};
+  }
+  auto p = build(vertex, fragment, std::string(fragment_stage) + ".glsl");
   if (!p) return p.error();
   id_ = *p;
+  store_cached_program(id_, vertex, fragment);
   return {};
 }
 

@@ -81,7 +81,8 @@ Gradients compute_gradients(std::span<const uint16_t> normalised, const std::arr
 BrickGrid compute_bricks(std::span<const uint16_t> normalised, std::span<const uint8_t> labels,
                          const std::array<uint32_t, 3>& dims, uint32_t brick);
 
-// Adds GRAD, BRCK and (when `labels` is not empty) LABL to `writer`.
+// Adds GRAD (always codec none: it is uploaded in place), BRCK and, when `labels` is not empty,
+// LABL (with `codec`) to `writer`.
 Status add_gpu_sections(PackWriter& writer, const StoredVolume& volume, std::span<const uint8_t> labels,
                         pack::Codec codec, uint32_t brick = pack::kDefaultBrickSize);
 
