@@ -7,7 +7,8 @@ set(LIMNER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=
 # The reader's sources are built again with the sanitizers and coverage instrumentation.
 file(GLOB LIMNER_FUZZ_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/format/src/*.cpp)
 add_executable(fuzz_pack_reader fuzz_pack_reader.cpp ${LIMNER_FUZZ_FORMAT_SOURCES})
-target_include_directories(fuzz_pack_reader PRIVATE ${CMAKE_SOURCE_DIR}/format/include ${CMAKE_SOURCE_DIR}/format/src)
+target_include_directories(fuzz_pack_reader PRIVATE ${CMAKE_SOURCE_DIR}/format/include ${CMAKE_SOURCE_DIR}/format/src
+                                                   ${CMAKE_SOURCE_DIR}/tests/format)  # reseal.h
 target_compile_options(fuzz_pack_reader PRIVATE ${LIMNER_FUZZ_FLAGS})
 target_link_options(fuzz_pack_reader PRIVATE ${LIMNER_FUZZ_FLAGS})
 target_link_libraries(fuzz_pack_reader PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH)

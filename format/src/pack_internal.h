@@ -10,6 +10,7 @@
 #include "limner/pack.h"
 #include "limner/pack_format.h"
 #include "limner/result.h"
+#include "limner/temp_file.h"
 
 namespace limner::detail {
 
@@ -46,25 +47,6 @@ pack::FileHeader make_header(uint64_t table_offset, uint32_t count, uint64_t req
 // Header checksum: bytes [0,120) and, for a newer minor with a larger header, [128, header_size).
 uint64_t header_checksum(std::span<const std::byte> header_bytes);
 
-// Atomic output: a temporary file beside the target, renamed over it once complete and synced.
-class TempFile {
- public:
-  static Result<TempFile> create(const std::string& target);
-  TempFile(TempFile&& o) noexcept;
-  TempFile& operator=(TempFile&& o) noexcept;
-  ~TempFile();  // removes the temporary file unless committed
-
-  Status write_at(uint64_t offset, std::span<const std::byte> bytes);
-  Status set_size(uint64_t size);
-  Status commit();  // fsync, close, rename, fsync the directory
-  const std::string& temp_path() const { return temp_path_; }
-
- private:
-  TempFile(std::string target, std::string temp, int fd) : target_(std::move(target)), temp_path_(std::move(temp)), fd_(fd) {}
-  void discard();
-  std::string target_;
-  std::string temp_path_;
-  int fd_ = -1;
-};
+// TempFile (atomic output) is public: limner/temp_file.h.
 
 }  // namespace limner::detail

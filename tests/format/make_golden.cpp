@@ -16,8 +16,10 @@
 
 #include "golden_content.h"
 #include "limner/pack.h"
+#include "reseal.h"
 
 using namespace limner;
+using limner::test::reseal;
 namespace g = limner::golden;
 
 namespace {
@@ -103,17 +105,6 @@ bool write(const std::string& path, const std::vector<std::byte>& b) {
   return bool(f);
 }
 
-// Recomputes the table and header checksums after a patch.
-void reseal(std::vector<std::byte>& b) {
-  pack::FileHeader h;
-  std::memcpy(&h, b.data(), sizeof(h));
-  h.table_checksum = xxhash64(b.data() + h.table_offset, size_t(h.section_count) * h.entry_size);
-  std::memcpy(b.data(), &h, sizeof(h));
-  std::vector<std::byte> covered(b.begin(), b.begin() + 120);
-  covered.insert(covered.end(), b.begin() + 128, b.begin() + h.header_size);
-  h.header_checksum = xxhash64(covered.data(), covered.size());
-  std::memcpy(b.data(), &h, sizeof(h));
-}
 
 // A 1.1 pack as a newer writer might make it: 192-byte header, 160-byte entries, a kind 'FUTR'
 // with a new element type, followed by the golden volume.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "limner/pack.h"
+#include "reseal.h"
 
 namespace limner::test {
 
@@ -44,18 +45,6 @@ inline void set_entry(std::vector<std::byte>& b, size_t i, const pack::SectionEn
   std::memcpy(b.data() + h.table_offset + i * h.entry_size, &e, sizeof(e));
 }
 
-// Recomputes the table and header checksums, so a patch tests the structural checks behind them.
-inline void reseal(std::vector<std::byte>& b) {
-  pack::FileHeader h = header_of(b);
-  const size_t table = size_t(h.section_count) * h.entry_size;
-  if (h.table_offset <= b.size() && table <= b.size() - h.table_offset)
-    h.table_checksum = xxhash64(b.data() + h.table_offset, table);
-  set_header(b, h);
-  std::vector<std::byte> covered(b.begin(), b.begin() + 120);
-  if (h.header_size > 128 && h.header_size <= b.size()) covered.insert(covered.end(), b.begin() + 128, b.begin() + h.header_size);
-  h.header_checksum = xxhash64(covered.data(), covered.size());
-  set_header(b, h);
-}
 
 // A small pack: META (zstd), SVOL u8 (raw), TILE (raw), OBJS (raw).
 inline std::vector<std::byte> small_pack() {

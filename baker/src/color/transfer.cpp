@@ -19,12 +19,12 @@
 #include "limner/color_transfer.h"
 #include "limner/progress.h"
 #include "marginals.h"
+#include "small_helpers.h"
 
 namespace limner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 // Zeroed output of n floats. Large outputs ask for transparent huge pages first: zero-filling
 // fresh 4 KiB pages one fault at a time cost ten times the transfer itself on the test machine.
 void allocate_zeroed(std::vector<float>& v, size_t n) {

@@ -13,6 +13,7 @@
 
 #include "cubes_internal.h"
 #include "limner/cubes.h"
+#include "small_helpers.h"
 
 namespace limner {
 
@@ -36,10 +37,6 @@ Result<EdgeMode> parse_edge_mode(std::string_view name) {
 using namespace cubes_detail;
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void sample_range(const Volume& s, CubeSet& set) {
   if (s.channels == 3) {

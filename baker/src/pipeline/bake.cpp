@@ -26,6 +26,7 @@
 #include "limner/progress.h"
 #include "limner/tiling.h"
 #include "pipeline_internal.h"
+#include "small_helpers.h"
 
 namespace limner {
 namespace {
@@ -38,8 +39,6 @@ using detail::ObjectWork;
 using detail::object_tag;
 // Every atlas slot keeps a 1-texel gutter of the tiling neighbours' texels (SPEC.md ATLS).
 constexpr int kGutter = 1;
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 Error cancelled() { return make_error(Errc::cancelled, "bake interrupted; no pack was written"); }
 
@@ -313,7 +312,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
         if (f == o.cubes_from_pack) role = "cubes_from";
         if (o.example && f == o.example->mask) role = "example_mask";
       }
-    inputs.push_back({{"role", role}, {"path", f}, {"xxh64", detail::hex64(h)}});
+    inputs.push_back({{"role", role}, {"path", f}, {"xxh64", hex64(h)}});
   }
   meta["inputs"] = inputs;
   json grid;
@@ -330,7 +329,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     json j = {{"name", o.name},
               {"label", r.label},
               {"source_labels", o.labels},
-              {"input_hash", detail::hex64(r.input_hash)},
+              {"input_hash", hex64(r.input_hash)},
               {"source", r.source},
               {"reused", r.source == "reused"},
               {"atlas_set", i},

@@ -18,16 +18,13 @@
 #include "limner/pipeline.h"
 #include "limner/tiling.h"
 #include "pipeline_internal.h"
+#include "small_helpers.h"
 
 namespace limner::detail {
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
-
-namespace {
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-}  // namespace
 
 std::string object_tag(const Recipe& r, size_t i) {
   return "objects[" + std::to_string(i) + "] (" + r.objects[i].name + ")";

@@ -11,13 +11,6 @@
 
 namespace limner::detail {
 
-std::string hex64(uint64_t v) {
-  static const char* digits = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int i = 15; i >= 0; --i, v >>= 4) s[size_t(i)] = digits[v & 15];
-  return s;
-}
-
 Result<CubeBlock> cube_block_from_atlas(std::span<const uint8_t> atlas, std::array<uint32_t, 3> dims, int slot,
                                         int colours, int set, int cube_size, int gutter) {
   const uint32_t layers = pack::atlas_layers(uint32_t(colours));

@@ -58,8 +58,6 @@ struct EncodedVolume {
 };
 EncodedVolume encode_volume(const Volume& volume);
 
-std::string hex64(uint64_t v);
-
 // ---- bake stages (bake_stages.cpp) ----
 // The feature cells of one sample volume, built by the first object that searches it (objects
 // waiting for them join the parallel build).
