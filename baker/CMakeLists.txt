@@ -12,5 +12,6 @@ target_compile_definitions(limner_baker PRIVATE LIMNER_VERSION_STRING="${PROJECT
 
 file(GLOB LIMNER_BAKE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(limner-bake ${LIMNER_BAKE_CLI_SOURCES})
+target_include_directories(limner-bake PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # small_helpers.h
 target_link_libraries(limner-bake PRIVATE limner_baker limner_warnings CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(limner-bake PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")

@@ -2,17 +2,18 @@
 // composition from a cube pack, and tilings as label volumes for inspection.
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "cli_common.h"
 #include "limner/cubes.h"
 #include "limner/tiling.h"
+#include "limner/temp_file.h"
 #include "limner/volume.h"
+#include "small_helpers.h"
 
 namespace limner::cli {
 namespace {
@@ -48,27 +49,6 @@ Result<std::array<int64_t, 3>> parse_dims(const std::string& text, const std::st
   return std::array<int64_t, 3>{(*v)[0], (*v)[1], (*v)[2]};
 }
 
-Status write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return make_error(Errc::io_error, path + ": cannot write");
-    out << text;
-    if (!out.flush()) {
-      out.close();
-      std::remove(temporary.c_str());
-      return make_error(Errc::io_error, path + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::remove(temporary.c_str());
-    return make_error(Errc::io_error, path + ": cannot rename into place");
-  }
-  return {};
-}
-
 // ---- cubes ----
 struct CubesArgs {
   std::string sample, box, edges = "volumes", out, report, tiling = "16,16,16";
@@ -81,7 +61,7 @@ struct CubesArgs {
 };
 
 int run_cubes(const CubesArgs& a) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   auto edges = parse_edge_mode(a.edges);
   if (!edges) return fail(edges.error());
   if (a.cube < 4) return fail(make_error(Errc::invalid_argument, "--cube must be at least 4, got " + std::to_string(a.cube)));
@@ -133,7 +113,7 @@ int run_cubes(const CubesArgs& a) {
   if (!tiling) return fail(tiling.error());
 
   // Seam figures on a texture of 8^3 cubes composed with the stored tiling's seed.
-  const auto tm = std::chrono::steady_clock::now();
+  const auto tm = SteadyClock::now();
   auto check_tiling = make_tiling({8, 8, 8}, uint32_t(a.colours), a.seed);
   const int64_t n = 8 * int64_t(a.cube);
   auto texture = compose(*set, *check_tiling, {n, n, n}, float(a.cube));
@@ -143,7 +123,7 @@ int run_cubes(const CubesArgs& a) {
   const double sample_ac[2] = {autocorrelation(vol, a.cube), autocorrelation(vol, 2 * a.cube)};
   const double interior = interior_correlation(*set);
   const double roughness = mean_neighbour_difference(*texture) / std::max(1e-12, mean_neighbour_difference(vol));
-  const double seconds_seams = std::chrono::duration<double>(std::chrono::steady_clock::now() - tm).count();
+  const double seconds_seams = seconds_since(tm);
 
   const float scale = a.scale > 0 ? a.scale : float(a.cube);
   nlohmann::json meta;
@@ -188,24 +168,20 @@ int run_cubes(const CubesArgs& a) {
   for (const auto& org : rep.edge_volume_origins) eorigins.push_back({org[0], org[1], org[2]});
   meta["edge_volume_origins"] = eorigins;
 
-  // The report goes to a temporary file first so a failed pack leaves neither behind.
-  const std::string report_tmp = a.report.empty() ? std::string() : a.report + ".partial";
+  // The report is committed only after the pack, so a failed pack leaves neither behind.
+  std::optional<TempFile> report;
   if (!a.report.empty()) {
-    nlohmann::json report = meta;
-    report["out"] = a.out;
-    if (Status st = write_text_atomically(report_tmp, report.dump(2) + "\n"); !st) return fail(st.error());
+    nlohmann::json j = meta;
+    j["out"] = a.out;
+    auto staged = stage_file(a.report, j.dump(2) + "\n");
+    if (!staged) return fail(staged.error());
+    report = std::move(*staged);
   }
   const std::string name = std::filesystem::path(a.sample).stem().stem().string();
-  if (Status st = write_cube_pack(a.out, *set, *tiling, name, scale, meta.dump()); !st) {
-    if (!report_tmp.empty()) std::remove(report_tmp.c_str());
-    return fail(st.error());
-  }
-  if (!a.report.empty()) {
-    std::error_code ec;
-    std::filesystem::rename(report_tmp, a.report, ec);
-    if (ec) return fail(make_error(Errc::io_error, a.report + ": cannot rename into place"));
-  }
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (Status st = write_cube_pack(a.out, *set, *tiling, name, scale, meta.dump()); !st) return fail(st.error());
+  if (report)
+    if (Status st = report->commit(); !st) return fail(st.error());
+  const double total = seconds_since(t0);
   std::printf("cubes: %d cubes of %d^3 (%s edges) in %.3f s -> %s (%.2f s)\n", set->cube_count(), a.cube,
               a.edges.c_str(), rep.seconds_total, a.out.c_str(), total);
   std::printf("  seams at every offset: worst face %.2f, worst edge %.2f; autocorrelation excess at C %+.2f, 2C %+.2f; "

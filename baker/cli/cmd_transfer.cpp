@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "cli_common.h"
 #include "limner/color_transfer.h"
+#include "limner/temp_file.h"
 #include "limner/volume.h"
 
 namespace limner::cli {
@@ -23,26 +23,6 @@ struct TransferArgs {
 };
 
 std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
-
-Status write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return make_error(Errc::io_error, base_name(path) + ": cannot write");
-    out << text;
-    if (!out.flush()) {
-      std::remove(temporary.c_str());
-      return make_error(Errc::io_error, base_name(path) + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::remove(temporary.c_str());
-    return make_error(Errc::io_error, base_name(path) + ": cannot rename into place");
-  }
-  return {};
-}
 
 Result<Box> parse_box(const std::string& text, const VolumeGrid& grid, const std::string& source) {
   std::array<int64_t, 6> v{};
@@ -145,18 +125,23 @@ int run_transfer(const TransferArgs& args) {
     else if (e.message.rfind("example", 0) == 0) e.message = base_name(args.example) + ": " + e.message;
     return fail(e);
   }
-  if (Status s = write_nifti(args.out, *result); !s.ok()) return fail(s.error());
-  auto discard_output = [&](const Error& e) {
-    std::error_code ec;
-    std::filesystem::remove(args.out, ec);
-    return fail(e);
+  // Report and plot are staged first and committed after the volume: a failure leaves none of them.
+  std::vector<TempFile> staged;
+  auto stage = [&](const std::string& path, const std::string& text) -> Status {
+    if (path.empty()) return {};
+    auto file = stage_file(path, text);
+    if (!file.ok()) return file.error();
+    staged.push_back(std::move(*file));
+    return {};
   };
-  if (!args.report.empty())
-    if (Status s = write_text_atomically(args.report, transfer_report_json(report)); !s.ok()) return discard_output(s.error());
-  if (!args.plot.empty())
-    if (Status s = write_text_atomically(args.plot, transfer_plot_svg(report)); !s.ok()) {
-      if (!args.report.empty()) std::remove(args.report.c_str());
-      return discard_output(s.error());
+  if (Status s = stage(args.report, transfer_report_json(report)); !s.ok()) return fail(s.error());
+  if (Status s = stage(args.plot, transfer_plot_svg(report)); !s.ok()) return fail(s.error());
+  if (Status s = write_nifti(args.out, *result); !s.ok()) return fail(s.error());
+  for (TempFile& f : staged)
+    if (Status s = f.commit(); !s.ok()) {
+      std::error_code ec;
+      std::filesystem::remove(args.out, ec);  // the volume is not whole without what was asked with it
+      return fail(s.error());
     }
   std::printf("transfer: %s, %zu example / %zu source clusters (fit errors %.3f / %.3f), mapping error %.4f; "
               "%lld voxels, fit %.2f s, transfer %.3f s -> %s\n",
