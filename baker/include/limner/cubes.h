@@ -178,15 +178,29 @@ class GutterTable {
   std::vector<int> beyond_;  // per cube, direction (dx + 3 dy + 9 dz, each 0 below, 1 inside, 2 above)
 };
 
-// ---- Atlas and cube packs ----
+// ---- Atlas and cube packs: the one atlas codec (atlas.cpp) ----
+// One cube set as the atlas stores it: RGBA8, cube-major (cube i at i * C^3 * 4), x fastest inside
+// a cube. Carrying these bytes (not floats) makes rebake reuse and cubes_from exact.
+struct CubeBlock {
+  int cube_size = 0;
+  int colours = 0;
+  std::vector<uint8_t> rgba;
+};
+// RGB texels scaled from [0,1]; scalar texels map [value_min, value_max] to grey; alpha 255.
+Result<CubeBlock> quantize_cubes(const CubeSet& set);
+// Back as an RGB CubeSet (channels 3, values / 255).
+CubeSet dequantize_cubes(const CubeBlock& block);
 // RGBA8 atlas of 4S x 4S x (sets * L * S) texels, cube placement by pack::atlas_slot (L layers
-// per set, L = pack::atlas_layers(colours)); all sets must share `colours`; cube_size + 2 gutter
-// <= slot_size. RGB texels are scaled from [0,1]; scalar texels map [value_min, value_max] to
-// grey; alpha 255. A cube fills [G, G+C)^3 of its slot, with its gutter (gutter_source) around it
+// per set, L = pack::atlas_layers(colours)); all blocks must share `colours`; cube_size + 2 gutter
+// <= slot_size. A cube fills [G, G+C)^3 of its slot, with its gutter (gutter_source) around it
 // when G = 1; the rest of the slot is 0 (SPEC.md).
-Result<std::vector<uint8_t>> pack_atlas_rgba8(std::span<const CubeSet* const> sets, int slot_size, int gutter = 1);
+Result<std::vector<uint8_t>> assemble_atlas(std::span<const CubeBlock* const> blocks, int slot_size, int gutter);
 std::array<uint32_t, 3> atlas_dims(int set_count, int slot_size, int colours);
-// Reads set `set` back as an RGB CubeSet (channels 3, values /255) from an atlas of those dims.
+// Set `set` of an atlas of those dims.
+Result<CubeBlock> extract_atlas_set(std::span<const uint8_t> atlas, std::array<uint32_t, 3> dims, int slot_size,
+                                    int colours, int set, int cube_size, int gutter);
+// The same for CubeSets: quantize_cubes + assemble_atlas, extract_atlas_set + dequantize_cubes.
+Result<std::vector<uint8_t>> pack_atlas_rgba8(std::span<const CubeSet* const> sets, int slot_size, int gutter = 1);
 Result<CubeSet> unpack_atlas_set(std::span<const uint8_t> atlas, std::array<uint32_t, 3> dims, int slot_size,
                                  int colours, int set, int cube_size, int gutter = 1);
 

@@ -257,10 +257,11 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     if (auto st = add(pack::kKindTiling, s, std::as_bytes(std::span(tile_bytes)), codec); !st.ok()) return st.error();
   }
   {
-    std::vector<const detail::CubeBlock*> blocks;
+    std::vector<const CubeBlock*> blocks;
     for (const ObjectWork& w : work) blocks.push_back(&w.cubes);
-    std::array<uint32_t, 3> adims{};
-    const std::vector<uint8_t> atlas = detail::assemble_atlas(blocks, slot, colours, kGutter, adims);
+    const std::array<uint32_t, 3> adims = atlas_dims(int(n), slot, colours);
+    auto atlas = assemble_atlas(blocks, slot, kGutter);
+    if (!atlas.ok()) return atlas.error();
     SectionShape s;
     s.element_type = pack::kElemU8, s.channels = 4, s.rank = 3;
     for (size_t a = 0; a < 3; ++a) s.dims[a] = adims[a];
@@ -270,7 +271,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     s.params[pack::kAtlasLayersPerSet] = pack::atlas_layers(uint32_t(colours));
     s.params[pack::kAtlasGutter] = uint32_t(kGutter);
     for (const ObjectWork& w : work) report.atlas_bytes += w.cubes.rgba.size();
-    if (auto st = add(pack::kKindAtlas, s, std::as_bytes(std::span(atlas)), codec); !st.ok()) return st.error();
+    if (auto st = add(pack::kKindAtlas, s, std::as_bytes(std::span(*atlas)), codec); !st.ok()) return st.error();
   }
   {
     SectionShape s;

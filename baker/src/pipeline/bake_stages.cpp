@@ -382,7 +382,7 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   auto set = synthesize_cubes(sample, co);
   if (!set.ok()) return make_error(set.error().code, tag + ": cube synthesis: " + set.error().message);
   if (set->channels == 1) set->value_min = slo, set->value_max = shi;  // keep greys comparable between objects
-  auto block = cube_block_from_set(*set);
+  auto block = quantize_cubes(*set);
   if (!block.ok()) return make_error(block.error().code, tag + ": " + block.error().message);
   w.cubes = std::move(*block);
   w.report.cubes_seconds = seconds_since(t);

@@ -21,23 +21,6 @@
 
 namespace limner::detail {
 
-// One object's cube set as the atlas stores it: RGBA8, cube-major (cube i at i * C^3 * 4),
-// x fastest inside a cube. Carrying these bytes (not floats) makes reuse and cubes_from exact.
-struct CubeBlock {
-  int cube_size = 0;
-  int colours = 2;
-  std::vector<uint8_t> rgba;
-};
-
-Result<CubeBlock> cube_block_from_set(const CubeSet& set);
-// Set `set` of an atlas with dims {4S, 4S, M*L*S}.
-Result<CubeBlock> cube_block_from_atlas(std::span<const uint8_t> atlas, std::array<uint32_t, 3> dims, int slot,
-                                        int colours, int set, int cube_size, int gutter);
-// The pack atlas of all blocks (same colours), slot S >= max cube size + 2 gutter; each cube with
-// its gutter (gutter_source), the rest of the slot 0, as pack_atlas_rgba8 writes it.
-std::vector<uint8_t> assemble_atlas(std::span<const CubeBlock* const> blocks, int slot, int colours, int gutter,
-                                    std::array<uint32_t, 3>& dims);
-
 // The cube sets of the objects of an existing pack, by object name.
 struct PackedObject {
   pack::ObjectParams params{};
