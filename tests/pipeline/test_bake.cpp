@@ -207,6 +207,32 @@ TEST_F(BakeTest, SameSeedSamePackWhateverTheThreads) {
   EXPECT_EQ(*decode_label_mask(ma->bytes(), {kX, kY, kZ}), *decode_label_mask(mb->bytes(), {kX, kY, kZ}));
 }
 
+// The colour count and the opacity-table size are the recipe's, in every section that carries them.
+TEST_F(BakeTest, ColoursAndOpacityEntriesComeFromTheRecipe) {
+  std::string text = recipe_text();
+  text.replace(text.find(R"("seed": 5)"), 9, R"("seed": 5, "colours": 3, "opacity_entries": 40)");
+  auto rep = run(recipe(text), "k3.limner");
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  auto p = PackReader::open(path("k3.limner"));
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  ASSERT_TRUE(p->validate().ok()) << p->validate().error().message;
+  const pack::SectionEntry* a = p->find(pack::kKindAtlas);
+  EXPECT_EQ(a->params[pack::kAtlasColours], 3u);
+  EXPECT_EQ(a->params[pack::kAtlasLayersPerSet], pack::atlas_layers(3));
+  EXPECT_EQ(a->dims[2], 2 * pack::atlas_layers(3) * 6);  // two sets of slot 6
+  EXPECT_EQ(p->find(pack::kKindTiling)->params[pack::kTilingColours], 3u);
+  const pack::SectionEntry* o = p->find(pack::kKindOpacity);
+  EXPECT_EQ(o->dims[0], 40u);
+  EXPECT_EQ(o->dims[1], 2u);
+  // The ramp still spans [0, opacity]: object b (opacity 0.5) reaches 0.5 at the top entry.
+  auto d = p->read(*o);
+  ASSERT_TRUE(d.ok());
+  std::vector<float> tf(d->size() / sizeof(float));
+  std::memcpy(tf.data(), d->data(), d->size());
+  EXPECT_NEAR(tf[40 + 39], 0.5f, 1e-4f);
+  EXPECT_NEAR(tf[40], 0.0f, 1e-4f);
+}
+
 TEST_F(BakeTest, RefusesToOverwriteWithoutForce) {
   std::ofstream(path("taken.limner")) << "precious";
   auto rep = run(recipe(recipe_text()), "taken.limner");

@@ -155,5 +155,19 @@ TEST_F(RecipeTest, ColoursPerAxisAreTwoToFourAndPartOfTheSettingsHash) {
   expect_error(R"({"settings": {"colours": 1}, )" + body + "}", "settings.colours");
 }
 
+// The opacity-table size is a render setting: it does not enter the cubes' hash.
+TEST_F(RecipeTest, OpacityEntriesAreTwoTo2048AndNotPartOfTheSettingsHash) {
+  const std::string body = R"("volume": "vol.nii.gz", "labels": "lab.nii.gz", "objects": [{"name": "a", "label": 1}])";
+  auto plain = parse("{" + body + "}");
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  EXPECT_EQ(plain->settings.opacity_entries, 256);
+  auto small = parse(R"({"settings": {"opacity_entries": 64}, )" + body + "}");
+  ASSERT_TRUE(small.ok()) << small.error().message;
+  EXPECT_EQ(small->settings.opacity_entries, 64);
+  EXPECT_EQ(plain->settings_json, small->settings_json);
+  expect_error(R"({"settings": {"opacity_entries": 1}, )" + body + "}", "settings.opacity_entries");
+  expect_error(R"({"settings": {"opacity_entries": 4096}, )" + body + "}", "settings.opacity_entries");
+}
+
 }  // namespace
 }  // namespace limner

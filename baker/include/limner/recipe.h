@@ -67,6 +67,8 @@ struct RecipeSettings {
   int example_pixels = 65536;         // examples are subsampled to at most this many pixels (shrink_example)
   int colours = 2;                    // Wang cube colours per axis of every set and the shared tiling:
                                       // 2 (16 cubes, the paper's minimum) .. 4; 3 (81) repeats less
+  int opacity_entries = 256;          // entries of each object's opacity table (OTFN); a render
+                                      // setting, so not part of settings_json (the cubes' hash)
   pack::Codec compression = pack::kCodecZstd;
 };
 

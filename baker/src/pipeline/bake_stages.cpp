@@ -292,41 +292,6 @@ Result<Image> load_example_full(const ExampleSpec& e) {
   return img;
 }
 
-// Default opacity ramp: a smooth step from the region's 2nd to its 30th percentile (label objects)
-// or a smooth band over [lo, hi] (value-range objects), times the object's opacity, over 256
-// entries spanning the pack volume's value range.
-std::array<float, 256> opacity_ramp(const ObjectSpec& o, std::span<const float> region_values, float vmin, float vmax,
-                                    float& p_lo, float& p_hi) {
-  std::array<float, 256> tf{};
-  const float span = vmax > vmin ? vmax - vmin : 1.0f;
-  auto smooth = [](float a, float b, float x) {
-    const float t = std::clamp((x - a) / std::max(b - a, 1e-6f), 0.0f, 1.0f);
-    return t * t * (3 - 2 * t);
-  };
-  if (o.by_value_range) {
-    p_lo = o.value_lo, p_hi = o.value_hi;
-    const float w = 0.1f * (o.value_hi - o.value_lo);
-    for (int i = 0; i < 256; ++i) {
-      const float v = vmin + span * float(i) / 255.0f;
-      tf[size_t(i)] = o.opacity * smooth(o.value_lo - w, o.value_lo + w, v) * (1 - smooth(o.value_hi - w, o.value_hi + w, v));
-    }
-    return tf;
-  }
-  std::vector<int64_t> hist(256, 0);
-  for (float v : region_values) hist[size_t(std::clamp(int((v - vmin) / span * 255.0f + 0.5f), 0, 255))]++;
-  auto percentile = [&](double q) {
-    const double want = q * double(region_values.size());
-    double acc = 0;
-    for (int i = 0; i < 256; ++i)
-      if ((acc += double(hist[size_t(i)])) >= want) return vmin + span * float(i) / 255.0f;
-    return vmax;
-  };
-  p_lo = percentile(0.02), p_hi = percentile(0.98);
-  const float a = p_lo, b = std::max(percentile(0.30), p_lo + span / 255.0f);
-  for (int i = 0; i < 256; ++i) tf[size_t(i)] = o.opacity * smooth(a, b, vmin + span * float(i) / 255.0f);
-  return tf;
-}
-
 Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w) {
   const ObjectSpec& o = recipe.objects[index];
   const std::string tag = object_tag(recipe, index);

@@ -28,19 +28,6 @@ struct PackedObject {
 };
 Result<std::map<std::string, PackedObject>> read_packed_objects(const std::string& path);
 
-// The BNDY section (smooth outlines, SPEC.md) from the object of each voxel; skipped (ok) when
-// there are more objects than its 8-bit object channel holds.
-Status add_boundary_field(PackWriter& writer, const std::array<int64_t, 3>& dims, const std::array<float, 3>& spacing,
-                          const std::vector<uint16_t>& object_of_voxel, size_t object_count, pack::Codec codec);
-
-// The scalar volume as the SVOL section stores it.
-struct EncodedVolume {
-  uint8_t element_type = pack::kElemF32;
-  std::vector<std::byte> bytes;
-  float min = 0, max = 0;
-};
-EncodedVolume encode_volume(const Volume& volume);
-
 // ---- bake stages (bake_stages.cpp) ----
 // The feature cells of one sample volume, built by the first object that searches it (objects
 // waiting for them join the parallel build).
@@ -64,11 +51,9 @@ struct Inputs {
 
 struct ObjectWork {
   ObjectReport report;
-  pack::ObjectParams params{};
   CubeBlock cubes;
   int transfer_clusters = 0;  // example clusters (0 = no colour transfer)
   std::string sample_volume;
-  std::array<float, 256> opacity{};
 };
 
 std::string object_tag(const Recipe& r, size_t i);
@@ -78,8 +63,6 @@ Status load_inputs(const Recipe& recipe, Inputs& in);
 Status hash_inputs(const Recipe& recipe, Inputs& in);
 // Hash of what determines an object's cubes: its input files, cube settings, shared settings.
 uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inputs& in);
-std::array<float, 256> opacity_ramp(const ObjectSpec& o, std::span<const float> region_values, float vmin, float vmax,
-                                    float& p_lo, float& p_hi);
 // The example image as the bake uses it (cropped or masked, shrunk to at most max_pixels).
 Result<Image> load_example(const ExampleSpec& e, int max_pixels);
 // The region the sample is searched in, on the sample volume's grid (one byte per voxel).
@@ -90,5 +73,30 @@ SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in,
                            float hi, const Image* example);
 // Example, sample selection, colour transfer and cube synthesis of object `index`.
 Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w);
+
+// ---- after the cubes: the shared tiling and the object table (bake_layout.cpp) ----
+// Every atlas slot keeps a 1-texel gutter of the tiling neighbours' texels (SPEC.md ATLS).
+inline constexpr int kAtlasGutter = 1;
+
+struct SharedTiling {
+  std::array<uint32_t, 3> dims{};  // cells covering the volume at the finest object's scale
+  float cell_voxels = 1;           // that scale: volume voxels per cell edge
+  uint64_t seed = 0;
+  int colours = 2;                 // the recipe's settings.colours, shared by every cube set
+  int slot = 1;                    // atlas slot edge: the largest cube plus its gutters
+  std::vector<uint8_t> cells;
+};
+Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, std::span<const ObjectWork> work);
+
+// The OBJS records and the OTFN tables (settings.opacity_entries entries per object).
+struct ObjectTables {
+  std::vector<pack::ObjectParams> records;
+  int entries = 0;
+  std::vector<float> opacity;  // entries x objects, entry fastest
+};
+// Also sets each object's report.region_voxels.
+ObjectTables make_object_tables(const Recipe& recipe, const Inputs& in, std::span<ObjectWork> work);
+std::vector<float> opacity_ramp(const ObjectSpec& o, std::span<const float> region_values, float vmin, float vmax,
+                                int entries, float& p_lo, float& p_hi);
 
 }  // namespace limner::detail

@@ -244,7 +244,8 @@ void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec
 
 void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
   if (!v.is_object()) return c.problem("settings", "expected an object");
-  c.known_keys(v, "settings", {"seed", "edges", "threshold", "compression", "max_clusters", "example_pixels", "colours"});
+  c.known_keys(v, "settings", {"seed", "edges", "threshold", "compression", "max_clusters", "example_pixels", "colours",
+                               "opacity_entries"});
   int64_t colours = 0;
   if (v.contains("colours") && c.integer(v["colours"], "settings.colours", 2, 4, colours)) s.colours = int(colours);
   int64_t count = 0;
@@ -252,6 +253,9 @@ void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
     s.max_clusters = int(count);
   if (v.contains("example_pixels") && c.integer(v["example_pixels"], "settings.example_pixels", 1024, 1 << 26, count))
     s.example_pixels = int(count);
+  // 2048: the smallest GL_MAX_TEXTURE_SIZE of GLES 3.0, the width of the runtime's table texture.
+  if (v.contains("opacity_entries") && c.integer(v["opacity_entries"], "settings.opacity_entries", 2, 2048, count))
+    s.opacity_entries = int(count);
   int64_t seed = 0;
   if (v.contains("seed") && c.integer(v["seed"], "settings.seed", 0, INT64_MAX, seed)) s.seed = uint64_t(seed);
   if (v.contains("edges")) {

@@ -1,0 +1,240 @@
+// The pack's sections, one function each, in the order of kSections (SPEC.md has the contract of
+// each). A new section is one member function and one row of kSections.
+#include "pack_assembler.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <limits>
+
+#include "limner/boundary_field.h"
+#include "limner/pipeline.h"
+
+namespace limner::detail {
+
+using nlohmann::json;
+
+const PackAssembler::SectionFn PackAssembler::kSections[] = {
+    &PackAssembler::add_volume,   &PackAssembler::add_mask,    &PackAssembler::add_boundary,
+    &PackAssembler::add_tiling,   &PackAssembler::add_atlas,   &PackAssembler::add_objects,
+    &PackAssembler::add_opacity,
+    // LABL, GRAD and BRCK (GPU-ready labels, gradients, bricks) go here.
+};
+
+PackAssembler::PackAssembler(const PackParts& parts, BakeReport& report, StageDone stage_done)
+    : parts_(parts), report_(report), stage_done_(std::move(stage_done)) {}
+
+Status PackAssembler::add_sections() {
+  for (const SectionFn add_section : kSections)
+    if (Status s = (this->*add_section)(); !s.ok()) return s;
+  return {};
+}
+
+SectionShape PackAssembler::volume_shape(uint8_t element_type, uint8_t channels) const {
+  const VolumeGrid& g = parts_.in.volume.grid;
+  SectionShape s;
+  s.element_type = element_type, s.channels = channels, s.rank = 3;
+  for (size_t a = 0; a < 3; ++a) s.dims[a] = uint32_t(g.dims[a]), s.spacing[a] = g.spacing[a];
+  return s;
+}
+
+namespace {
+
+// The narrowest exact element type: u8 or u16 for integral volumes in range, else f32.
+struct EncodedVolume {
+  uint8_t element_type = pack::kElemF32;
+  std::vector<std::byte> bytes;
+  float min = 0, max = 0;
+};
+
+EncodedVolume encode_volume(const Volume& volume) {
+  EncodedVolume e;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  bool integral = true;
+  for (float v : volume.data) {
+    lo = std::min(lo, v), hi = std::max(hi, v);
+    integral = integral && v == std::nearbyint(v);
+  }
+  if (volume.data.empty()) lo = hi = 0;
+  e.min = lo, e.max = hi;
+  const size_t n = volume.data.size();
+  if (integral && lo >= 0 && hi <= 255) {
+    e.element_type = pack::kElemU8;
+    e.bytes.resize(n);
+    for (size_t i = 0; i < n; ++i) e.bytes[i] = std::byte(uint8_t(volume.data[i]));
+  } else if (integral && lo >= 0 && hi <= 65535) {
+    e.element_type = pack::kElemU16;
+    e.bytes.resize(n * 2);
+    for (size_t i = 0; i < n; ++i) {
+      const uint16_t v = uint16_t(volume.data[i]);
+      std::memcpy(e.bytes.data() + 2 * i, &v, 2);
+    }
+  } else {
+    e.element_type = pack::kElemF32;
+    e.bytes.resize(n * 4);
+    std::memcpy(e.bytes.data(), volume.data.data(), n * 4);
+  }
+  return e;
+}
+
+}  // namespace
+
+Status PackAssembler::add_volume() {
+  const EncodedVolume ev = encode_volume(parts_.in.volume);
+  SectionShape s = volume_shape(ev.element_type);
+  s.value_range[0] = ev.min, s.value_range[1] = ev.max;
+  report_.volume_bytes = ev.bytes.size();
+  return add(pack::kKindVolume, s, ev.bytes, pack::kCodecNone);  // uncompressed: uploaded in place
+}
+
+Status PackAssembler::add_mask() {
+  const Inputs& in = parts_.in;
+  if (in.object_of_voxel.empty()) return {};
+  const std::vector<int32_t> labels(in.object_of_voxel.begin(), in.object_of_voxel.end());
+  auto vdb = encode_label_mask(in.volume.grid.dims, labels, in.volume.grid.spacing);
+  if (!vdb.ok()) return vdb.error();
+  return add(pack::kKindMask, volume_shape(pack::kElemBytes), *vdb, pack::kCodecNone);  // VDB is compact already
+}
+
+Status PackAssembler::add_boundary() {
+  const Inputs& in = parts_.in;
+  // The field's object channel is 8-bit: larger packs go without smooth outlines.
+  if (in.object_of_voxel.empty() || parts_.work.size() > 255) return {};
+  const auto t = SteadyClock::now();
+  const std::vector<uint8_t> objects(in.object_of_voxel.begin(), in.object_of_voxel.end());
+  const auto& d = in.volume.grid.dims;
+  const BoundaryFieldOptions options;
+  const BoundaryFieldResult field = make_boundary_field({uint32_t(d[0]), uint32_t(d[1]), uint32_t(d[2])}, objects, options);
+  SectionShape s = volume_shape(pack::kElemU8, 2);
+  s.value_range[0] = 0;
+  s.value_range[1] = float(*std::max_element(objects.begin(), objects.end()));
+  s.params[pack::kBoundarySigmaMilli] = uint32_t(std::lround(options.sigma * 1000));
+  if (Status st = add(pack::kKindBoundary, s, std::as_bytes(std::span(field.texels)), parts_.recipe.settings.compression);
+      !st.ok())
+    return st;
+  stage_done_("outline", t);
+  return {};
+}
+
+Status PackAssembler::add_tiling() {
+  const SharedTiling& t = parts_.tiling;
+  SectionShape s;
+  s.element_type = pack::kElemU8, s.rank = 3;
+  for (size_t a = 0; a < 3; ++a) s.dims[a] = t.dims[a], s.spacing[a] = parts_.in.volume.grid.spacing[a] * t.cell_voxels;
+  s.params[pack::kTilingColours] = uint32_t(t.colours);
+  s.params[pack::kTilingSeed] = uint32_t(t.seed);
+  return add(pack::kKindTiling, s, std::as_bytes(std::span(t.cells)), parts_.recipe.settings.compression);
+}
+
+Status PackAssembler::add_atlas() {
+  const SharedTiling& t = parts_.tiling;
+  std::vector<const CubeBlock*> blocks;
+  for (const ObjectWork& w : parts_.work) blocks.push_back(&w.cubes), report_.atlas_bytes += w.cubes.rgba.size();
+  auto atlas = assemble_atlas(blocks, t.slot, kAtlasGutter);
+  if (!atlas.ok()) return atlas.error();
+  const std::array<uint32_t, 3> dims = atlas_dims(int(blocks.size()), t.slot, t.colours);
+  SectionShape s;
+  s.element_type = pack::kElemU8, s.channels = 4, s.rank = 3;
+  for (size_t a = 0; a < 3; ++a) s.dims[a] = dims[a];
+  s.params[pack::kAtlasSlotSize] = uint32_t(t.slot);
+  s.params[pack::kAtlasSetCount] = uint32_t(blocks.size());
+  s.params[pack::kAtlasColours] = uint32_t(t.colours);
+  s.params[pack::kAtlasLayersPerSet] = pack::atlas_layers(uint32_t(t.colours));
+  s.params[pack::kAtlasGutter] = uint32_t(kAtlasGutter);
+  return add(pack::kKindAtlas, s, std::as_bytes(std::span(*atlas)), parts_.recipe.settings.compression);
+}
+
+Status PackAssembler::add_objects() {
+  const auto& records = parts_.tables.records;
+  SectionShape s;
+  s.element_type = pack::kElemStruct, s.rank = 1;
+  s.dims[0] = uint32_t(records.size());
+  return add(pack::kKindObjects, s, std::as_bytes(std::span(records)), pack::kCodecNone);
+}
+
+Status PackAssembler::add_opacity() {
+  const ObjectTables& t = parts_.tables;
+  SectionShape s;
+  s.element_type = pack::kElemF32, s.rank = 2;
+  s.dims[0] = uint32_t(t.entries), s.dims[1] = uint32_t(t.records.size());
+  s.value_range[0] = parts_.in.vmin, s.value_range[1] = parts_.in.vmax;
+  return add(pack::kKindOpacity, s, std::as_bytes(std::span(t.opacity)), parts_.recipe.settings.compression);
+}
+
+namespace {
+
+std::string input_role(const Recipe& recipe, const std::string& f) {
+  if (f == recipe.volume) return "volume";
+  if (f == recipe.labels) return "labels";
+  std::string role = "example";
+  for (const ObjectSpec& o : recipe.objects) {
+    if (f == o.sample.volume) role = "sample_volume";
+    if (f == o.sample.labels) role = "sample_labels";
+    if (f == o.cubes_from_pack) role = "cubes_from";
+    if (o.example && f == o.example->mask) role = "example_mask";
+  }
+  return role;
+}
+
+json object_meta(const ObjectSpec& o, const ObjectWork& w, size_t index) {
+  const ObjectReport& r = w.report;
+  json j = {{"name", o.name},
+            {"label", r.label},
+            {"source_labels", o.labels},
+            {"input_hash", hex64(r.input_hash)},
+            {"source", r.source},
+            {"reused", r.source == "reused"},
+            {"atlas_set", index},
+            {"cube_size", w.cubes.cube_size},
+            {"region_voxels", r.region_voxels},
+            {"seconds", r.seconds},
+            {"seconds_by_step", {{"example", r.example_seconds}, {"select", r.select_seconds},
+                                 {"transfer", r.transfer_seconds}, {"cubes", r.cubes_seconds}}}};
+  if (r.source == "baked") {
+    j["sample"] = {{"volume", w.sample_volume},
+                   {"box", {r.sample.origin[0], r.sample.origin[1], r.sample.origin[2], r.sample.size[0],
+                            r.sample.size[1], r.sample.size[2]}}};
+    j["colour_transfer_clusters"] = w.transfer_clusters;
+  }
+  if (!o.cubes_from_pack.empty()) j["cubes_from"] = o.cubes_from_pack + "#" + o.cubes_from_name;
+  return j;
+}
+
+}  // namespace
+
+Status PackAssembler::add_meta() {
+  const Recipe& recipe = parts_.recipe;
+  const Inputs& in = parts_.in;
+  json meta;
+  meta["tool"] = "limner-bake";
+  meta["tool_version"] = LIMNER_VERSION_STRING;
+  meta["format_version"] = std::to_string(pack::kVersionMajor) + "." + std::to_string(pack::kVersionMinor);
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  meta["created_utc"] = stamp;
+  meta["recipe_path"] = recipe.path;
+  meta["recipe"] = json::parse(recipe.canonical_json);
+  json inputs = json::array();
+  for (const auto& [f, h] : in.file_hashes)
+    inputs.push_back({{"role", input_role(recipe, f)}, {"path", f}, {"xxh64", hex64(h)}});
+  meta["inputs"] = inputs;
+  meta["volume"] = {{"dims", in.volume.grid.dims},
+                    {"spacing", in.volume.grid.spacing},
+                    {"affine", in.volume.grid.affine},
+                    {"stored_type", voxel_type_name(in.volume.stored_type)}};
+  const SharedTiling& t = parts_.tiling;
+  meta["tiling"] = {{"dims", t.dims}, {"colours", t.colours}, {"seed", t.seed}, {"cell_voxels", t.cell_voxels}};
+  json objs = json::array();
+  for (size_t i = 0; i < parts_.work.size(); ++i) objs.push_back(object_meta(recipe.objects[i], parts_.work[i], i));
+  meta["objects"] = objs;
+  json timings = json::object();
+  for (const auto& [name, s] : report_.stage_seconds) timings[name] = s;
+  meta["timings_s"] = timings;
+  return writer_.add_json(pack::kKindMeta, 0, meta.dump(2), recipe.settings.compression);
+}
+
+}  // namespace limner::detail

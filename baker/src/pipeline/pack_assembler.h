@@ -1,0 +1,61 @@
+// The last stage of the bake: the pack's sections from what the stages made, one member function
+// per section, then the atomic write.
+#pragma once
+
+#include <functional>
+#include <span>
+#include <string>
+
+#include "limner/pack.h"
+#include "pipeline_internal.h"
+#include "small_helpers.h"
+
+namespace limner::detail {
+
+// What the pack is made of: the recipe and the results of the stages before it (all read-only).
+struct PackParts {
+  const Recipe& recipe;
+  const Inputs& in;
+  std::span<const ObjectWork> work;
+  const SharedTiling& tiling;
+  const ObjectTables& tables;
+};
+
+class PackAssembler {
+ public:
+  // `stage_done` records the timing of a sub-stage (the outline field) like the bake's stages.
+  using StageDone = std::function<void(const char* name, SteadyClock::time_point start)>;
+  PackAssembler(const PackParts& parts, BakeReport& report, StageDone stage_done);
+
+  // Every section but META, in pack order (the table kSections in pack_assembler.cpp).
+  Status add_sections();
+  // META last: it records the inputs, the objects and the timings of every stage before it.
+  Status add_meta();
+  Status write(const std::string& path) { return writer_.write_file(path); }
+
+ private:
+  using SectionFn = Status (PackAssembler::*)();
+  static const SectionFn kSections[];
+
+  // One function per section; each adds nothing (ok) when the pack has no such section.
+  Status add_volume();    // SVOL: the scalar volume, uploaded in place
+  Status add_mask();      // MASK: the labels as an OpenVDB stream (segmented recipes)
+  Status add_boundary();  // BNDY: the smooth-outline field (segmented, <= 255 objects)
+  Status add_tiling();    // TILE: the shared Wang tiling
+  Status add_atlas();     // ATLS: every object's cube set with its gutters
+  Status add_objects();   // OBJS: one ObjectParams record per object
+  Status add_opacity();   // OTFN: one opacity table per object
+
+  Status add(uint32_t kind, const SectionShape& shape, std::span<const std::byte> bytes, pack::Codec codec) {
+    return writer_.add(kind, 0, shape, bytes, codec);
+  }
+  // A rank-3 shape over the volume's grid.
+  SectionShape volume_shape(uint8_t element_type, uint8_t channels = 1) const;
+
+  const PackParts& parts_;
+  BakeReport& report_;
+  StageDone stage_done_;
+  PackWriter writer_;
+};
+
+}  // namespace limner::detail
