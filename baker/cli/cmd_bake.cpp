@@ -65,7 +65,8 @@ int run_bake(const BakeArgs& a) {
 void register_bake(CLI::App& app, ExitCode& exit_code) {
   auto args = std::make_shared<BakeArgs>();
   auto* cmd = app.add_subcommand("bake", "Bake a recipe (JSON) into one illustration pack");
-  cmd->add_option("recipe", args->recipe, "Recipe JSON file (see docs/pipeline.md)")->required()->check(CLI::ExistingFile);
+  // No CLI::ExistingFile: a missing recipe is bad input (exit 1, one line), not a usage error.
+  cmd->add_option("recipe", args->recipe, "Recipe JSON file (see docs/pipeline.md)")->required();
   cmd->add_option("--out,-o", args->out, "Output pack (.limner); refused if it exists, unless --force");
   cmd->add_option("--threads,-j", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_flag("--force,-f", args->force, "Overwrite the output pack");

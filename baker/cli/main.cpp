@@ -16,7 +16,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every other parse error is a usage error (docs/pipeline.md).
+    const int code = app.exit(e);
+    return code == 0 ? 0 : limner::cli::kExitUsage;
   }
   return exit_code;
 }

@@ -60,33 +60,51 @@ TEST(GraphCut, ResultIsAValidMixRespectingConstraints) {
   }
   const CutResult r = graph_cut(va.data, vb.data, d, 3, c, false);
   ASSERT_EQ(r.take_b.size(), 1000u);
-  double cost = 0;
+  // The Kwatra cost of a labelling: every neighbour pair whose sources differ.
+  auto kwatra = [&](const std::vector<uint8_t>& take_b, int64_t* pairs = nullptr) {
+    double cost = 0;
+    for (int z = 0; z < 10; ++z)
+      for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 10; ++x) {
+          const size_t s = size_t((z * 10 + y) * 10 + x);
+          const size_t nb[3] = {s + 1, s + 10, s + 100};
+          const bool ok[3] = {x + 1 < 10, y + 1 < 10, z + 1 < 10};
+          for (int a = 0; a < 3; ++a) {
+            if (!ok[a] || take_b[s] == take_b[nb[a]]) continue;
+            for (int k = 0; k < 3; ++k)
+              cost += std::fabs(va.data[s * 3 + k] - vb.data[s * 3 + k]) + std::fabs(va.data[nb[a] * 3 + k] - vb.data[nb[a] * 3 + k]);
+            if (pairs) ++*pairs;
+          }
+        }
+    return cost;
+  };
+  int free_from_a = 0, free_from_b = 0;
   for (size_t v = 0; v < 1000; ++v) {
+    ASSERT_TRUE(r.take_b[v] == 0 || r.take_b[v] == 1) << "voxel " << v << " is " << int(r.take_b[v]);
     if (c[v] == kCutKeepA) {
       EXPECT_EQ(r.take_b[v], 0);
     }
     if (c[v] == kCutTakeB) {
       EXPECT_EQ(r.take_b[v], 1);
     }
-    EXPECT_LE(r.take_b[v], 1);
+    if (c[v] == kCutFree) (r.take_b[v] ? free_from_b : free_from_a)++;
   }
+  // Constraints of both kinds are scattered everywhere: a real mix uses both sources for free voxels.
+  EXPECT_GT(free_from_a, 0);
+  EXPECT_GT(free_from_b, 0);
   // The reported cost is the Kwatra cost of exactly the pairs whose sources differ.
   int64_t pairs = 0;
-  for (int z = 0; z < 10; ++z)
-    for (int y = 0; y < 10; ++y)
-      for (int x = 0; x < 10; ++x) {
-        const size_t s = size_t((z * 10 + y) * 10 + x);
-        const size_t nb[3] = {s + 1, s + 10, s + 100};
-        const bool ok[3] = {x + 1 < 10, y + 1 < 10, z + 1 < 10};
-        for (int a = 0; a < 3; ++a) {
-          if (!ok[a] || r.take_b[s] == r.take_b[nb[a]]) continue;
-          for (int k = 0; k < 3; ++k)
-            cost += std::fabs(va.data[s * 3 + k] - vb.data[s * 3 + k]) + std::fabs(va.data[nb[a] * 3 + k] - vb.data[nb[a] * 3 + k]);
-          ++pairs;
-        }
-      }
+  const double cost = kwatra(r.take_b, &pairs);
   EXPECT_NEAR(r.cost, cost, 1e-6 * (1 + cost));
   EXPECT_EQ(r.seam_pairs, pairs);
+  // A minimum cut: moving any one free voxel to the other source never lowers the cost.
+  std::vector<uint8_t> flipped = r.take_b;
+  for (size_t v = 0; v < 1000; ++v) {
+    if (c[v] != kCutFree) continue;
+    flipped[v] ^= 1;
+    EXPECT_GE(kwatra(flipped), cost - 1e-9 * (1 + cost)) << "flipping voxel " << v;
+    flipped[v] ^= 1;
+  }
   // A min cut is no worse than the trivial labelling (constraints plus "free = A").
   std::vector<uint8_t> trivial(1000);
   for (size_t v = 0; v < 1000; ++v) trivial[v] = c[v] == kCutTakeB ? kCutTakeB : kCutKeepA;

@@ -11,8 +11,11 @@ target_link_libraries(test_bake_cli PRIVATE limner_baker limner_warnings GTest::
 target_compile_definitions(test_bake_cli PRIVATE LIMNER_BAKE="$<TARGET_FILE:limner-bake>")
 add_dependencies(test_bake_cli limner-bake)
 gtest_discover_tests(test_bake_cli)
-# The CLI answers --help and --version, and refuses a missing recipe without a crash.
-add_test(NAME pipeline_cli_help COMMAND limner-bake bake --help)
-add_test(NAME pipeline_cli_version COMMAND limner-bake --version)
-add_test(NAME pipeline_cli_missing_recipe COMMAND limner-bake bake no_such_recipe.json --out x.limner)
-set_tests_properties(pipeline_cli_missing_recipe PROPERTIES WILL_FAIL TRUE)
+# The CLI answers --help (usage, exit 0) and --version (the version, exit 0), and refuses a missing
+# recipe as bad input: exit 1, one line naming the file.
+set(LIMNER_CLI_EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
+add_test(NAME pipeline_cli_help COMMAND ${LIMNER_CLI_EXPECT} 0 "Bake a recipe (JSON) into one illustration pack"
+                                         $<TARGET_FILE:limner-bake> bake --help)
+add_test(NAME pipeline_cli_version COMMAND ${LIMNER_CLI_EXPECT} 0 "limner-bake ${PROJECT_VERSION}" $<TARGET_FILE:limner-bake> --version)
+add_test(NAME pipeline_cli_missing_recipe
+         COMMAND ${LIMNER_CLI_EXPECT} 1 "no_such_recipe.json: no such recipe file" $<TARGET_FILE:limner-bake> bake no_such_recipe.json --out x.limner)

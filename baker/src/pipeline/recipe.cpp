@@ -331,6 +331,8 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
 }
 
 Result<Recipe> load_recipe(const std::string& path) {
+  std::error_code exists_ec;
+  if (!fs::exists(path, exists_ec)) return make_error(Errc::not_found, path + ": no such recipe file");
   std::ifstream in(path, std::ios::binary);
   if (!in) return make_error(Errc::io_error, path + ": cannot read recipe");
   std::stringstream ss;
