@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "limner/volume.h"
@@ -125,6 +126,36 @@ TEST_F(BakeCli, VolumeSmallerThanTwoCubes) {
 TEST_F(BakeCli, TheSameInputsBakeWhenTheyFit) {
   EXPECT_EQ(bake(R"({"volume": "rgb.nii.gz", "labels": "lab.nii.gz"})"), 0) << err_;
   EXPECT_TRUE(fs::exists(path("out.limner")));
+}
+
+}  // namespace
+}  // namespace limner
+
+namespace limner {
+namespace {
+
+// A truncated .nii.gz is refused as truncated by `bake` and `transfer`, before any work on it
+// (transfer used to fail later, for the wrong reason, on the zero-filled voxels).
+TEST_F(BakeCli, TruncatedVolumeIsRefusedAsTruncated) {
+  {
+    std::ifstream in(path("vol.nii.gz"), std::ios::binary);
+    std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(path("cut.nii.gz"), std::ios::binary) << whole.substr(0, whole.size() / 2);
+  }
+  std::ofstream(path("r.json")) << R"({"volume": "cut.nii.gz", "objects": [{"name": "a", "value_range": [0, 50], "cube_size": 4}]})";
+  const auto run = [&](const std::string& args) {
+    const int rc = std::system((std::string(LIMNER_BAKE) + " " + args + " 2>" + path("stderr.txt")).c_str());
+    std::ifstream e(path("stderr.txt"));
+    err_.assign((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  };
+  const std::string want = "cut.nii.gz: truncated: got ";
+  const std::string of = " of " + std::to_string(352 + kX * kY * kZ * 4) + " bytes";
+  EXPECT_EQ(run("bake " + path("r.json") + " --out " + path("out.limner")), 1);
+  expect_refused(want, of);
+  EXPECT_EQ(run("transfer --source " + path("cut.nii.gz") + " --box 0,0,0,8,8,8 --example " + path("rgb.nii.gz") +
+                " --out " + path("out.limner")), 1);
+  expect_refused(want, of);
 }
 
 }  // namespace

@@ -19,6 +19,8 @@ struct Decoded {
 
 Result<Decoded> decode(const std::string& path) {
   if (Status s = check_readable(path); !s.ok()) return s.error();
+  // OpenImageIO decodes a cut JPEG as grey below the cut without an error.
+  if (Status s = check_image_holds(path); !s.ok()) return s.error();
   try {
     auto in = OIIO::ImageInput::open(path);
     if (!in) {

@@ -38,6 +38,25 @@ Status check_dims(const std::string& path, const std::array<int64_t, 3>& dims);
 // Spacing from the affine's column norms (falls back to 1 for degenerate columns).
 std::array<float, 3> spacing_from_affine(const std::array<std::array<double, 4>, 3>& affine);
 
+// Truncation checks (complete_read.cpp): "name: truncated: got G of E bytes (what)".
+Error truncated_error(const std::string& path, uint64_t got, uint64_t expected, const std::string& what);
+// The file holds at least `expected` bytes.
+Status check_file_holds(const std::string& path, uint64_t expected, const std::string& what = "");
+// A gzip (or zlib) stream from byte `offset` to the end of the file: its decompressed size and
+// whether it ended properly (the trailer is there).
+struct GzipExtent {
+  uint64_t bytes = 0;
+  bool ended = false;
+};
+Result<GzipExtent> gzip_extent(const std::string& path, uint64_t offset);
+// The stream decompresses to at least `expected` bytes and ends.
+Status check_gzip_holds(const std::string& path, uint64_t offset, uint64_t expected, const std::string& what = "");
+
+// A PNG reaches its IEND chunk, a JPEG its end-of-image marker (other formats pass).
+Status check_image_holds(const std::string& path);
+// An OpenVDB file reaches the end of every grid its descriptors promise.
+Status check_vdb_holds(const std::string& path);
+
 Result<RawVoxels> read_nifti(const std::string& path);
 Result<RawVoxels> read_nrrd(const std::string& path);
 Result<RawVoxels> read_raw_sidecar(const std::string& path);

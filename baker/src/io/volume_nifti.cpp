@@ -96,9 +96,16 @@ Status write_nifti_image(const std::string& path, const VolumeGrid& grid, int da
 
 Result<RawVoxels> read_nifti(const std::string& path) {
   nifti_set_debug_level(0);
-  NiftiPtr nim(nifti_image_read(path.c_str(), 1));
+  NiftiPtr nim(nifti_image_read(path.c_str(), 0));  // the header; voxels once they are known complete
   if (!nim) return file_error(path, "not a readable NIfTI file (bad header or truncated)");
-  if (!nim->data) return file_error(path, "NIfTI voxel data missing or truncated");
+  // nifticlib zero-fills what a cut file lacks and reads a cut gzip stream without a word.
+  const std::string data_file = nim->iname ? nim->iname : path;
+  const uint64_t end = uint64_t(nim->iname_offset) + uint64_t(nim->nvox) * uint64_t(nim->nbyper);
+  if (Status s = ends_with(data_file, ".gz") ? check_gzip_holds(data_file, 0, end, "header and voxels")
+                                             : check_file_holds(data_file, end, "header and voxels");
+      !s.ok())
+    return s.error();
+  if (nifti_image_load(nim.get()) != 0 || !nim->data) return file_error(path, "NIfTI voxel data cannot be read");
   for (int d = 4; d <= 7; ++d)
     if (d <= nim->dim[0] && nim->dim[d] > 1)
       return file_error(path, "only 3D volumes are supported (dim[" + std::to_string(d) + "] = " +

@@ -4,7 +4,10 @@
 #include <teem/nrrd.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "io/io_internal.h"
@@ -44,9 +47,48 @@ Result<VoxelType> voxel_type_of(const std::string& path, int type) {
   return file_error(path, std::string("unsupported type '") + airEnumStr(nrrdType, type) + "'");
 }
 
+// Where the data starts in an attached-data NRRD: after the first empty line.
+Result<uint64_t> attached_data_offset(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  uint64_t offset = 0;
+  while (std::getline(in, line)) {
+    offset += line.size() + 1;
+    if (line.empty() || line == "\r") return offset;
+  }
+  return file_error(path, "truncated: the NRRD header has no end (no empty line)");
+}
+
+// Teem reads a cut gzip stream without a word: check the data file(s) against the header first.
+// Layouts this cannot judge (line skips, several data files, ascii/hex/bzip2) are left to teem.
+Status check_nrrd_holds(const std::string& path) {
+  std::unique_ptr<Nrrd, NrrdNuke> header(nrrdNew());
+  std::unique_ptr<NrrdIoState, NrrdIoState* (*)(NrrdIoState*)> nio(nrrdIoStateNew(), &nrrdIoStateNix);
+  nio->skipData = 1;
+  if (nrrdLoad(header.get(), path.c_str(), nio.get()) != 0) return file_error(path, take_biff_message());
+  const bool raw = nio->encoding == nrrdEncodingRaw, gzip = nio->encoding == nrrdEncodingGzip;
+  const unsigned files = nio->dataFNArr ? nio->dataFNArr->len : 0;
+  if ((!raw && !gzip) || files > 1 || nio->lineSkip != 0 || nio->dataFSkip) return {};
+  const uint64_t expected = uint64_t(nrrdElementNumber(header.get())) * nrrdElementSize(header.get());
+  std::string data_file = path;
+  uint64_t offset = 0;
+  if (files == 1) {
+    const std::filesystem::path name(nio->dataFN[0]);
+    data_file = (name.is_absolute() ? name : std::filesystem::path(path).parent_path() / name).string();
+  } else {
+    auto at = attached_data_offset(path);
+    if (!at) return at.error();
+    offset = *at;
+  }
+  if (gzip) return check_gzip_holds(data_file, offset, uint64_t(std::max(0L, nio->byteSkip)) + expected, "voxels");
+  if (nio->byteSkip < 0) return check_file_holds(data_file, expected, "voxels at the end of the file");
+  return check_file_holds(data_file, offset + uint64_t(nio->byteSkip) + expected, "header and voxels");
+}
+
 }  // namespace
 
 Result<RawVoxels> read_nrrd(const std::string& path) {
+  if (Status s = check_nrrd_holds(path); !s.ok()) return s.error();
   std::unique_ptr<Nrrd, NrrdNuke> nrrd(nrrdNew());
   if (nrrdLoad(nrrd.get(), path.c_str(), nullptr) != 0) return file_error(path, take_biff_message());
   auto type = voxel_type_of(path, nrrd->type);

@@ -96,7 +96,11 @@ Result<RawVoxels> read_raw_sidecar(const std::string& path) {
   std::error_code ec;
   const uint64_t have = std::filesystem::file_size(path, ec);
   if (ec) return file_error(path, "cannot read size");
-  if (have < header_bytes || have - header_bytes != need)
+  if (have < header_bytes + need)
+    return truncated_error(path, have, header_bytes + need,
+                           file_name(*sidecar) + ": " + std::to_string(header_bytes) + " header bytes + dims x " +
+                               voxel_type_name(raw.type));
+  if (have - header_bytes != need)
     return file_error(path, "holds " + std::to_string(have) + " bytes but " + file_name(*sidecar) + " describes " +
                                 std::to_string(header_bytes) + " + " + std::to_string(need) + " (dims x " +
                                 voxel_type_name(raw.type) + ")");

@@ -20,6 +20,8 @@ void initialise_vdb() {
 }  // namespace
 
 Result<Volume> read_vdb(const std::string& path) {
+  // OpenVDB reads a cut file's garbage sizes and allocates them: check the file first.
+  if (Status s = check_vdb_holds(path); !s.ok()) return s.error();
   initialise_vdb();
   try {
     openvdb::io::File file(path);
