@@ -1,4 +1,4 @@
-# libFuzzer target for the pack reader (LIMNER_FUZZ=ON, clang). scripts/test runs it for 60 s.
+# libFuzzer target for the pack reader (LIMNER_FUZZ=ON, clang). scripts/test runs it for 40 s.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "LIMNER_FUZZ needs clang (CC=clang CXX=clang++)")
 endif()

@@ -1,0 +1,33 @@
+# libFuzzer targets of the baker (LIMNER_FUZZ=ON with the baker, clang): the recipe parser, the
+# volume readers and the MASK decoder. scripts/test runs each for a bounded time with its
+# dictionary and seed corpus (corpus/<target>/, <target>.dict).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "LIMNER_FUZZ needs clang (CC=clang CXX=clang++)")
+endif()
+set(LIMNER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+set(BAKER ${CMAKE_SOURCE_DIR}/baker)
+
+# The sources under test are built again with the sanitizers and coverage; the format library too
+# (the recipe names pack codecs; the decoder's results are Result values).
+file(GLOB LIMNER_FUZZ_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/format/src/*.cpp)
+add_library(limner_fuzz_format STATIC ${LIMNER_FUZZ_FORMAT_SOURCES})
+target_include_directories(limner_fuzz_format PUBLIC ${CMAKE_SOURCE_DIR}/format/include)
+target_compile_options(limner_fuzz_format PRIVATE ${LIMNER_FUZZ_FLAGS})
+target_link_libraries(limner_fuzz_format PRIVATE zstd::libzstd_shared PkgConfig::XXHASH)
+
+function(limner_baker_fuzzer name)
+  cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp ${F_SOURCES})
+  target_include_directories(${name} PRIVATE ${BAKER}/include ${BAKER}/src)
+  target_compile_options(${name} PRIVATE ${LIMNER_FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE ${LIMNER_FUZZ_FLAGS})
+  target_compile_definitions(${name} PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")
+  target_link_libraries(${name} PRIVATE limner_fuzz_format limner_warnings ${F_LIBS})
+endfunction()
+
+limner_baker_fuzzer(fuzz_recipe SOURCES ${BAKER}/src/pipeline/recipe.cpp LIBS nlohmann_json::nlohmann_json)
+file(GLOB LIMNER_FUZZ_IO_SOURCES CONFIGURE_DEPENDS ${BAKER}/src/io/*.cpp)
+limner_baker_fuzzer(fuzz_volume_readers SOURCES ${LIMNER_FUZZ_IO_SOURCES}
+                    LIBS limner_nifti limner_teem limner_oiio OpenVDB::openvdb ZLIB::ZLIB nlohmann_json::nlohmann_json)
+# Against the public decode_label_mask: whichever file implements it (mask_vdb.cpp today).
+limner_baker_fuzzer(fuzz_mask_decoder SOURCES ${BAKER}/src/pipeline/mask_vdb.cpp LIBS OpenVDB::openvdb TBB::tbb)
