@@ -19,3 +19,9 @@ add_test(NAME pipeline_cli_help COMMAND ${LIMNER_CLI_EXPECT} 0 "Bake a recipe (J
 add_test(NAME pipeline_cli_version COMMAND ${LIMNER_CLI_EXPECT} 0 "limner-bake ${PROJECT_VERSION}" $<TARGET_FILE:limner-bake> --version)
 add_test(NAME pipeline_cli_missing_recipe
          COMMAND ${LIMNER_CLI_EXPECT} 1 "no_such_recipe.json: no such recipe file" $<TARGET_FILE:limner-bake> bake no_such_recipe.json --out x.limner)
+# Bake a tiny recipe, render the pack through the runtime's C API (headless EGL on llvmpipe).
+if(LIMNER_BUILD_RUNTIME)
+  add_executable(test_bake_render test_bake_render.cpp)
+  target_link_libraries(test_bake_render PRIVATE limner_baker limner_runtime limner_warnings GTest::gtest_main)
+  gtest_discover_tests(test_bake_render PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1" DISCOVERY_TIMEOUT 60)
+endif()
