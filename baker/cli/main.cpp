@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : limner::kExitUsage;  // --help, --version: 0; CLI11's own codes are 100+
+    // --help and --version exit 0; every other parse error is a usage error (docs/pipeline.md).
+    const int code = app.exit(e);
+    return code == 0 ? 0 : limner::cli::kExitUsage;
   }
   return exit_code;
 }

@@ -7,8 +7,8 @@
 #include <cstring>
 #include <vector>
 
-#include "fuzz_reseal.h"
 #include "limner/pack.h"
+#include "reseal.h"  // tests/format
 
 namespace {
 
@@ -37,6 +37,6 @@ void exercise(const std::byte* data, size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   exercise(reinterpret_cast<const std::byte*>(data), size);
   std::vector<std::byte> copy(reinterpret_cast<const std::byte*>(data), reinterpret_cast<const std::byte*>(data) + size);
-  if (limner::fuzz::reseal(copy)) exercise(copy.data(), copy.size());
+  if (limner::test::reseal(copy, limner::test::Reseal::everything)) exercise(copy.data(), copy.size());
   return 0;
 }

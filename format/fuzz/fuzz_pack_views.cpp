@@ -1,14 +1,15 @@
-// libFuzzer target for the section views (pack_views.h): any bytes through open_memory, then
+// libFuzzer target for the section views (pack_views.h, pack_gpu.h): any bytes through open_memory, then
 // every read_x() and the validation-only checks, in the order the runtime and validate use them.
 // Whatever the input, a view must return an error value or a view whose accessors are safe to
-// use: no crash, no UB, no leak. Each input is tried as is and resealed (fuzz_reseal.h).
+// use: no crash, no UB, no leak. Each input is tried as is and resealed (tests/format/reseal.h).
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
 
-#include "fuzz_reseal.h"
+#include "reseal.h"  // tests/format
 #include "limner/pack.h"
+#include "limner/pack_gpu.h"
 #include "limner/pack_views.h"
 
 namespace {
@@ -50,11 +51,23 @@ void exercise(const std::byte* data, size_t size) {
   if (auto t = read_tiling(*reader, atlas ? &*atlas : nullptr, opts)) (void)touch(*t);
   if (auto tf = read_opacity(*reader, &objects, opts))
     if (tf->values().size() != size_t(tf->entries) * tf->gradient_bins * tf->tables) __builtin_trap();
-  if (volume)
+  if (volume) {
     if (auto b = read_boundary(*reader, *volume, objects, opts)) {
       if (b->texels().size() != volume->voxel_count()) __builtin_trap();
       (void)check_boundary_mixed_flags(*b);
     }
+    // The GPU-ready sections (pack_gpu.h), as the runtime reads them.
+    if (auto l = read_labels(*reader, volume->dims, objects.count()))
+      if (l->texels().size() != volume->voxel_count()) __builtin_trap();
+    if (auto g = read_gradients(*reader, volume->dims))
+      if (g->texels().size() != volume->voxel_count() * 4) __builtin_trap();
+    if (auto b = read_bricks(*reader, volume->dims, objects.count())) {
+      if (b->ranges.size() != b->count() || b->offsets.size() != b->count() + 1) __builtin_trap();
+      for (size_t i = 0; i < b->count(); ++i)
+        for (uint32_t k = b->offsets[i]; k < b->offsets[i + 1]; ++k)
+          if (b->objects.at(k) == 0) __builtin_trap();
+    }
+  }
   (void)reader->validate();
 }
 
@@ -63,6 +76,6 @@ void exercise(const std::byte* data, size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   exercise(reinterpret_cast<const std::byte*>(data), size);
   std::vector<std::byte> copy(reinterpret_cast<const std::byte*>(data), reinterpret_cast<const std::byte*>(data) + size);
-  if (limner::fuzz::reseal(copy)) exercise(copy.data(), copy.size());
+  if (limner::test::reseal(copy, limner::test::Reseal::everything)) exercise(copy.data(), copy.size());
   return 0;
 }

@@ -21,44 +21,12 @@
 
 namespace limner::detail {
 
-// One object's cube set as the atlas stores it: RGBA8, cube-major (cube i at i * C^3 * 4),
-// x fastest inside a cube. Carrying these bytes (not floats) makes reuse and cubes_from exact.
-struct CubeBlock {
-  int cube_size = 0;
-  int colours = 2;
-  std::vector<uint8_t> rgba;
-};
-
-Result<CubeBlock> cube_block_from_set(const CubeSet& set);
-// Set `set` of an atlas with dims {4S, 4S, M*L*S}.
-Result<CubeBlock> cube_block_from_atlas(std::span<const uint8_t> atlas, std::array<uint32_t, 3> dims, int slot,
-                                        int colours, int set, int cube_size, int gutter);
-// The pack atlas of all blocks (same colours), slot S >= max cube size + 2 gutter; each cube with
-// its gutter (gutter_source), the rest of the slot 0, as pack_atlas_rgba8 writes it.
-std::vector<uint8_t> assemble_atlas(std::span<const CubeBlock* const> blocks, int slot, int colours, int gutter,
-                                    std::array<uint32_t, 3>& dims);
-
 // The cube sets of the objects of an existing pack, by object name.
 struct PackedObject {
   pack::ObjectParams params{};
   CubeBlock cubes;
 };
 Result<std::map<std::string, PackedObject>> read_packed_objects(const std::string& path);
-
-// The BNDY section (smooth outlines, SPEC.md) from the object of each voxel; skipped (ok) when
-// there are more objects than its 8-bit object channel holds.
-Status add_boundary_field(PackWriter& writer, const std::array<int64_t, 3>& dims, const std::array<float, 3>& spacing,
-                          const std::vector<uint16_t>& object_of_voxel, size_t object_count, pack::Codec codec);
-
-// The scalar volume as the SVOL section stores it.
-struct EncodedVolume {
-  uint8_t element_type = pack::kElemF32;
-  std::vector<std::byte> bytes;
-  float min = 0, max = 0;
-};
-EncodedVolume encode_volume(const Volume& volume);
-
-std::string hex64(uint64_t v);
 
 // ---- bake stages (bake_stages.cpp) ----
 // The feature cells of one sample volume, built by the first object that searches it (objects
@@ -83,11 +51,9 @@ struct Inputs {
 
 struct ObjectWork {
   ObjectReport report;
-  pack::ObjectParams params{};
   CubeBlock cubes;
   int transfer_clusters = 0;  // example clusters (0 = no colour transfer)
   std::string sample_volume;
-  std::array<float, 256> opacity{};
 };
 
 std::string object_tag(const Recipe& r, size_t i);
@@ -97,8 +63,6 @@ Status load_inputs(const Recipe& recipe, Inputs& in);
 Status hash_inputs(const Recipe& recipe, Inputs& in);
 // Hash of what determines an object's cubes: its input files, cube settings, shared settings.
 uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inputs& in);
-std::array<float, 256> opacity_ramp(const ObjectSpec& o, std::span<const float> region_values, float vmin, float vmax,
-                                    float& p_lo, float& p_hi);
 // The example image as the bake uses it (cropped or masked, shrunk to at most max_pixels).
 Result<Image> load_example(const ExampleSpec& e, int max_pixels);
 // The region the sample is searched in, on the sample volume's grid (one byte per voxel).
@@ -127,5 +91,30 @@ struct ObjectBand {
 // object's voxels, >= spacing / 2 in magnitude, clamped to +-half_width.
 ObjectBand object_band(std::array<int64_t, 3> dims, std::span<const uint16_t> object_of_voxel, uint16_t id,
                        const VoxelBox& box, std::array<float, 3> spacing, float half_width);
+
+// ---- after the cubes: the shared tiling and the object table (bake_layout.cpp) ----
+// Every atlas slot keeps a 1-texel gutter of the tiling neighbours' texels (SPEC.md ATLS).
+inline constexpr int kAtlasGutter = 1;
+
+struct SharedTiling {
+  std::array<uint32_t, 3> dims{};  // cells covering the volume at the finest object's scale
+  float cell_voxels = 1;           // that scale: volume voxels per cell edge
+  uint64_t seed = 0;
+  int colours = 2;                 // the recipe's settings.colours, shared by every cube set
+  int slot = 1;                    // atlas slot edge: the largest cube plus its gutters
+  std::vector<uint8_t> cells;
+};
+Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, std::span<const ObjectWork> work);
+
+// The OBJS records and the OTFN tables (settings.opacity_entries entries per object).
+struct ObjectTables {
+  std::vector<pack::ObjectParams> records;
+  int entries = 0;
+  std::vector<float> opacity;  // entries x objects, entry fastest
+};
+// Also sets each object's report.region_voxels.
+ObjectTables make_object_tables(const Recipe& recipe, const Inputs& in, std::span<ObjectWork> work);
+std::vector<float> opacity_ramp(const ObjectSpec& o, std::span<const float> region_values, float vmin, float vmax,
+                                int entries, float& p_lo, float& p_hi);
 
 }  // namespace limner::detail
