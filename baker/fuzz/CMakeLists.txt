@@ -13,7 +13,7 @@ file(GLOB LIMNER_FUZZ_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/forma
 add_library(limner_fuzz_format STATIC ${LIMNER_FUZZ_FORMAT_SOURCES})
 target_include_directories(limner_fuzz_format PUBLIC ${CMAKE_SOURCE_DIR}/format/include)
 target_compile_options(limner_fuzz_format PRIVATE ${LIMNER_FUZZ_FLAGS})
-target_link_libraries(limner_fuzz_format PRIVATE zstd::libzstd_shared PkgConfig::XXHASH)
+target_link_libraries(limner_fuzz_format PRIVATE zstd::libzstd_shared PkgConfig::XXHASH Threads::Threads)
 
 function(limner_baker_fuzzer name)
   cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
@@ -29,5 +29,6 @@ limner_baker_fuzzer(fuzz_recipe SOURCES ${BAKER}/src/pipeline/recipe.cpp LIBS nl
 file(GLOB LIMNER_FUZZ_IO_SOURCES CONFIGURE_DEPENDS ${BAKER}/src/io/*.cpp)
 limner_baker_fuzzer(fuzz_volume_readers SOURCES ${LIMNER_FUZZ_IO_SOURCES}
                     LIBS limner_nifti limner_teem limner_oiio OpenVDB::openvdb ZLIB::ZLIB nlohmann_json::nlohmann_json)
-# Against the public decode_label_mask: whichever file implements it (mask_vdb.cpp today).
-limner_baker_fuzzer(fuzz_mask_decoder SOURCES ${BAKER}/src/pipeline/mask_vdb.cpp LIBS OpenVDB::openvdb TBB::tbb)
+# The MASK codec (encode_object_masks / decode_object_masks), structure-aware: see the target.
+limner_baker_fuzzer(fuzz_mask_decoder SOURCES ${BAKER}/src/pipeline/mask_vdb.cpp ${BAKER}/src/pipeline/mask_distance.cpp
+                    LIBS OpenVDB::openvdb TBB::tbb)
