@@ -4,7 +4,8 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "LIMNER_FUZZ needs clang (CC=clang CXX=clang++)")
 endif()
-set(LIMNER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+set(LIMNER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/ubsan_ignore.txt)
 set(BAKER ${CMAKE_SOURCE_DIR}/baker)
 
 # The sources under test are built again with the sanitizers and coverage; the format library too

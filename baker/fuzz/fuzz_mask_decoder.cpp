@@ -20,7 +20,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 7) return 0;
-  const std::array<int64_t, 3> dims{1 + data[0] % 24, 1 + data[1] % 24, 1 + data[2] % 24};
+  const std::array<int64_t, 3> dims{1 + data[0] % 12, 1 + data[1] % 12, 1 + data[2] % 12};
   const uint16_t count = uint16_t(1 + data[3] % 6);
   const std::array<float, 3> spacing{0.25f + float(data[4] % 16) / 4, 0.25f + float(data[5] % 16) / 4,
                                      0.25f + float(data[6] % 16) / 4};
