@@ -8,6 +8,7 @@
 
 #include "limner/pack_gpu.h"
 #include "limner/pipeline.h"
+#include "limner/temp_file.h"
 
 namespace limner {
 namespace {
@@ -114,15 +115,10 @@ Result<UpgradeReport> upgrade_pack(const std::string& in, const std::string& out
   if (!old) return Error{old.error().code, in + ": " + old.error().message};
   auto bytes = upgrade_pack_memory(*old, pack::kCodecZstd);
   if (!bytes) return Error{bytes.error().code, in + ": " + bytes.error().message};
+  const std::string_view text(reinterpret_cast<const char*>(bytes->data()), bytes->size());
+  if (auto st = write_file_atomically(out, text); !st) return Error{st.error().code, out + ": " + st.error().message};
   auto reread = PackReader::open_memory(*bytes);
   if (!reread) return reread.error();
-  PackWriter writer;  // the validated sections again, byte for byte, written atomically
-  for (const auto& e : reread->sections()) {
-    auto stored = reread->stored_view(e);
-    if (!stored) return stored.error();
-    if (auto st = writer.add_stored(e, *stored); !st) return st.error();
-  }
-  if (auto st = writer.write_file(out); !st) return Error{st.error().code, out + ": " + st.error().message};
   UpgradeReport r;
   r.old_bytes = old->header().file_size;
   r.new_bytes = bytes->size();
