@@ -54,7 +54,7 @@ class PackAssembler {
   // A rank-3 shape over the volume's grid.
   SectionShape volume_shape(uint8_t element_type, uint8_t channels = 1) const;
 
-  const PackParts& parts_;
+  const PackParts parts_;  // by value: a few references, and callers pass a temporary
   BakeReport& report_;
   StageDone stage_done_;
   PackWriter writer_;
