@@ -91,11 +91,13 @@ Result<BrickGrid> read_bricks(const PackReader& reader, const std::array<uint32_
 std::vector<std::byte> encode_bricks(const BrickGrid& g) {
   std::vector<std::byte> out(pack::brick_payload_size(g.count(), g.objects.size()));
   std::byte* p = out.data();
-  std::memcpy(p, g.ranges.data(), g.ranges.size() * sizeof(pack::BrickRange));
-  p += g.count() * sizeof(pack::BrickRange);
-  std::memcpy(p, g.offsets.data(), g.offsets.size() * sizeof(uint32_t));
-  p += (g.count() + 1) * sizeof(uint32_t);
-  std::memcpy(p, g.objects.data(), g.objects.size());
+  auto copy = [&p](const void* from, size_t bytes, size_t advance) {  // memcpy must not see an empty vector's null
+    if (bytes != 0) std::memcpy(p, from, bytes);
+    p += advance;
+  };
+  copy(g.ranges.data(), g.ranges.size() * sizeof(pack::BrickRange), g.count() * sizeof(pack::BrickRange));
+  copy(g.offsets.data(), g.offsets.size() * sizeof(uint32_t), (g.count() + 1) * sizeof(uint32_t));
+  copy(g.objects.data(), g.objects.size(), g.objects.size());
   return out;
 }
 
@@ -110,7 +112,7 @@ Result<BrickGrid> decode_bricks(std::span<const std::byte> payload, const std::a
                                         std::to_string(pack::brick_payload_size(count, entries)));
   const uint64_t offsets_at = count * sizeof(pack::BrickRange), objects_at = offsets_at + (count + 1) * sizeof(uint32_t);
   g.ranges.resize(count);
-  std::memcpy(g.ranges.data(), payload.data(), offsets_at);
+  if (offsets_at != 0) std::memcpy(g.ranges.data(), payload.data(), offsets_at);
   g.offsets.resize(count + 1);
   std::memcpy(g.offsets.data(), payload.data() + offsets_at, (count + 1) * sizeof(uint32_t));
   g.objects.assign(reinterpret_cast<const uint8_t*>(payload.data() + objects_at),
