@@ -67,7 +67,8 @@ TEST(ObjectTable, ANewerMinorsLongerRecordsAreReadByTheirFirst160Bytes) {
 }
 
 TEST(ObjectTable, MoreObjectsThanAPackHoldsAreRefusedNamingTheLimit) {
-  auto ok = PackReader::open_memory(objects_pack(pack::kMaxObjects, 160));
+  const auto fits = objects_pack(pack::kMaxObjects, 160);  // kept alive: the reader views these bytes
+  auto ok = PackReader::open_memory(fits);
   ASSERT_TRUE(ok.ok());
   EXPECT_TRUE(read_objects(*ok).ok());
   const auto b = objects_pack(pack::kMaxObjects + 1, 160);
