@@ -87,6 +87,7 @@ if(LIMNER_BUILD_BENCH)
 endif()
 
 add_subdirectory(format)
+add_subdirectory(view_section)
 if(LIMNER_FUZZ)
   add_subdirectory(format/fuzz)
 endif()

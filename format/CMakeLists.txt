@@ -2,7 +2,8 @@
 #   limner_format_read: reading, the section views and validation (what a player links);
 #   limner_format:      the writers (PackWriter, PackStreamWriter, TempFile), on top of it.
 set(LIMNER_FORMAT_WRITE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_writer.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_write_common.cpp
-                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/temp_file.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_gpu_write.cpp)
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/temp_file.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_gpu_write.cpp
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_rewrite.cpp)
 file(GLOB LIMNER_FORMAT_READ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM LIMNER_FORMAT_READ_SOURCES ${LIMNER_FORMAT_WRITE_SOURCES})
 

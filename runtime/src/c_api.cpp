@@ -1,6 +1,7 @@
 // The C API over PackReader and Renderer. Every entry point catches everything: no exception
 // crosses into C.
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <new>
@@ -349,6 +350,73 @@ limner_status limner_set_cutaway_ellipsoid(limner_renderer* r, const float cente
   R.view.ellipsoid_radii = glm::make_vec3(radii);
   R.view.ellipsoid_falloff = falloff;
   R.view.ellipsoid_enabled = true;
+  return LIMNER_OK;
+}
+
+limner_status limner_get_mode(const limner_renderer* r, limner_mode* out) {
+  LIMNER_RENDERER(r);
+  LIMNER_NEED(out, "limner_get_mode: NULL argument");
+  *out = R.view.mode;
+  return LIMNER_OK;
+}
+
+limner_status limner_get_slice_view(const limner_renderer* r, float* pan_x, float* pan_y, float* zoom, float* rotation) {
+  LIMNER_RENDERER(r);
+  LIMNER_NEED(pan_x && pan_y && zoom && rotation, "limner_get_slice_view: NULL argument");
+  *pan_x = R.view.pan_x, *pan_y = R.view.pan_y, *zoom = R.view.zoom, *rotation = R.view.rotation_degrees;
+  return LIMNER_OK;
+}
+
+limner_status limner_get_sample_distance(const limner_renderer* r, float* out) {
+  LIMNER_RENDERER(r);
+  LIMNER_NEED(out, "limner_get_sample_distance: NULL argument");
+  *out = R.view.sample_distance;
+  return LIMNER_OK;
+}
+
+limner_status limner_get_light(const limner_renderer* r, float direction[3], int* view_relative) {
+  LIMNER_RENDERER(r);
+  LIMNER_NEED(direction && view_relative, "limner_get_light: NULL argument");
+  for (int i = 0; i < 3; ++i) direction[i] = R.view.light[i];
+  *view_relative = R.view.light_view_relative ? 1 : 0;
+  return LIMNER_OK;
+}
+
+limner_status limner_get_background(const limner_renderer* r, float rgba[4]) {
+  LIMNER_RENDERER(r);
+  LIMNER_NEED(rgba, "limner_get_background: NULL argument");
+  for (int i = 0; i < 4; ++i) rgba[i] = R.view.background[size_t(i)];
+  return LIMNER_OK;
+}
+
+limner_status limner_get_clip_plane(const limner_renderer* r, int slot, float point[3], float normal[3], int* enabled) {
+  LIMNER_RENDERER(r);
+  LIMNER_NEED(point && normal && enabled, "limner_get_clip_plane: NULL argument");
+  LIMNER_NEED(slot >= 0 && slot < LIMNER_MAX_CLIP_PLANES, "limner_get_clip_plane: slot must be 0..3");
+  const auto& c = R.view.clips[size_t(slot)];
+  for (int i = 0; i < 3; ++i) point[i] = c.point[i], normal[i] = c.normal[i];
+  *enabled = c.enabled ? 1 : 0;
+  return LIMNER_OK;
+}
+
+limner_status limner_get_cutaway_ellipsoid(const limner_renderer* r, float center[3], float radii[3], float* falloff,
+                                           int* enabled) {
+  LIMNER_RENDERER(r);
+  LIMNER_NEED(center && radii && falloff && enabled, "limner_get_cutaway_ellipsoid: NULL argument");
+  for (int i = 0; i < 3; ++i) center[i] = R.view.ellipsoid_center[i], radii[i] = R.view.ellipsoid_radii[i];
+  *falloff = R.view.ellipsoid_falloff;
+  *enabled = R.view.ellipsoid_enabled ? 1 : 0;
+  return LIMNER_OK;
+}
+
+limner_status limner_get_opacity_table(const limner_renderer* r, uint32_t table, float* out, size_t count) {
+  LIMNER_RENDERER(r);
+  uint32_t entries = 0, bins = 0, tables = 0;
+  R.opacity_shape(entries, bins, tables);
+  if (table >= tables) return fail(LIMNER_ERROR_NOT_FOUND, "opacity table " + std::to_string(table) + " does not exist");
+  const auto values = R.opacity_table(table);
+  LIMNER_NEED(out && count == values.size(), "limner_get_opacity_table: count must equal the table size");
+  std::copy(values.begin(), values.end(), out);
   return LIMNER_OK;
 }
 

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "gl.h"
@@ -52,6 +53,10 @@ class Renderer {
 
   Status set_opacity_table(uint32_t table, const float* values, size_t count);
   void opacity_shape(uint32_t& entries, uint32_t& bins, uint32_t& tables) const;
+  std::span<const float> opacity_table(uint32_t table) const {  // table < tables
+    const size_t n = size_t(scene_.tf_entries) * scene_.tf_gradient_bins;
+    return {scene_.tf.data() + n * table, n};
+  }
   Status render(int width, int height);
   limner_memory_report memory() const { return memory_; }
 

@@ -11,6 +11,7 @@
 #include "limner/exit_codes.h"
 #include "limner/pack.h"
 #include "limner/pack_views.h"
+#include "limner/view_section.h"
 #include "play_common.h"
 
 namespace limner::play {
@@ -131,6 +132,15 @@ Result<json> describe(const PackReader& reader) {
       out["tiling"] = {{"error", tiling.error().message}};
     }
   }
+  if (reader.find(pack::kKindViews)) {
+    if (auto set = views::read_views(reader)) {
+      json names = json::array();
+      for (const auto& v : set->views) names.push_back(json{{"name", v.name}, {"mode", v.slice ? "slice" : "volume"}});
+      out["views"] = names;
+    } else {
+      out["views_error"] = set.error().message;
+    }
+  }
   json cubes = json::array();
   for (uint32_t i = 0; i < pack::cube_count(colours); ++i) cubes.push_back(cube_json(i, colours));
   out["cube_faces"] = {{"colours", colours}, {"cubes", cubes}};
@@ -233,6 +243,12 @@ void print_human(const json& d) {
                   c["+x"].dump().c_str(), c["-y"].dump().c_str(), c["+y"].dump().c_str(), c["-z"].dump().c_str(),
                   c["+z"].dump().c_str());
   }
+  if (d.contains("views")) {
+    std::printf("\nviews (render --view NAME):\n");
+    for (const auto& v : d["views"])
+      std::printf("  %-32s %s\n", v["name"].get<std::string>().c_str(), v["mode"].get<std::string>().c_str());
+  }
+  if (d.contains("views_error")) std::printf("\nviews: %s\n", d["views_error"].get<std::string>().c_str());
   if (d.contains("meta")) std::printf("\nmeta:\n%s\n", dump(d["meta"]).c_str());
   if (d.contains("meta_error")) std::printf("\nmeta: %s\n", d["meta_error"].get<std::string>().c_str());
 }
@@ -289,6 +305,13 @@ void register_info(CLI::App& app, int& exit_code) {
   validate->callback([val_opts, &exit_code] {
     auto reader = PackReader::open(val_opts->path);
     Status status = reader ? reader->validate() : Status(reader.error());
+    if (status) {  // the VIEW schema: format/ does not parse JSON, the tool does (SPEC.md "VIEW")
+      auto set = views::read_views(*reader);
+      if (!set && set.error().code == Errc::unsupported_version)  // a newer schema: not ours to judge
+        std::fprintf(stderr, "limner-play: validate: warning: %s\n", set.error().message.c_str());
+      else if (!set)
+        status = make_error(Errc::corrupt, set.error().message);
+    }
     if (!status) {
       Error e = status.error();
       if (reader) e.message = val_opts->path + ": " + e.message;

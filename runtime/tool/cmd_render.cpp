@@ -56,7 +56,10 @@ int run(const RenderArgs& a) {
     code = fail_with(st, "cannot load pack");
   } else {
     float yaw = 0, pitch = 0, distance = 1;
-    if (!apply_scene_options(a.scene, pack, renderer, yaw, pitch, distance)) code = kExitUsage;
+    if (!apply_scene_options(a.scene, a.pack, pack, renderer, yaw, pitch, distance)) code = kExitUsage;
+    limner_mode mode = LIMNER_MODE_VOLUME;
+    limner_get_mode(renderer, &mode);
+    const char* mode_name = mode == LIMNER_MODE_SLICE ? "slice" : "volume";
     const int frames = a.turntable > 0 ? a.turntable : 1;
     std::vector<uint8_t> pixels(size_t(width) * size_t(height) * 4);
     for (int f = 0; f < frames && code == 0; ++f) {
@@ -68,7 +71,7 @@ int run(const RenderArgs& a) {
       else if (limner_status st3 = limner_write_png(path.c_str(), width, height, pixels.data()); st3 != LIMNER_OK)
         code = fail_with(st3, "cannot write image");
       else if (!a.quiet)
-        std::printf("wrote %s (%dx%d, %s)\n", path.c_str(), width, height, a.scene.mode.c_str());
+        std::printf("wrote %s (%dx%d, %s)\n", path.c_str(), width, height, mode_name);
     }
     if (code == 0 && !a.quiet) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,7 +1,9 @@
 // limner-play view: a GLFW window on the runtime's C API. Mouse: left drag orbits (volume) or
 // pans (slice), right drag / wheel zooms, middle drag pans. A Dear ImGui panel switches modes,
 // moves and tilts the plane, toggles objects and edits their parameters and opacity ramps live.
-// Keys: S slice, V volume, X/Y/Z plane axis, PgUp/PgDn move the plane, 1-9 toggle objects, Esc quit.
+// Keys: S slice, V volume, X/Y/Z plane axis, PgUp/PgDn move the plane, 1-9 toggle objects, ] and [
+// step to the pack's next and previous named view, Esc quit. The panel saves a view or the look
+// into the pack (view_state.h); --script drives the same actions for tests.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -19,11 +21,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "limner/exit_codes.h"
 #include "play_common.h"
+#include "view_state.h"
 
 namespace limner::play {
 namespace {
@@ -33,6 +39,7 @@ struct ViewArgs {
   std::string size = "1024x768";
   int exit_after = 0;        // frames; 0 = run until closed (for tests under Xvfb)
   std::string screenshot;    // PNG of the last frame before exiting
+  std::string script;        // one action a frame, then close (tests; see run_script_line)
   SceneOptions scene;
 };
 
@@ -61,6 +68,14 @@ struct App {
   bool dirty = true;
   double last_x = 0, last_y = 0;
   limner_volume_info info{};
+  // Named views and saving (view_state.h).
+  std::string pack_path;
+  std::optional<SavablePack> savable;  // the pack as opened: its views and fingerprint
+  std::vector<limner_object_params> defaults;  // the pack's object parameters
+  int current_view = -1;
+  char save_name[64] = "";
+  std::string message;  // the last save's outcome, shown in the panel
+  int failed_exit = 0;  // exit code of the last failed action (scripts)
 };
 
 float extent(const App& a, int i) { return float(a.info.dims[i]) * a.info.spacing[i]; }
@@ -128,6 +143,91 @@ void toggle_object(App& a, uint32_t i) {
   a.dirty = true;
 }
 
+// The panel's controls from the renderer's state (after a view was applied).
+void sync_from_renderer(App& a) {
+  limner_mode mode = LIMNER_MODE_VOLUME;
+  limner_get_mode(a.r, &mode);
+  a.mode = mode;
+  limner_camera cam{};
+  limner_get_camera(a.r, &cam);
+  orbit_of_camera(a.pack, cam, a.yaw, a.pitch, a.distance);
+  a.pan[0] = a.pan[1] = 0;
+  float p[3], n[3];
+  limner_get_plane(a.r, p, n);
+  a.axis = int(std::max_element(n, n + 3, [](float x, float y) { return std::fabs(x) < std::fabs(y); }) - n);
+  a.plane_pos = std::clamp(p[a.axis] / std::max(extent(a, a.axis), 1e-6f), 0.0f, 1.0f);
+  const float na = std::fabs(n[a.axis]) > 1e-6f ? n[a.axis] : 1.0f;
+  a.tilt[0] = std::atan(n[(a.axis + 1) % 3] / na) * 180.0f / 3.14159265f;
+  a.tilt[1] = std::atan(n[(a.axis + 2) % 3] / na) * 180.0f / 3.14159265f;
+  limner_get_slice_view(a.r, &a.slice_pan[0], &a.slice_pan[1], &a.slice_zoom, &a.slice_rotation);
+  limner_get_sample_distance(a.r, &a.sample_distance);
+  int view_relative = 1, enabled = 0;
+  limner_get_light(a.r, a.light, &view_relative);
+  limner_get_clip_plane(a.r, 0, p, n, &enabled);
+  a.clip = enabled != 0;
+  if (a.clip) {
+    a.clip_axis = int(std::max_element(n, n + 3, [](float x, float y) { return std::fabs(x) < std::fabs(y); }) - n);
+    a.clip_pos = p[a.clip_axis] / std::max(extent(a, a.clip_axis), 1e-6f);
+    a.clip_flip = n[a.clip_axis] < 0;
+  }
+  float c[3], radii[3];
+  limner_get_cutaway_ellipsoid(a.r, c, radii, &a.ell_falloff, &enabled);
+  a.ellipsoid = enabled != 0;
+  for (int i = 0; a.ellipsoid && i < 3; ++i)
+    a.ell_center[i] = c[i] / std::max(extent(a, i), 1e-6f), a.ell_radii[i] = radii[i] / std::max(extent(a, i), 1e-6f);
+}
+
+bool show_view(App& a, int index) {
+  const auto& list = a.savable->views.views;
+  if (index < 0 || size_t(index) >= list.size()) return false;
+  if (!apply_view(list[size_t(index)], a.pack, a.r, a.defaults)) return false;
+  a.current_view = index;
+  sync_from_renderer(a);
+  a.message = "view '" + list[size_t(index)].name + "'";
+  a.dirty = true;
+  return true;
+}
+
+void step_view(App& a, int delta) {
+  const int n = int(a.savable->views.views.size());
+  if (n == 0) return;
+  show_view(a, ((a.current_view < 0 ? (delta > 0 ? -1 : 0) : a.current_view) + delta + n) % n);
+}
+
+// After a save the pack on disk is the new one: reopen it, so the next save compares against it.
+void reopen(App& a) {
+  auto again = open_savable(a.pack_path);
+  if (again) a.savable = std::move(*again);
+}
+
+void report(App& a, const std::string& text, int exit) {
+  a.message = text;
+  a.failed_exit = exit;
+  std::fprintf(exit ? stderr : stdout, "limner-play: view: %s\n", text.c_str());
+}
+
+void save_view_named(App& a, const std::string& name) {
+  views::ViewSet set = a.savable->views;
+  if (std::string why = views::check_new_name(set, name); !why.empty()) return report(a, why, kExitUsage);
+  set.views.push_back(capture_view(a.pack, a.r, a.defaults, name));
+  if (Status s = save_views(*a.savable, set); !s) return report(a, s.error().message, exit_code(s.error().code));
+  reopen(a);
+  a.current_view = int(set.views.size()) - 1;
+  report(a, "saved view '" + name + "' into " + a.pack_path, 0);
+}
+
+void save_the_look(App& a) {
+  if (Status s = save_look(*a.savable, a.r); !s) return report(a, s.error().message, exit_code(s.error().code));
+  reopen(a);
+  // What the saved OBJS now holds is the baseline of later views (cutaway is not in OBJS).
+  for (uint32_t i = 0; i < a.defaults.size(); ++i) {
+    const int cutaway = a.defaults[i].cutaway;
+    limner_get_object_params(a.r, i, &a.defaults[i]);
+    a.defaults[i].cutaway = cutaway;
+  }
+  report(a, "saved the look (OBJS, OTFN) into " + a.pack_path, 0);
+}
+
 App* app_of(GLFWwindow* w) { return static_cast<App*>(glfwGetWindowUserPointer(w)); }
 
 bool ui_wants_mouse() {
@@ -161,6 +261,8 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
     a.plane_pos = std::clamp(a.plane_pos + (key == GLFW_KEY_PAGE_UP ? 0.01f : -0.01f), 0.0f, 1.0f);
     apply_plane(a);
   } else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9) toggle_object(a, uint32_t(key - GLFW_KEY_1));
+  else if (key == GLFW_KEY_RIGHT_BRACKET) step_view(a, +1);
+  else if (key == GLFW_KEY_LEFT_BRACKET) step_view(a, -1);
   else return;
   a.dirty = true;
 }
@@ -268,11 +370,70 @@ void panel(App& a) {
       ImGui::PopID();
     }
   }
+  if (ImGui::CollapsingHeader("views", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const auto& list = a.savable->views.views;
+    for (size_t i = 0; i < list.size(); ++i)
+      if (ImGui::Selectable(list[i].name.c_str(), a.current_view == int(i))) show_view(a, int(i));
+    if (list.empty()) ImGui::TextDisabled("no views yet ([ and ] step through them)");
+    ImGui::InputText("name", a.save_name, sizeof a.save_name);
+    if (ImGui::Button("Save view...")) save_view_named(a, a.save_name);
+    ImGui::SameLine();
+    if (ImGui::Button("Save look")) save_the_look(a);
+    if (!a.message.empty()) ImGui::TextWrapped("%s", a.message.c_str());
+  }
   ImGui::Text("%.1f ms per UI frame", 1000.0f / std::max(ImGui::GetIO().Framerate, 1.0f));
   ImGui::End();
   if (changed) a.dirty = true;
 }
 #endif
+
+// One line of a --script: save-view NAME | save-look | next-view | previous-view | view NAME |
+// hide NAME | show NAME | opacity NAME VALUE | orbit YAW PITCH DISTANCE. False on a bad line.
+bool run_script_line(App& a, const std::string& line) {
+  std::istringstream in(line);
+  std::string verb, rest;
+  in >> verb;
+  std::getline(in >> std::ws, rest);
+  auto object = [&](const std::string& name) {
+    const int32_t i = limner_pack_find_object(a.pack, name.c_str());
+    if (i < 0) std::fprintf(stderr, "limner-play: view: --script: no object named '%s'\n", name.c_str());
+    return i;
+  };
+  if (verb.empty() || verb[0] == '#') return true;
+  if (verb == "save-view") save_view_named(a, rest);
+  else if (verb == "save-look") save_the_look(a);
+  else if (verb == "next-view") step_view(a, +1);
+  else if (verb == "previous-view") step_view(a, -1);
+  else if (verb == "view") {
+    const auto& list = a.savable->views.views;
+    const auto it = std::find_if(list.begin(), list.end(), [&](const auto& v) { return v.name == rest; });
+    if (it == list.end() || !show_view(a, int(it - list.begin()))) return false;
+  } else if (verb == "hide" || verb == "show") {
+    const int32_t i = object(rest);
+    limner_object_params p{};
+    if (i < 0 || limner_get_object_params(a.r, uint32_t(i), &p) != LIMNER_OK) return false;
+    p.visible = verb == "show";
+    limner_set_object_params(a.r, uint32_t(i), &p);
+  } else if (verb == "opacity") {
+    const size_t space = rest.rfind(' ');
+    std::vector<float> v;
+    if (space == std::string::npos || !parse_floats(rest.substr(space + 1), v, 1, 1)) return false;
+    const int32_t i = object(rest.substr(0, space));
+    limner_object_params p{};
+    if (i < 0 || limner_get_object_params(a.r, uint32_t(i), &p) != LIMNER_OK) return false;
+    p.opacity = v[0];
+    if (limner_set_object_params(a.r, uint32_t(i), &p) != LIMNER_OK) return false;
+  } else if (verb == "orbit") {
+    std::istringstream nums(rest);
+    if (!(nums >> a.yaw >> a.pitch >> a.distance)) return false;
+    a.pan[0] = a.pan[1] = 0;
+    apply_camera(a);
+  } else {
+    return false;
+  }
+  a.dirty = true;
+  return true;
+}
 
 int run(const ViewArgs& args) {
   int width = 1024, height = 768;
@@ -280,7 +441,23 @@ int run(const ViewArgs& args) {
     std::fprintf(stderr, "limner-play: view: --size needs WxH\n");
     return kExitUsage;
   }
+  std::vector<std::string> script;
+  if (!args.script.empty()) {
+    std::ifstream in(args.script);
+    if (!in) {
+      std::fprintf(stderr, "limner-play: view: cannot read --script %s\n", args.script.c_str());
+      return kExitUnreadable;
+    }
+    for (std::string line; std::getline(in, line);) script.push_back(line);
+  }
   App a;
+  a.pack_path = args.pack;
+  if (auto savable = open_savable(args.pack); !savable) {  // first: the fingerprint a save compares against
+    std::fprintf(stderr, "limner-play: view: %s\n", savable.error().message.c_str());
+    return exit_code(savable.error().code);
+  } else {
+    a.savable = std::move(*savable);
+  }
   if (limner_status st = limner_pack_open(args.pack.c_str(), &a.pack); st != LIMNER_OK) {
     std::fprintf(stderr, "limner-play: view: cannot open pack: %s\n", limner_last_error());
     return exit_code(Errc(int(st)));
@@ -308,16 +485,26 @@ int run(const ViewArgs& args) {
   if (limner_status st = limner_renderer_create(a.pack, nullptr, &a.r); st != LIMNER_OK) {
     std::fprintf(stderr, "limner-play: view: cannot load pack: %s\n", limner_last_error());
     code = exit_code(Errc(int(st)));
-  } else if (!apply_scene_options(args.scene, a.pack, a.r, a.yaw, a.pitch, a.distance)) {
-    code = kExitUsage;
+  } else {
+    a.defaults = object_defaults(a.r);
+    if (!apply_scene_options(args.scene, args.pack, a.pack, a.r, a.yaw, a.pitch, a.distance)) code = kExitUsage;
   }
   if (code == 0) {
-    a.mode = args.scene.mode == "slice" ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME;
-    a.sample_distance = args.scene.sample_distance;
+    limner_mode mode = LIMNER_MODE_VOLUME;
+    limner_get_mode(a.r, &mode);
+    a.mode = mode;
+    limner_get_sample_distance(a.r, &a.sample_distance);
     uint32_t n = 0, g = 0, t = 0;
     limner_get_opacity_table_shape(a.r, &n, &g, &t);
     a.ramps.resize(t);
-    if (args.scene.plane.empty()) apply_plane(a);
+    if (!args.scene.view.empty()) {
+      sync_from_renderer(a);
+      const auto& list = a.savable->views.views;
+      for (size_t i = 0; i < list.size(); ++i)
+        if (list[i].name == args.scene.view) a.current_view = int(i);
+    } else if (args.scene.plane.empty()) {
+      apply_plane(a);
+    }
     glfwSetWindowUserPointer(window, &a);
     glfwSetScrollCallback(window, on_scroll);
     glfwSetKeyCallback(window, on_key);
@@ -335,8 +522,18 @@ int run(const ViewArgs& args) {
     glGenRenderbuffers(1, &colour);
     int fbw = 0, fbh = 0;
     std::vector<uint8_t> pixels;
+    size_t script_line = 0;
     for (int frame = 0; !glfwWindowShouldClose(window); ++frame) {
-      if (args.exit_after > 0) glfwPollEvents();
+      if (frame > 0 && script_line < script.size()) {  // one action a frame, each drawn before the next
+        if (!run_script_line(a, script[script_line])) {
+          std::fprintf(stderr, "limner-play: view: --script line %zu: cannot do '%s'\n", script_line + 1,
+                       script[script_line].c_str());
+          code = kExitUsage;
+          break;
+        }
+        ++script_line;
+      }
+      if (args.exit_after > 0 || !script.empty()) glfwPollEvents();
       else glfwWaitEventsTimeout(0.05);
       handle_drag(window, a);
       int w, h;
@@ -373,7 +570,8 @@ int run(const ViewArgs& args) {
 #ifdef LIMNER_HAVE_IMGUI
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 #endif
-      const bool last = args.exit_after > 0 && frame + 1 >= args.exit_after;
+      const bool script_done = !script.empty() && script_line >= script.size() && args.exit_after <= 0;
+      const bool last = (args.exit_after > 0 && frame + 1 >= args.exit_after) || script_done;
       if (last && !args.screenshot.empty()) {
         pixels.assign(size_t(w) * h * 4, 0);
         std::vector<uint8_t> flipped(pixels.size());
@@ -400,6 +598,7 @@ int run(const ViewArgs& args) {
   glfwDestroyWindow(window);
   glfwTerminate();
   limner_pack_close(a.pack);
+  if (code == 0 && a.failed_exit != 0) code = a.failed_exit;  // a scripted save that failed
   return code;
 }
 
@@ -411,7 +610,10 @@ void register_view(CLI::App& app, int& exit_code) {
   cmd->add_option("pack", args->pack, "illustration pack (.limner)")->required();
   cmd->add_option("--size", args->size, "window WxH (default 1024x768)");
   cmd->add_option("--exit-after", args->exit_after, "close after N frames (tests)");
-  cmd->add_option("--screenshot", args->screenshot, "with --exit-after: write the last frame as PNG");
+  cmd->add_option("--screenshot", args->screenshot, "with --exit-after or --script: write the last frame as PNG");
+  cmd->add_option("--script", args->script,
+                  "FILE of actions, one a frame, then close (tests): save-view NAME, save-look, next-view, "
+                  "previous-view, view NAME, hide NAME, show NAME, opacity NAME VALUE, orbit YAW PITCH DISTANCE");
   add_scene_options(*cmd, args->scene);
   cmd->callback([args, &exit_code] { exit_code = run(*args); });
 }

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   limner::play::register_info(app, exit_code);
   limner::play::register_render(app, exit_code);
   limner::play::register_view(app, exit_code);
+  limner::play::register_views(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,16 +14,18 @@ void register_render(CLI::App& app, int& exit_code);  // render         (cmd_ren
 void register_view(CLI::App& app, int& exit_code);    // view           (cmd_view.cpp)
 
 // View options shared by render and view: parsed strings, applied to a renderer.
+// Unset options (empty, 0) take the defaults, or with --view the view's values.
 struct SceneOptions {
-  std::string mode = "volume";
+  std::string view;                   // a named view of the pack (VIEW section) to start from
+  std::string mode;                   // "slice" or "volume" (default volume)
   std::string camera;                 // "YAW,PITCH[,DISTANCE]"
   std::string eye, target, up;        // "X,Y,Z" world mm (overrides --camera)
-  float fov = 30;
+  float fov = 0;                      // 0: 30 degrees
   std::string plane;                  // "z=0.5" or "PX,PY,PZ,NX,NY,NZ"
   std::vector<std::string> cuts;      // "x>0.5", "plane:PX,PY,PZ,NX,NY,NZ", "ellipsoid:CX,CY,CZ,RX,RY,RZ[,FALLOFF]"
   std::vector<std::string> hide;      // object names
   std::vector<std::string> opacity;   // "NAME=VALUE"
-  float sample_distance = 0.5f;
+  float sample_distance = 0;          // 0: 0.5 voxel
   std::string background;             // "R,G,B[,A]" 0..1
   std::string light;                  // "X,Y,Z" view relative
   std::string slice_view;             // "PAN_X,PAN_Y,ZOOM" (mm, mm, x)
@@ -33,9 +35,13 @@ struct SceneOptions {
 limner_renderer_options renderer_options(const SceneOptions& o);
 void add_scene_options(CLI::App& cmd, SceneOptions& o);
 
-// Applies everything; false with a message (already printed) on a bad value.
-bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_renderer* renderer, float& yaw, float& pitch,
-                         float& distance);
+// Applies --view NAME (read from the pack at `pack_path`), then every other option given; false
+// with a message (already printed) on a bad value or an unknown view.
+bool apply_scene_options(const SceneOptions& o, const std::string& pack_path, limner_pack* pack,
+                         limner_renderer* renderer, float& yaw, float& pitch, float& distance);
+
+// The tool's subcommands for named views (cmd_views.cpp).
+void register_views(CLI::App& app, int& exit_code);
 
 // Parses "a,b,c" into exactly n (or at least min_n) floats.
 bool parse_floats(const std::string& text, std::vector<float>& out, size_t min_n, size_t max_n);

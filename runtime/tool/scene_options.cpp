@@ -4,7 +4,9 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "limner/view_section.h"
 #include "play_common.h"
+#include "view_state.h"
 
 namespace limner::play {
 
@@ -22,19 +24,20 @@ bool parse_floats(const std::string& text, std::vector<float>& out, size_t min_n
 }
 
 void add_scene_options(CLI::App& cmd, SceneOptions& o) {
-  cmd.add_option("--mode", o.mode, "slice or volume")->check(CLI::IsMember({"slice", "volume"}));
+  cmd.add_option("--view", o.view, "start from the pack's view of this name (limner-play views PACK list); other options override it");
+  cmd.add_option("--mode", o.mode, "slice or volume (default volume)")->check(CLI::IsMember({"slice", "volume"}));
   cmd.add_option("--camera", o.camera, "orbit YAW,PITCH[,DISTANCE] in degrees (default 60,25,1: three-quarter view; yaw 0 looks from +x, 90 from +y)");
   cmd.add_option("--eye", o.eye, "camera position X,Y,Z in mm (overrides --camera)");
   cmd.add_option("--target", o.target, "camera target X,Y,Z in mm (default: volume centre)");
   cmd.add_option("--up", o.up, "camera up X,Y,Z (default 0,0,1)");
-  cmd.add_option("--fov", o.fov, "vertical field of view in degrees");
+  cmd.add_option("--fov", o.fov, "vertical field of view in degrees (default 30)")->check(CLI::Range(1.0f, 179.0f));
   cmd.add_option("--plane", o.plane, "slice plane: AXIS=FRACTION (x|y|z, 0..1; default z=0.5) or PX,PY,PZ,NX,NY,NZ in mm");
   cmd.add_option("--cut", o.cuts,
                  "cutaway, repeatable: x>F / y<F ... (F = fraction of the extent), plane:PX,PY,PZ,NX,NY,NZ (mm, removes "
                  "the side the normal points to), ellipsoid:CX,CY,CZ,RX,RY,RZ[,FALLOFF] (fractions of the extent)");
   cmd.add_option("--hide", o.hide, "hide the object of this name (repeatable)");
   cmd.add_option("--opacity", o.opacity, "NAME=VALUE: the object's opacity multiplier (repeatable)");
-  cmd.add_option("--sample-distance", o.sample_distance, "ray step in voxels")->check(CLI::Range(0.05f, 8.0f));
+  cmd.add_option("--sample-distance", o.sample_distance, "ray step in voxels (default 0.5)")->check(CLI::Range(0.05f, 8.0f));
   cmd.add_option("--background", o.background, "R,G,B[,A] in 0..1 (default 0,0,0,1)");
   cmd.add_option("--light", o.light, "direction towards the light X,Y,Z in camera space (default -0.4,0.6,1)");
   cmd.add_option("--slice-view", o.slice_view, "slice mode: PAN_X,PAN_Y,ZOOM (pan in mm along the image axes; zoom 1 frames the volume)");
@@ -62,26 +65,61 @@ bool check(limner_status st) {
 
 }  // namespace
 
-bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_renderer* r, float& yaw, float& pitch,
-                         float& distance) {
+namespace {
+
+// --view NAME: the view, applied; false (message printed) when the pack has no such view.
+bool apply_named_view(const std::string& name, const std::string& pack_path, limner_pack* pack, limner_renderer* r) {
+  auto reader = PackReader::open(pack_path);
+  if (!reader) return bad(reader.error().message);
+  auto set = views::read_views(*reader);
+  if (!set) return bad(set.error().message);
+  const views::NamedView* view = set->find(name);
+  if (!view) {
+    std::string names;
+    for (const auto& v : set->views) names += (names.empty() ? "" : ", ") + ("'" + v.name + "'");
+    return bad(pack_path + ": no view named '" + name + "' (the pack has " + (names.empty() ? "no views" : names) + ")");
+  }
+  return apply_view(*view, pack, r, object_defaults(r));
+}
+
+}  // namespace
+
+bool apply_scene_options(const SceneOptions& o, const std::string& pack_path, limner_pack* pack, limner_renderer* r,
+                         float& yaw, float& pitch, float& distance) {
   limner_volume_info vi{};
   if (!check(limner_pack_volume_info(pack, &vi))) return false;
   const float ext[3] = {vi.dims[0] * vi.spacing[0], vi.dims[1] * vi.spacing[1], vi.dims[2] * vi.spacing[2]};
   std::vector<float> v;
+  const bool over_view = !o.view.empty();  // then only the options given change the view
+  if (over_view && !apply_named_view(o.view, pack_path, pack, r)) return false;
 
-  if (!check(limner_set_mode(r, o.mode == "slice" ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME))) return false;
-  if (!check(limner_set_sample_distance(r, o.sample_distance))) return false;
+  if (!o.mode.empty() || !over_view)
+    if (!check(limner_set_mode(r, o.mode == "slice" ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME))) return false;
+  if (o.sample_distance > 0 || !over_view)
+    if (!check(limner_set_sample_distance(r, o.sample_distance > 0 ? o.sample_distance : 0.5f))) return false;
 
   yaw = 60;
   pitch = 25;
   distance = 1;
+  if (over_view) {
+    limner_camera cam{};
+    if (!check(limner_get_camera(r, &cam))) return false;
+    orbit_of_camera(pack, cam, yaw, pitch, distance);
+  }
   if (!o.camera.empty()) {
     if (!parse_floats(o.camera, v, 2, 3)) return bad("--camera needs YAW,PITCH[,DISTANCE]");
     yaw = v[0];
     pitch = v[1];
-    if (v.size() > 2) distance = v[2];
+    distance = v.size() > 2 ? v[2] : 1;
   }
-  if (!check(limner_set_orbit(r, yaw, pitch, distance))) return false;
+  if (o.fov > 0) {  // the orbit keeps the camera's fov
+    limner_camera cam{};
+    if (!check(limner_get_camera(r, &cam))) return false;
+    cam.fov_y_degrees = o.fov;
+    if (!check(limner_set_camera(r, &cam))) return false;
+  }
+  if (!over_view || !o.camera.empty())
+    if (!check(limner_set_orbit(r, yaw, pitch, distance))) return false;
   if (!o.eye.empty()) {
     limner_camera cam{};
     if (!check(limner_get_camera(r, &cam))) return false;
@@ -95,7 +133,7 @@ bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_render
       if (!parse_floats(o.up, v, 3, 3)) return bad("--up needs X,Y,Z");
       for (int i = 0; i < 3; ++i) cam.up[i] = v[size_t(i)];
     }
-    cam.fov_y_degrees = o.fov;
+    if (o.fov > 0) cam.fov_y_degrees = o.fov;
     if (!check(limner_set_camera(r, &cam))) return false;
   }
 
@@ -114,6 +152,12 @@ bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_render
   }
 
   int slot = 0;
+  if (over_view && !o.cuts.empty()) {  // --cut replaces the view's cutaways
+    const float zero[3] = {0, 0, 0};
+    for (int i = 0; i < LIMNER_MAX_CLIP_PLANES; ++i)
+      if (!check(limner_set_clip_plane(r, i, zero, zero, 0))) return false;
+    if (!check(limner_set_cutaway_ellipsoid(r, zero, zero, 0, 0))) return false;
+  }
   for (const std::string& cut : o.cuts) {
     if (cut.rfind("ellipsoid:", 0) == 0) {
       if (!parse_floats(cut.substr(10), v, 6, 7)) return bad("--cut ellipsoid: needs CX,CY,CZ,RX,RY,RZ[,FALLOFF]");

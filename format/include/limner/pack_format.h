@@ -66,7 +66,14 @@ enum SectionKind : uint32_t {
   kKindLabels = fourcc('L', 'A', 'B', 'L'),     // u8 per voxel: OBJS index + 1, 0 = none (R8UI texture)
   kKindGradients = fourcc('G', 'R', 'A', 'D'),  // RGBA8 per voxel: unit gradient * 0.5 + 0.5, |gradient| (RGBA8 texture)
   kKindBricks = fourcc('B', 'R', 'C', 'K'),     // empty-space bricks: value range and objects present per brick
+  // 1.2, optional: named views as UTF-8 JSON (SPEC.md "VIEW"; parsed by limner/view_section.h).
+  kKindViews = fourcc('V', 'I', 'E', 'W'),
 };
+// VIEW limits (SPEC.md "VIEW").
+inline constexpr uint32_t kViewSchemaVersion = 1;
+inline constexpr size_t kMaxViewNameBytes = 63;
+inline constexpr size_t kMaxViews = 1024;
+inline constexpr uint64_t kMaxViewSectionBytes = 4u << 20;
 
 enum Codec : uint8_t { kCodecNone = 0, kCodecZstd = 1 };
 

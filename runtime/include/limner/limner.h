@@ -190,6 +190,22 @@ LIMNER_API limner_status limner_set_clip_plane(limner_renderer* renderer, int sl
 LIMNER_API limner_status limner_set_cutaway_ellipsoid(limner_renderer* renderer, const float center[3],
                                            const float radii[3], float falloff, int enabled);
 
+/* The view state as the renderer holds it, for saving a view (limner-play views, VIEW sections):
+ * setting back what these return reproduces the same frame. */
+LIMNER_API limner_status limner_get_mode(const limner_renderer* renderer, limner_mode* out_mode);
+LIMNER_API limner_status limner_get_slice_view(const limner_renderer* renderer, float* out_pan_x, float* out_pan_y,
+                                    float* out_zoom, float* out_rotation_degrees);
+LIMNER_API limner_status limner_get_sample_distance(const limner_renderer* renderer, float* out_voxels);
+LIMNER_API limner_status limner_get_light(const limner_renderer* renderer, float out_direction[3], int* out_view_relative);
+LIMNER_API limner_status limner_get_background(const limner_renderer* renderer, float out_rgba[4]);
+LIMNER_API limner_status limner_get_clip_plane(const limner_renderer* renderer, int slot, float out_point[3],
+                                    float out_normal[3], int* out_enabled);
+LIMNER_API limner_status limner_get_cutaway_ellipsoid(const limner_renderer* renderer, float out_center[3],
+                                           float out_radii[3], float* out_falloff, int* out_enabled);
+/* Copies opacity table `table` (as limner_set_opacity_table takes it); count must equal its size. */
+LIMNER_API limner_status limner_get_opacity_table(const limner_renderer* renderer, uint32_t table, float* out_values,
+                                       size_t count);
+
 /* Draws one frame of width x height pixels into the bound draw framebuffer (viewport 0,0,w,h). */
 LIMNER_API limner_status limner_render(limner_renderer* renderer, int width, int height);
 
