@@ -74,6 +74,8 @@ Status rewrite_pack(const PackReader& original, const PackFingerprint& opened, s
   }
   auto file = TempFile::create(path);
   if (!file) return std::move(file).error();
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) ::chmod(file->temp_path().c_str(), st.st_mode & 07777);  // keep the pack's mode
   if (Status s = file->write_at(0, bytes); !s) return s;
   // Checked last, just before the rename, so that a change made while this save ran is seen too.
   auto now = fingerprint_pack(path);

@@ -109,7 +109,7 @@ void register_views(CLI::App& app, int& exit_code) {
   l->add_flag("--json", args->json, "print the VIEW section's JSON (SPEC.md \"VIEW\")");
   l->callback([args, &exit_code] { exit_code = list(*args); });
   auto* a = cmd->add_subcommand("add", "add a view made of render options (those of `render`, without --size/--out)");
-  a->add_option("name", args->name, "1..63 bytes of UTF-8, not yet a view of the pack")->required();
+  a->add_option("name", args->name, "1..63 bytes of UTF-8, not yet a view of the pack");  // "" is refused by add
   add_scene_options(*a, args->scene);
   a->callback([args, &exit_code] { exit_code = add(*args); });
   auto* r = cmd->add_subcommand("remove", "remove a view");
@@ -117,7 +117,7 @@ void register_views(CLI::App& app, int& exit_code) {
   r->callback([args, &exit_code] { exit_code = remove(*args); });
   auto* n = cmd->add_subcommand("rename", "rename a view");
   n->add_option("old", args->name, "the view's name")->required();
-  n->add_option("new", args->new_name, "its new name")->required();
+  n->add_option("new", args->new_name, "its new name");  // "" is refused by rename
   n->callback([args, &exit_code] { exit_code = rename(*args); });
 }
 

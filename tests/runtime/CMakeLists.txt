@@ -22,12 +22,23 @@ add_test(NAME runtime_cli_render_errors
                  -DBAKE=$<TARGET_FILE:limner-bake> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DGOLDEN=${PROJECT_SOURCE_DIR}/tests/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
 set_tests_properties(runtime_cli_render_errors PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 
+# Named views (issue 12): view = options byte for byte, safe saves, refusals; a save killed mid-write.
+find_program(SETPRIV setpriv)
+add_test(NAME runtime_cli_views
+         COMMAND ${CMAKE_COMMAND} -DPLAY=$<TARGET_FILE:limner-play> -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>
+                 -DSETPRIV=${SETPRIV} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/views_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_views_test.cmake)
+add_test(NAME runtime_views_kill_during_save
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/views_kill_test.sh $<TARGET_FILE:limner-play> $<TARGET_FILE:make_runtime_fixture>
+                 ${CMAKE_CURRENT_BINARY_DIR}/views_kill_work)
+set_tests_properties(runtime_cli_views runtime_views_kill_during_save PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
+
 # The windowed viewer under a virtual X server (Xvfb, from scripts/setup), when one is installed.
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
   add_test(NAME runtime_cli_view_xvfb
            COMMAND ${CMAKE_COMMAND} -DPLAY=$<TARGET_FILE:limner-play> -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>
                    -DXVFB_RUN=${XVFB_RUN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/view_work -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_view_test.cmake)
+  set_tests_properties(runtime_cli_view_xvfb PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 endif()
 
 # The embedding sample (built from the top level) is run under Xvfb with the runtime tests.
