@@ -1,5 +1,5 @@
 add_executable(test_pipeline test_max_box.cpp test_sample_select.cpp test_recipe.cpp test_bake.cpp
-                             test_real_samples.cpp)
+                             test_real_samples.cpp test_bake_views.cpp)
 target_link_libraries(test_pipeline PRIVATE limner_baker limner_format limner_warnings GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(test_pipeline PRIVATE LIMNER_SHARED_DATA="${LIMNER_SHARED_DATA}"

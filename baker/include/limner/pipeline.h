@@ -180,6 +180,7 @@ struct BakeReport {
   uint64_t atlas_bytes = 0;            // raw RGBA texels of all cube sets
   uint64_t full_texture_bytes = 0;     // the same textures at full volume resolution (RGBA8)
   uint64_t volume_bytes = 0;           // raw scalar volume as stored in the pack
+  std::vector<std::string> warnings;   // e.g. a carried view names an object the bake removed
 };
 
 // Bakes `recipe` into options.out. Never leaves a partial pack at options.out.

@@ -13,6 +13,7 @@
 
 #include "limner/pack_format.h"
 #include "limner/result.h"
+#include "limner/view_section.h"
 #include "limner/volume.h"
 
 namespace limner {
@@ -78,6 +79,7 @@ struct Recipe {
   std::string labels;                 // absolute; empty = unsegmented
   std::vector<ObjectSpec> objects;
   RecipeSettings settings;
+  std::vector<views::NamedView> views;  // "views": named views, the VIEW schema (SPEC.md "VIEW")
   std::string canonical_json;         // the parsed recipe re-serialised (stored in META)
   std::string settings_json;          // canonical JSON of `settings` (part of every object hash)
 };

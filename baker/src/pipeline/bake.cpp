@@ -188,7 +188,14 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
   if (is_cancelled()) return cancelled();
 
   t = SteadyClock::now();
-  detail::PackAssembler pack({recipe, in, work, *tiling, tables}, report,
+  const std::string previous = !options.reuse.empty() ? options.reuse : out_exists ? options.out : "";
+  auto views = detail::carry_views(recipe, previous);
+  if (!views.ok()) return views.error();
+  for (const std::string& w : views->warnings) {
+    if (!options.quiet) std::fprintf(stderr, "bake: warning: %s\n", w.c_str());
+    report.warnings.push_back(w);
+  }
+  detail::PackAssembler pack({recipe, in, work, *tiling, tables, *views}, report,
                              [&](const char* name, SteadyClock::time_point start) { clock.done(name, start); });
   if (auto s = pack.add_sections(); !s.ok()) return s.error();
   report.full_texture_bytes = uint64_t(work.size()) * uint64_t(in.volume.grid.voxel_count()) * 4;

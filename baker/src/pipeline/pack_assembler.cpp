@@ -21,7 +21,7 @@ using nlohmann::json;
 const PackAssembler::SectionFn PackAssembler::kSections[] = {
     &PackAssembler::add_volume,   &PackAssembler::add_gpu_ready, &PackAssembler::add_mask,
     &PackAssembler::add_boundary, &PackAssembler::add_tiling,    &PackAssembler::add_atlas,
-    &PackAssembler::add_objects,  &PackAssembler::add_opacity,
+    &PackAssembler::add_objects,  &PackAssembler::add_opacity,   &PackAssembler::add_views,
 };
 
 PackAssembler::PackAssembler(const PackParts& parts, BakeReport& report, StageDone stage_done)
@@ -248,6 +248,13 @@ Status PackAssembler::add_meta() {
   for (const auto& [name, s] : report_.stage_seconds) timings[name] = s;
   meta["timings_s"] = timings;
   return writer_.add_json(pack::kKindMeta, 0, meta.dump(2), recipe.settings.compression);
+}
+
+Status PackAssembler::add_views() {
+  const CarriedViews& v = parts_.views;
+  if (v.stored_entry) return writer_.add_stored(*v.stored_entry, v.stored_bytes);
+  if (v.json.empty()) return {};
+  return writer_.add_json(pack::kKindViews, 0, v.json, pack::kCodecZstd);
 }
 
 }  // namespace limner::detail

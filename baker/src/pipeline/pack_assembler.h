@@ -20,6 +20,7 @@ struct PackParts {
   std::span<const ObjectWork> work;
   const SharedTiling& tiling;
   const ObjectTables& tables;
+  const CarriedViews& views;
 };
 
 class PackAssembler {
@@ -47,6 +48,7 @@ class PackAssembler {
   Status add_atlas();     // ATLS: every object's cube set with its gutters
   Status add_objects();   // OBJS: one ObjectParams record per object
   Status add_opacity();   // OTFN: one opacity table per object
+  Status add_views();     // VIEW: the previous pack's named views and the recipe's
 
   Status add(uint32_t kind, const SectionShape& shape, std::span<const std::byte> bytes, pack::Codec codec) {
     return writer_.add(kind, 0, shape, bytes, codec);

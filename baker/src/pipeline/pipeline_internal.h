@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <span>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,17 @@ struct SharedTiling {
   std::vector<uint8_t> cells;
 };
 Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, std::span<const ObjectWork> work);
+
+// The VIEW section of the new pack: the previous pack's views (the --out pack being replaced, or
+// --reuse) with the recipe's, a recipe view replacing a previous one of its name. Unchanged and
+// naming only objects the bake still has, the previous section is copied byte for byte.
+struct CarriedViews {
+  std::optional<pack::SectionEntry> stored_entry;  // copy this section as stored
+  std::vector<std::byte> stored_bytes;
+  std::string json;                               // else write this (empty: no VIEW section)
+  std::vector<std::string> warnings;              // objects a view names that the bake removed
+};
+Result<CarriedViews> carry_views(const Recipe& recipe, const std::string& previous_pack);
 
 // The OBJS records and the OTFN tables (settings.opacity_entries entries per object).
 struct ObjectTables {

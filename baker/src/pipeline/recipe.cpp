@@ -3,6 +3,7 @@
 #include "limner/pack_format.h"
 #include "limner/recipe.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -282,6 +283,27 @@ void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
 
 }  // namespace
 
+// "views": the VIEW schema's array (SPEC.md "VIEW"), checked by the same parser players use.
+void parse_views(Checker& c, const json& v, Recipe& r) {
+  if (!v.is_array()) return c.problem("views", "expected an array of views");
+  auto set = views::parse_views(json{{"version", pack::kViewSchemaVersion}, {"views", v}}.dump(), "recipe");
+  if (!set.ok()) {  // "recipe.views[0].mode: ..." -> problem "views[0].mode", "..."
+    std::string m = set.error().message;
+    if (m.rfind("recipe.", 0) == 0) m.erase(0, 7);
+    const size_t colon = m.find(": ");
+    return colon == std::string::npos ? c.problem("views", m) : c.problem(m.substr(0, colon), m.substr(colon + 2));
+  }
+  r.views = std::move(set->views);
+  for (size_t i = 0; i < r.views.size(); ++i)
+    for (size_t k = 0; k < r.views[i].objects.size(); ++k) {
+      const std::string& name = r.views[i].objects[k].name;
+      const bool known = std::any_of(r.objects.begin(), r.objects.end(), [&](const ObjectSpec& o) { return o.name == name; });
+      if (!known)
+        c.problem("views[" + std::to_string(i) + "].objects[" + std::to_string(k) + "].name",
+                  "\"" + name + "\" is not an object of this recipe");
+    }
+}
+
 Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_dir, const std::string& origin) {
   json root;
   try {
@@ -292,7 +314,7 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
   Checker c(base_dir);
   Recipe r;
   if (!root.is_object()) return make_error(Errc::bad_input, origin + ": expected a JSON object at the top");
-  c.known_keys(root, "", {"volume", "labels", "objects", "settings", "comment", "grouping"});
+  c.known_keys(root, "", {"volume", "labels", "objects", "settings", "comment", "grouping", "views"});
   if (!root.contains("volume")) c.problem("volume", "missing");
   else c.file(root["volume"], "volume", r.volume);
   const bool segmented = root.contains("labels");
@@ -318,6 +340,8 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
       c.problem("objects", std::to_string(r.objects.size()) + " objects, more than the " + std::to_string(pack::kMaxObjects) +
                                " a pack holds");
   }
+
+  if (root.contains("views")) parse_views(c, root["views"], r);
 
   if (!c.problems().empty()) {
     std::string msg = origin + ": " + std::to_string(c.problems().size()) + " problem(s):";
