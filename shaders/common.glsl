@@ -112,16 +112,23 @@ int object_at(vec3 p, float value) {
 // that cube's atlas slot. With a gutter the slot holds the neighbours' texels around the cube,
 // so filtering across a cube face reads what the tiling puts there: one continuous texture.
 // Without (1.0 packs) the lookup stays half a texel inside the cube so it never bleeds.
-vec3 cube_colour(vec3 p, ObjectGpu ob) {
-  vec3 q = p * ob.extra.x;
-  ivec3 cell = clamp(ivec3(floor(q)), ivec3(0), u_tiling_dims - 1);
-  int cube = int(texelFetch(u_tiling, cell, 0).r);
+ivec3 tiling_cell(vec3 q) { return clamp(ivec3(floor(q)), ivec3(0), u_tiling_dims - 1); }
+int cube_at(ivec3 cell) { return int(texelFetch(u_tiling, cell, 0).r); }
+
+// The atlas texel of `cube` at q (tiling-cell units) inside `cell`.
+vec3 cube_texel(vec3 q, ivec3 cell, int cube, ObjectGpu ob) {
   float c = ob.extra.z;
   vec3 f = clamp(q - vec3(cell), vec3(0.0), vec3(1.0)) * c;
   vec3 local = (u_cube_clamp != 0 ? clamp(f, vec3(0.5), vec3(c - 0.5)) : f) + u_atlas_gutter;
   int layer = ob.info.y * u_layers_per_set + cube / 16;
   vec3 origin = vec3(float(cube % 4), float((cube / 4) % 4), float(layer)) * u_slot_size;
   return texture(u_atlas, (origin + local) * u_inv_atlas_dims).rgb;
+}
+
+vec3 cube_colour(vec3 p, ObjectGpu ob) {
+  vec3 q = p * ob.extra.x;
+  ivec3 cell = tiling_cell(q);
+  return cube_texel(q, cell, cube_at(cell), ob);
 }
 
 float opacity_at(ObjectGpu ob, float value, float gradient_magnitude) {

@@ -21,6 +21,21 @@ uniform vec3 u_ellipsoid_scale;   // voxel p -> unit sphere space: p * scale - o
 uniform vec3 u_ellipsoid_offset;
 uniform float u_ellipsoid_falloff;
 uniform int u_ellipsoid;
+uniform float u_max_step;      // adaptive step: the longest step through samples below u_min_value
+
+// Compile-time switches (renderer flags turn them off for comparisons; bench/render times each).
+#ifndef LIMNER_JITTER
+#define LIMNER_JITTER 1         // per-pixel ray start offset: banding becomes fine noise
+#endif
+#ifndef LIMNER_ADAPTIVE_STEP
+#define LIMNER_ADAPTIVE_STEP 1  // longer steps through samples that cannot contribute
+#endif
+#ifndef LIMNER_CUBE_CACHE
+#define LIMNER_CUBE_CACHE 1     // the tiling lookup only when the tiling cell or the object changes
+#endif
+#ifndef LIMNER_FILL_AT_TERMINATION
+#define LIMNER_FILL_AT_TERMINATION 1  // a terminated ray's rest takes the colour of its last sample
+#endif
 
 void main() {
   vec4 near_h = u_inv_view_proj * vec4(v_ndc, -1.0, 1.0);
@@ -52,12 +67,20 @@ void main() {
     }
   }
 
+#if LIMNER_JITTER
+  // Interleaved gradient noise: a fixed offset in [0, 1) step per pixel, so a still view renders
+  // the same every time and every ray keeps its own regular sample grid.
+  t_near += u_step * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+#endif
   vec3 view_w = -ray_w;
   vec4 acc = vec4(0.0);
   float t = t_near;
+  float dt = u_step;  // u_step, or (adaptive) a multiple of it up to u_max_step
   ivec3 active_brick = ivec3(-1);  // the brick last found active: no refetch while inside it
   int cached = -1;                 // the object whose parameters `ob` holds (rays rarely change object)
   ObjectGpu ob = objects[0];
+  ivec3 cube_cell = ivec3(-1);     // the tiling cell whose cube index `cube` holds
+  int cube = 0;
   for (int steps = 0; steps < 16384; ++steps) {
     if (t >= t_far) break;
     vec3 p = ro + rd * t;
@@ -73,15 +96,27 @@ void main() {
         float t_exit = min(min(exits.x, exits.y), exits.z);
         // Stay on the sample grid of this ray so skipping never changes which samples are taken.
         t = max(t + u_step, t_near + ceil((t_exit - t_near) / u_step) * u_step);
+        dt = u_step;
         continue;
       }
     }
     vec3 uvw = p * u_inv_dims;
     float value = texture(u_volume, uvw).r * u_value_scale_bias.x + u_value_scale_bias.y;
+#if LIMNER_ADAPTIVE_STEP
+    // A long step that lands on a sample that may contribute goes back to the first fine-grid
+    // sample after the last empty one: every sample that may contribute is taken at u_step.
+    if (value >= u_min_value && dt > u_step) {
+      t -= dt - u_step;
+      dt = u_step;
+      continue;
+    }
+    dt = value < u_min_value ? min(dt * 2.0, u_max_step) : u_step;
+#endif
     int o = value >= u_min_value ? object_at(p, value) : 0;
     if (o > 0 && o - 1 != cached) {
       cached = o - 1;
       ob = objects[cached];
+      cube_cell = ivec3(-1);
     }
     if (o > 0 && (ob.info.x & 1) != 0) {
 #if LIMNER_TF_2D
@@ -100,7 +135,20 @@ void main() {
 #endif
         vec3 n = g.rgb * 2.0 - 1.0;
         float w = gradient_weight(g.a);
-        vec3 colour = (ob.info.x & 2) != 0 ? cube_colour(p, ob) : vec3(value);
+        vec3 colour = vec3(value);
+        if ((ob.info.x & 2) != 0) {
+#if LIMNER_CUBE_CACHE
+          vec3 q = p * ob.extra.x;
+          ivec3 cell = tiling_cell(q);
+          if (cell != cube_cell) {
+            cube_cell = cell;
+            cube = cube_at(cell);
+          }
+          colour = cube_texel(q, cell, cube, ob);
+#else
+          colour = cube_colour(p, ob);
+#endif
+        }
         float lit = ob.shading.x + ob.shading.y * mix(1.0, abs(dot(n, u_light)), w);
         colour *= lit;
         float edge = 1.0 - abs(dot(n, view_w));
@@ -110,10 +158,18 @@ void main() {
         alpha = 1.0 - pow(max(1.0 - alpha, 0.0), u_step);  // opacity per voxel -> per step
         acc.rgb += (1.0 - acc.a) * alpha * clamp(colour, 0.0, 1.0);
         acc.a += (1.0 - acc.a) * alpha;
-        if (acc.a > u_termination) break;
+        if (acc.a > u_termination) {
+#if LIMNER_FILL_AT_TERMINATION
+          // What lies behind is almost always more of the same material: fill the remaining
+          // transparency with this sample's colour rather than dropping it.
+          acc.rgb += (1.0 - acc.a) * clamp(colour, 0.0, 1.0);
+          acc.a = 1.0;
+#endif
+          break;
+        }
       }
     }
-    t += u_step;
+    t += dt;
   }
   float bg_a = u_background.a;
   vec3 rgb = acc.rgb + (1.0 - acc.a) * u_background.rgb * bg_a;

@@ -18,6 +18,9 @@ namespace limner::rt {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
+// Adaptive step: at most this many sample distances through samples that cannot contribute.
+// At 4, rays grazing the fixture's spheres miss thin caps (VolumeRender.AdaptiveStepMatchesTheFixedStep).
+constexpr float kMaxStepFactor = 2.0f;
 enum TextureUnit : GLint { kUnitVolume, kUnitGradient, kUnitLabels, kUnitTiling, kUnitAtlas, kUnitTf, kUnitValueLut, kUnitSkip, kUnitBoundary };
 
 Status check_context() {
@@ -239,8 +242,13 @@ Status Renderer::upload(const limner_renderer_options& options) {
   // The boundary-field lookup is compiled in only for packs that use it: on llvmpipe its mere
   // presence behind a uniform branch made every frame of a pack without BNDY 1.3 to 1.6 times
   // slower (bench/render, engine CT, same run).
-  const std::string defines = std::string(tf_2d() ? "#define LIMNER_TF_2D 1\n" : "#define LIMNER_TF_2D 0\n") +
+  std::string defines = std::string(tf_2d() ? "#define LIMNER_TF_2D 1\n" : "#define LIMNER_TF_2D 0\n") +
                               (has_boundary_ ? "#define LIMNER_BOUNDARY 1\n" : "#define LIMNER_BOUNDARY 0\n");
+  auto define = [&](const char* name, bool on) { defines += std::string("#define ") + name + (on ? " 1\n" : " 0\n"); };
+  define("LIMNER_ADAPTIVE_STEP", !(flags_ & LIMNER_RENDERER_FIXED_STEP));
+  define("LIMNER_JITTER", !(flags_ & LIMNER_RENDERER_NO_JITTER));
+  define("LIMNER_CUBE_CACHE", !(flags_ & LIMNER_RENDERER_NO_LOOKUP_CACHE));
+  define("LIMNER_FILL_AT_TERMINATION", !(flags_ & LIMNER_RENDERER_OLD_TERMINATION));
   if (auto st = slice_.create("fullscreen.vert", "slice.frag", defines); !st) return st;
   if (auto st = volume_.create("fullscreen.vert", "volume.frag", defines); !st) return st;
   for (Program* p : {&slice_, &volume_}) {
@@ -442,11 +450,13 @@ Status Renderer::render(int width, int height) {
     bind_common(volume_, l);
     glUniformMatrix4fv(volume_.uniform("u_inv_view_proj"), 1, GL_FALSE, glm::value_ptr(inv));
     glUniform1f(volume_.uniform("u_step"), view.sample_distance);
+    glUniform1f(volume_.uniform("u_max_step"), view.sample_distance * kMaxStepFactor);
     glUniform3i(volume_.uniform("u_brick_dims"), GLint(bricks_.dims[0]), GLint(bricks_.dims[1]), GLint(bricks_.dims[2]));
     glUniform1f(volume_.uniform("u_brick"), float(bricks_.brick));
     glUniform1f(volume_.uniform("u_inv_brick"), 1.0f / float(bricks_.brick));
     glUniform1i(volume_.uniform("u_skipping"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0 : 1);
-    glUniform1f(volume_.uniform("u_termination"), (flags_ & LIMNER_RENDERER_NO_EARLY_TERMINATION) ? 2.0f : 0.98f);
+    const float termination = (flags_ & LIMNER_RENDERER_OLD_TERMINATION) ? 0.98f : 0.95f;
+    glUniform1f(volume_.uniform("u_termination"), (flags_ & LIMNER_RENDERER_NO_EARLY_TERMINATION) ? 2.0f : termination);
     glUniform1f(volume_.uniform("u_min_value"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0.0f : min_value_);
     float planes[LIMNER_MAX_CLIP_PLANES * 4] = {};
     int count = 0;

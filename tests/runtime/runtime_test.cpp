@@ -167,9 +167,11 @@ TEST(VolumeRender, DeterministicAcrossRuns) {
 TEST(VolumeRender, EmptySpaceSkippingTakesTheSameSamples) {
   const Fixture f = make_fixture();
   auto oblique = [](limner_renderer* r) { ASSERT_EQ(limner_set_orbit(r, -50, 30, 1), LIMNER_OK); };
-  const Image skipped = render_pack(f.pack, kSize, kSize, oblique);
+  limner_renderer_options fixed{};
+  fixed.flags = LIMNER_RENDERER_FIXED_STEP;  // the adaptive step has its own test below
+  const Image skipped = render_pack(f.pack, kSize, kSize, oblique, &fixed);
   limner_renderer_options full{};
-  full.flags = LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING;
+  full.flags = LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING | LIMNER_RENDERER_FIXED_STEP;
   const Image marched = render_pack(f.pack, kSize, kSize, oblique, &full);
   ASSERT_EQ(skipped.rgba.size(), marched.rgba.size());
   int differing = 0, lit = 0;
@@ -179,6 +181,34 @@ TEST(VolumeRender, EmptySpaceSkippingTakesTheSameSamples) {
   }
   EXPECT_GT(lit, 500);
   EXPECT_LE(differing, int(skipped.rgba.size() / 1000));
+}
+
+// Longer steps through samples below every shown object's opacity go back to the fine grid on a
+// sample that may contribute, so they change the image only where a feature thinner than the
+// long step lies between two empty samples. Tolerance: mean absolute difference <= 0.5 / 255 per
+// channel and at most 1 channel in 500 more than 8 / 255 apart. Against the fixed step with
+// skipping off (every sample taken), at the fixture's sharp-edged spheres seen obliquely.
+TEST(VolumeRender, AdaptiveStepMatchesTheFixedStep) {
+  const Fixture f = make_fixture();
+  auto oblique = [](limner_renderer* r) { ASSERT_EQ(limner_set_orbit(r, -50, 30, 1), LIMNER_OK); };
+  const Image adaptive = render_pack(f.pack, kSize, kSize, oblique);
+  limner_renderer_options fixed{};
+  fixed.flags = LIMNER_RENDERER_FIXED_STEP;
+  const Image reference = render_pack(f.pack, kSize, kSize, oblique, &fixed);
+  ASSERT_EQ(adaptive.rgba.size(), reference.rgba.size());
+  double sum = 0;
+  int far = 0, lit = 0, channels = 0;
+  for (size_t i = 0; i < adaptive.rgba.size(); ++i) {
+    if (i % 4 == 3) continue;
+    const int d = std::abs(int(adaptive.rgba[i]) - int(reference.rgba[i]));
+    sum += d;
+    far += d > 8;
+    lit += reference.rgba[i] > 20;
+    ++channels;
+  }
+  EXPECT_GT(lit, 500);
+  EXPECT_LE(sum / channels, 0.5);
+  EXPECT_LE(far, channels / 500);
 }
 
 TEST(VolumeRender, TwoDimensionalOpacityTables) {
@@ -278,8 +308,9 @@ TEST(BadPacks, TruncatedAndCorruptedCopiesFailCleanly) {
   };
   std::string message;
   for (size_t cut : {size_t(0), size_t(7), size_t(64), size_t(128), f.pack.size() / 3, f.pack.size() / 2, f.pack.size() - 1}) {
-    std::vector<std::byte> truncated(f.pack.begin(), f.pack.begin() + std::ptrdiff_t(cut));
-    if (truncated.empty()) truncated.push_back(std::byte{0});
+    // Cut 0 is one zero byte (an empty buffer is refused before it is read).
+    std::vector<std::byte> truncated(f.pack.begin(), f.pack.begin() + std::ptrdiff_t(std::max<size_t>(cut, 1)));
+    if (cut == 0) truncated[0] = std::byte{0};
     EXPECT_NE(try_load(truncated, message), LIMNER_OK) << "truncated at " << cut;
     EXPECT_FALSE(message.empty());
   }

@@ -107,7 +107,17 @@ enum {
   LIMNER_RENDERER_OBJECT_IDS = 1u << 3,
   /* for comparisons: the 1.0 cube lookup, half a texel inside each cube, even where the atlas
    * has gutters (which let filtering cross cube faces as the tiling does) */
-  LIMNER_RENDERER_CLAMP_CUBES = 1u << 4
+  LIMNER_RENDERER_CLAMP_CUBES = 1u << 4,
+  /* for comparisons, one per speed-up of the volume ray march (bench/render times each):
+   * every step u_step long, even through samples below any shown object's opacity */
+  LIMNER_RENDERER_FIXED_STEP = 1u << 5,
+  /* every ray starts on the volume's face (no per-pixel start offset): regular ray-march banding */
+  LIMNER_RENDERER_NO_JITTER = 1u << 6,
+  /* the tiling's cube index fetched at every sample, not once per tiling cell */
+  LIMNER_RENDERER_NO_LOOKUP_CACHE = 1u << 7,
+  /* stop at accumulated opacity 0.98 and drop the rest, not at 0.95 with the rest filled in */
+  LIMNER_RENDERER_OLD_TERMINATION = 1u << 8,
+  LIMNER_RENDERER_NO_SPEEDUPS = (1u << 5) | (1u << 6) | (1u << 7) | (1u << 8) /* today's ray march before issue 13 */
 };
 
 typedef struct limner_renderer_options {
