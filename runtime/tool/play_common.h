@@ -28,6 +28,9 @@ struct SceneOptions {
   std::string light;                  // "X,Y,Z" view relative
   std::string slice_view;             // "PAN_X,PAN_Y,ZOOM" (mm, mm, x)
   bool nearest_objects = false;       // ignore the BNDY boundary field (staircase outlines, for comparison)
+  bool no_jitter = false;             // comparisons: rays start on the volume's face
+  bool no_speedups = false;           // comparisons: the ray march before issue 13
+  uint32_t renderer_flags = 0;        // comparisons: any LIMNER_RENDERER_* bits
 };
 // Renderer creation options from the scene options (flags).
 limner_renderer_options renderer_options(const SceneOptions& o);
