@@ -5,18 +5,23 @@
 // the first frame, and the VTK 9.1 peers (vtk_peer.py under Xvfb) on the engine CT.
 //
 //   render_bench [--brain PACK] [--engine NII] [--cubes CUBEPACK] [--frames N] [--peer-frames N]
-//                [--sizes 512,1024] [--no-peers] [--gpu] [--save-engine-pack PATH]
+//                [--sizes 512,1024] [--no-peers] [--gpu] [--save-engine-pack PATH] [--volume-only]
+//                [--flags N] [--speedup-sizes 512,...] [--rounds N]
+// --speedup-sizes: the speed-up rows (issue 13, one technique per row) at these sizes (default
+// 512; 0: none). --flags: LIMNER_RENDERER_* for every renderer. --volume-only: no slice rows.
 #include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "engine_pack.h"
+#include "rebrick.h"
 #include "gl.h"
 #include "limner/limner.h"
 
@@ -32,8 +37,12 @@ struct Args {
   std::string save_pack;  // also write the engine pack here
   int frames = 10, peer_frames = 5;
   uint32_t brick = 0;  // 0 = the renderer's default
+  uint32_t flags = 0;  // LIMNER_RENDERER_* for every renderer
   std::vector<int> sizes{512, 1024};
+  std::vector<int> ladder_sizes{512};  // the speed-up rows (--speedup-sizes; empty: none)
+  int rounds = 3;
   bool peers = true, gpu = false;
+  bool volume_only = false;  // only the volume rows at each size (quick comparisons)
 };
 
 bool check(limner_status st, const char* what) {
@@ -99,6 +108,7 @@ bool bench_pack(const std::string& name, const std::vector<std::byte>* memory, c
   limner_renderer* r = nullptr;
   limner_renderer_options options{};
   options.brick_size = a.brick;
+  options.flags = a.flags;
   if (!check(limner_renderer_create(pack, &options, &r), "renderer")) {
     limner_pack_close(pack);
     return false;
@@ -116,11 +126,18 @@ bool bench_pack(const std::string& name, const std::vector<std::byte>* memory, c
   print_memory(name, m);
   for (int size : a.sizes) {
     if (!check(limner_headless_resize(h, size, size), "resize")) break;
-    const Timing slice = time_frames(r, LIMNER_MODE_SLICE, size, a.frames * 3);
-    rows.push_back({name, "slice", size, slice.wall, slice.cpu});
+    if (!a.volume_only) {
+      const Timing slice = time_frames(r, LIMNER_MODE_SLICE, size, a.frames * 3);
+      rows.push_back({name, "slice", size, slice.wall, slice.cpu});
+    }
     const Timing volume = time_frames(r, LIMNER_MODE_VOLUME, size, a.frames);
     rows.push_back({name, "volume", size, volume.wall, volume.cpu});
     std::fflush(stdout);
+  }
+  if (a.volume_only) {
+    limner_renderer_destroy(r);
+    limner_pack_close(pack);
+    return true;
   }
   // What the accelerations buy: the first object hidden, then no empty-space skipping.
   const int s0 = a.sizes.front();
@@ -148,6 +165,77 @@ bool bench_pack(const std::string& name, const std::vector<std::byte>* memory, c
   }
   limner_pack_close(pack);
   return true;
+}
+
+// Issue 13's speed-ups one at a time, each row adding one to the row above, on the same pack:
+// the ratios to the row above and to the first row. Every renderer renders in turn for `rounds`
+// rounds (the same turning camera) and each keeps its fastest round, so a load change on these
+// shared cores hits all rows alike.
+struct Step {
+  const char* what;
+  uint32_t brick;  // the pack's BRCK remade at this size
+  uint32_t flags;
+};
+
+void bench_speedups(const std::string& name, std::span<const std::byte> pack_bytes, const Args& a, limner_headless* h) {
+  const uint32_t all = LIMNER_RENDERER_NO_SPEEDUPS;
+  const Step steps[] = {
+      {"before issue 13 (8-voxel bricks)", 8, all},
+      {"+ 4-voxel bricks", 4, all},
+      {"+ cube index once per tiling cell", 4, all & ~LIMNER_RENDERER_NO_LOOKUP_CACHE},
+      {"+ adaptive step", 4, all & ~(LIMNER_RENDERER_NO_LOOKUP_CACHE | LIMNER_RENDERER_FIXED_STEP)},
+      {"+ termination 0.95, rest filled", 4, LIMNER_RENDERER_NO_JITTER},
+      {"+ jittered start (all, as shipped)", 4, 0},
+  };
+  const int n = int(std::size(steps));
+  std::vector<std::vector<std::byte>> packs;
+  std::vector<limner_pack*> opened(n, nullptr);
+  std::vector<limner_renderer*> renderers(n, nullptr);
+  std::map<uint32_t, size_t> by_brick;
+  for (int i = 0; i < n; ++i) {
+    if (!by_brick.count(steps[i].brick)) {
+      auto remade = limner::bench::with_brick_size(pack_bytes, steps[i].brick);
+      if (!remade) {
+        std::printf("speed-ups, %s: %s\n", name.c_str(), remade.error().message.c_str());
+        return;
+      }
+      by_brick[steps[i].brick] = packs.size();
+      packs.push_back(std::move(*remade));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto& bytes = packs[by_brick[steps[i].brick]];
+    limner_renderer_options o{};
+    o.flags = steps[i].flags | a.flags;
+    if (!check(limner_pack_open_memory(bytes.data(), bytes.size(), &opened[i]), "open") ||
+        !check(limner_renderer_create(opened[i], &o, &renderers[i]), "renderer"))
+      return;
+  }
+  for (int size : a.ladder_sizes) {
+    if (!check(limner_headless_resize(h, size, size), "resize")) break;
+    std::vector<Timing> best(n, Timing{1e9, 1e9});
+    for (int round = 0; round < a.rounds; ++round)
+      for (int i = 0; i < n; ++i) {
+        const Timing t = time_frames(renderers[i], LIMNER_MODE_VOLUME, size, a.frames);
+        best[i] = {std::min(best[i].wall, t.wall), std::min(best[i].cpu, t.cpu)};
+      }
+    double load = 0;
+    if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+      if (std::fscanf(f, "%lf", &load) != 1) load = -1;
+      std::fclose(f);
+    }
+    std::printf("\nspeed-ups, %s, volume %dx%d (fastest of %d rounds of %d frames; load average %.2f):\n", name.c_str(),
+                size, size, a.rounds, a.frames, load);
+    std::printf("| step | s/frame | CPU s/frame | / row above | / first row |\n|---|---:|---:|---:|---:|\n");
+    for (int i = 0; i < n; ++i)
+      std::printf("| %s | %.4f | %.4f | %.2f | %.2f |\n", steps[i].what, best[i].wall, best[i].cpu,
+                  best[i].wall / best[i > 0 ? i - 1 : 0].wall, best[i].wall / best[0].wall);
+    std::fflush(stdout);
+  }
+  for (int i = 0; i < n; ++i) {
+    limner_renderer_destroy(renderers[i]);
+    limner_pack_close(opened[i]);
+  }
 }
 
 struct PeerTiming {
@@ -199,6 +287,8 @@ int main(int argc, char** argv) {
     else if (arg == "--frames") a.frames = std::max(1, std::atoi(next().c_str()));
     else if (arg == "--peer-frames") a.peer_frames = std::max(1, std::atoi(next().c_str()));
     else if (arg == "--no-peers") a.peers = false;
+    else if (arg == "--volume-only") a.volume_only = true;
+    else if (arg == "--flags") a.flags = uint32_t(std::strtoul(next().c_str(), nullptr, 0));
     else if (arg == "--brick") a.brick = uint32_t(std::max(0, std::atoi(next().c_str())));
     else if (arg == "--gpu") a.gpu = true;
     else if (arg == "--sizes") {
@@ -206,9 +296,17 @@ int main(int argc, char** argv) {
       std::stringstream ss(next());
       std::string item;
       while (std::getline(ss, item, ',')) a.sizes.push_back(std::atoi(item.c_str()));
+    } else if (arg == "--speedup-sizes") {
+      a.ladder_sizes.clear();
+      std::stringstream ss(next());
+      std::string item;
+      while (std::getline(ss, item, ',')) if (std::atoi(item.c_str()) > 0) a.ladder_sizes.push_back(std::atoi(item.c_str()));
+    } else if (arg == "--rounds") {
+      a.rounds = std::max(1, std::atoi(next().c_str()));
     } else {
       std::fprintf(stderr, "usage: render_bench [--brain PACK] [--engine NII] [--cubes PACK] [--frames N] "
-                           "[--peer-frames N] [--sizes 512,1024] [--no-peers] [--gpu] [--save-engine-pack PATH]\n");
+                           "[--peer-frames N] [--sizes 512,1024] [--no-peers] [--gpu] [--save-engine-pack PATH]\n"
+                           "       [--volume-only] [--flags N] [--speedup-sizes 512,...] [--rounds N]\n");
       return 2;
     }
   }
@@ -226,8 +324,12 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   FILE* brain = std::fopen(a.brain.c_str(), "rb");
   if (brain) {
+    std::vector<std::byte> bytes;
+    std::byte buf[1 << 16];
+    for (size_t got; (got = std::fread(buf, 1, sizeof buf, brain)) > 0;) bytes.insert(bytes.end(), buf, buf + got);
     std::fclose(brain);
     bench_pack("brain", nullptr, a.brain, a, h, rows);
+    if (!a.ladder_sizes.empty()) bench_speedups("brain", bytes, a, h);
   } else {
     std::printf("\n== brain: %s not found (make it with scripts/demo or limner-bake bake samples/brain/brain.json --out out/brain.limner; or --brain PACK)\n",
                 a.brain.c_str());
@@ -242,7 +344,10 @@ int main(int argc, char** argv) {
     if (f) std::fclose(f);
   }
   if (!engine) std::printf("\n== engine: %s\n", engine.error().message.c_str());
-  else bench_pack("engine", &*engine, "", a, h, rows);
+  else {
+    bench_pack("engine", &*engine, "", a, h, rows);
+    if (!a.ladder_sizes.empty()) bench_speedups("engine", *engine, a, h);
+  }
   limner_headless_destroy(h);
 
   std::map<std::string, PeerTiming> peers;
