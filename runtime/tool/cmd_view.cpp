@@ -32,7 +32,8 @@ struct ViewArgs {
   std::string pack;
   std::string size = "1024x768";
   int exit_after = 0;        // frames; 0 = run until closed (for tests under Xvfb)
-  std::string screenshot;    // PNG of the last frame before exiting
+  std::string screenshot;    // PNG of the last rendered frame (without the panel) before exiting
+  int benchmark = 0;         // frames of a scripted orbit (volume) or plane sweep (slice), then exit
   SceneOptions scene;
 };
 
@@ -58,7 +59,8 @@ struct App {
   bool ellipsoid = false;
   float ell_center[3] = {0.5f, 0.5f, 0.5f}, ell_radii[3] = {0.3f, 0.3f, 0.3f}, ell_falloff = 0.2f;
   std::vector<Ramp> ramps;
-  bool dirty = true;
+  bool dirty = true;        // the view changed: a preview now, the full frame once it settles
+  bool full_now = true;     // the next frame is the full frame (start, resize)
   double last_x = 0, last_y = 0;
   limner_volume_info info{};
 };
@@ -274,6 +276,80 @@ void panel(App& a) {
 }
 #endif
 
+constexpr double kPreviewSeconds = 1.0 / 25;  // what a preview may take: leaves room for 15+ window fps
+constexpr double kSettleSeconds = 0.15;        // no change for this long: render the full frame
+
+struct Framebuffer {
+  GLuint fbo = 0, colour = 0;
+  int width = 0, height = 0;
+  bool resize(int w, int h) {  // true when it changed
+    if (w == width && h == height) return false;
+    if (!fbo) glGenFramebuffers(1, &fbo), glGenRenderbuffers(1, &colour);
+    glBindRenderbuffer(GL_RENDERBUFFER, colour);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
+    width = w, height = h;
+    return true;
+  }
+  void destroy() {
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteRenderbuffers(1, &colour);
+  }
+};
+
+struct Progressive {
+  double scale = 0.5;       // preview resolution / window resolution, adapted to kPreviewSeconds
+  double last_change = 0;   // glfwGetTime() of the last preview
+  double last_seconds = 0;  // what the last preview took
+  bool pending_full = false;
+};
+
+// One preview: reduced resolution and twice the sample distance, scaled up into `full`.
+limner_status render_preview(App& a, Progressive& prog, Framebuffer& preview, Framebuffer& full, int w, int h) {
+  const int pw = std::max(1, int(w * prog.scale + 0.5)), ph = std::max(1, int(h * prog.scale + 0.5));
+  preview.resize(pw, ph);
+  glBindFramebuffer(GL_FRAMEBUFFER, preview.fbo);
+  const double t0 = glfwGetTime();
+  limner_set_sample_distance(a.r, a.sample_distance * 2);
+  limner_status st = limner_render(a.r, pw, ph);
+  limner_set_sample_distance(a.r, a.sample_distance);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, preview.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, full.fbo);
+  glBlitFramebuffer(0, 0, pw, ph, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glFinish();
+  prog.last_seconds = glfwGetTime() - t0;
+  // Cost goes with the pixel count: aim the next preview at kPreviewSeconds.
+  const double ideal = prog.scale * std::sqrt(kPreviewSeconds / std::max(prog.last_seconds, 1e-4));
+  prog.scale = std::clamp(0.5 * prog.scale + 0.5 * ideal, 0.2, 1.0);
+  prog.last_change = glfwGetTime();
+  prog.pending_full = true;
+  return st;
+}
+
+// --benchmark N: N window frames of a turning camera (volume) or a moving plane (slice), each
+// frame a change as a drag makes it, then the full frame once the view settles.
+void benchmark_step(App& a, int frame, int frames) {
+  if (frame == 0 || frame >= frames) return;  // frame 0: the full first frame; the last: settle
+  if (a.mode == LIMNER_MODE_VOLUME) a.yaw += 360.0f / float(frames), apply_camera(a);
+  else a.plane_pos = 0.2f + 0.6f * float(frame) / float(frames), apply_plane(a);
+  a.dirty = true;
+}
+
+struct BenchmarkClock {
+  double start = 0, moving_end = 0;
+  void tick(int frame, int frames, const App& a, const Progressive& prog, int w, int h) {
+    const double now = glfwGetTime();
+    if (frame == 1) start = now;  // after the first (full) frame: the moving frames 2..frames-1
+    if (frame == frames - 1) moving_end = now;
+    if (frame == frames)
+      std::printf("view benchmark: %dx%d %s, moving: %.1f window frames/s over %d (preview scale %.2f, last preview "
+                  "%.3f s, sample distance x2); still: full frame %.3f s\n",
+                  w, h, a.mode == LIMNER_MODE_VOLUME ? "volume" : "slice", (frames - 2) / (moving_end - start), frames - 2,
+                  prog.scale, prog.last_seconds, now - moving_end);
+  }
+};
+
 int run(const ViewArgs& args) {
   int width = 1024, height = 768;
   if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width <= 0 || height <= 0) {
@@ -303,9 +379,10 @@ int run(const ViewArgs& args) {
     return kExitGraphics;
   }
   glfwMakeContextCurrent(window);
-  glfwSwapInterval(1);
+  glfwSwapInterval(args.benchmark > 0 ? 0 : 1);
   int code = 0;
-  if (limner_status st = limner_renderer_create(a.pack, nullptr, &a.r); st != LIMNER_OK) {
+  const limner_renderer_options options = renderer_options(args.scene);  // as `render` makes it
+  if (limner_status st = limner_renderer_create(a.pack, &options, &a.r); st != LIMNER_OK) {
     std::fprintf(stderr, "limner-play: view: cannot load pack: %s\n", limner_last_error());
     code = exit_code(Errc(int(st)));
   } else if (!apply_scene_options(args.scene, a.pack, a.r, a.yaw, a.pitch, a.distance)) {
@@ -328,27 +405,25 @@ int run(const ViewArgs& args) {
     ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains to the callbacks installed above
     ImGui_ImplOpenGL3_Init("#version 330 core");
 #endif
-    // The (slow on llvmpipe) volume frame renders into an offscreen framebuffer only when the
-    // view changed; every window frame blits it and draws the panel on top.
-    GLuint fbo = 0, colour = 0;
-    glGenFramebuffers(1, &fbo);
-    glGenRenderbuffers(1, &colour);
-    int fbw = 0, fbh = 0;
+    // The (slow on llvmpipe) frame renders into an offscreen framebuffer only when the view
+    // changed; every window frame blits it and draws the panel on top. Progressive refinement:
+    // while the view changes, a preview at reduced resolution (scaled so that it renders in about
+    // kPreviewSeconds) and twice the sample distance, scaled up; once nothing has changed for
+    // kSettleSeconds, the full frame, exactly as `render` draws it.
+    Framebuffer full, preview;
+    Progressive prog;
+    BenchmarkClock bench;
     std::vector<uint8_t> pixels;
     for (int frame = 0; !glfwWindowShouldClose(window); ++frame) {
-      if (args.exit_after > 0) glfwPollEvents();
-      else glfwWaitEventsTimeout(0.05);
+      if (args.exit_after > 0 || args.benchmark > 0) glfwPollEvents();
+      else glfwWaitEventsTimeout(prog.pending_full ? kSettleSeconds / 2 : 0.05);
       handle_drag(window, a);
+      if (args.benchmark > 0) benchmark_step(a, frame, args.benchmark);
+      if (args.benchmark > 0 && frame == args.benchmark) a.full_now = true;  // the camera stopped: settle now
       int w, h;
       glfwGetFramebufferSize(window, &w, &h);
       if (w <= 0 || h <= 0) continue;
-      if (w != fbw || h != fbh) {
-        glBindRenderbuffer(GL_RENDERBUFFER, colour);
-        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
-        fbw = w, fbh = h, a.dirty = true;
-      }
+      if (full.resize(w, h)) a.full_now = true;
 #ifdef LIMNER_HAVE_IMGUI
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
@@ -356,16 +431,21 @@ int run(const ViewArgs& args) {
       panel(a);
       ImGui::Render();
 #endif
-      if (a.dirty) {
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        if (limner_status st = limner_render(a.r, w, h); st != LIMNER_OK) {
-          std::fprintf(stderr, "limner-play: view: %s\n", limner_last_error());
-          code = exit_code(Errc(int(st)));
-          break;
-        }
+      limner_status st = LIMNER_OK;
+      if (a.full_now || (prog.pending_full && !a.dirty && glfwGetTime() - prog.last_change >= kSettleSeconds)) {
+        glBindFramebuffer(GL_FRAMEBUFFER, full.fbo);
+        st = limner_render(a.r, w, h);
+        a.full_now = a.dirty = prog.pending_full = false;
+      } else if (a.dirty) {
+        st = render_preview(a, prog, preview, full, w, h);
         a.dirty = false;
       }
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+      if (st != LIMNER_OK) {
+        std::fprintf(stderr, "limner-play: view: %s\n", limner_last_error());
+        code = exit_code(Errc(int(st)));
+        break;
+      }
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, full.fbo);
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
       glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -373,23 +453,26 @@ int run(const ViewArgs& args) {
 #ifdef LIMNER_HAVE_IMGUI
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 #endif
-      const bool last = args.exit_after > 0 && frame + 1 >= args.exit_after;
+      const bool last = (args.exit_after > 0 && frame + 1 >= args.exit_after) || (args.benchmark > 0 && frame >= args.benchmark);
       if (last && !args.screenshot.empty()) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, full.fbo);
         pixels.assign(size_t(w) * h * 4, 0);
         std::vector<uint8_t> flipped(pixels.size());
         glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
         for (int y = 0; y < h; ++y)
           std::copy_n(pixels.data() + size_t(h - 1 - y) * w * 4, size_t(w) * 4, flipped.data() + size_t(y) * w * 4);
-        if (limner_status st = limner_write_png(args.screenshot.c_str(), w, h, flipped.data()); st != LIMNER_OK) {
+        if (limner_status ps = limner_write_png(args.screenshot.c_str(), w, h, flipped.data()); ps != LIMNER_OK) {
           std::fprintf(stderr, "limner-play: view: %s\n", limner_last_error());
-          code = exit_code(Errc(int(st)));
+          code = exit_code(Errc(int(ps)));
         }
       }
       glfwSwapBuffers(window);
+      if (args.benchmark > 0) bench.tick(frame, args.benchmark, a, prog, w, h);
       if (last) break;
     }
-    glDeleteFramebuffers(1, &fbo);
-    glDeleteRenderbuffers(1, &colour);
+    full.destroy();
+    preview.destroy();
 #ifdef LIMNER_HAVE_IMGUI
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
@@ -411,7 +494,11 @@ void register_view(CLI::App& app, int& exit_code) {
   cmd->add_option("pack", args->pack, "illustration pack (.limner)")->required();
   cmd->add_option("--size", args->size, "window WxH (default 1024x768)");
   cmd->add_option("--exit-after", args->exit_after, "close after N frames (tests)");
-  cmd->add_option("--screenshot", args->screenshot, "with --exit-after: write the last frame as PNG");
+  cmd->add_option("--screenshot", args->screenshot,
+                  "with --exit-after or --benchmark: write the last rendered frame (without the panel) as PNG");
+  cmd->add_option("--benchmark", args->benchmark,
+                  "N window frames of a turning camera (volume) or moving plane (slice) with previews, then the full "
+                  "frame; prints the moving frame rate and exits");
   add_scene_options(*cmd, args->scene);
   cmd->callback([args, &exit_code] { exit_code = run(*args); });
 }
