@@ -278,7 +278,7 @@ enum GradientParam { kGradientMaxMilli = 0 };
 // (OBJS index + 1, strictly ascending per brick). Brick b covers voxels [b*B - 1, (b+1)*B + 1)
 // clamped to the volume: its own voxels and the one-voxel reach of trilinear filtering.
 enum BrickParam { kBrickSize = 0, kBrickObjectEntries = 1 };
-inline constexpr uint32_t kMinBrickSize = 2, kMaxBrickSize = 64, kDefaultBrickSize = 8;
+inline constexpr uint32_t kMinBrickSize = 2, kMaxBrickSize = 64, kDefaultBrickSize = 4;
 struct BrickRange {
   uint16_t value_min;  // @0, 2: normalised value (v - SVOL min) / (max - min) * 65535, rounded, over the brick
   uint16_t value_max;  // @2, 2
