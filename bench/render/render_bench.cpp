@@ -312,14 +312,16 @@ int main(int argc, char** argv) {
   }
   if (a.gpu) {
     setenv("LIMNER_EGL_PLATFORM", "device", 1);  // a GPU's EGL device rather than Mesa's surfaceless llvmpipe
+    unsetenv("LIBGL_ALWAYS_SOFTWARE");
     a.frames = std::max(a.frames, 60);
     a.peers = false;
   }
   const auto tc = Clock::now();
   limner_headless* h = nullptr;
   if (!check(limner_headless_create(a.sizes.front(), a.sizes.front(), &h), "headless context")) return 1;
+  const std::string device = limner_headless_description(h);
   std::printf("render_bench on %s (context in %.2f s), sample distance 0.5 voxel, %d frames per volume row\n",
-              limner_headless_description(h), since(tc), a.frames);
+              device.c_str(), since(tc), a.frames);
 
   std::vector<Row> rows;
   FILE* brain = std::fopen(a.brain.c_str(), "rb");
@@ -385,6 +387,11 @@ int main(int argc, char** argv) {
     std::printf("| engine | VTK %s volume | %sx%s | %.4f | %.1f | %.4f | | |\n", mapper == "gpu" ? "GPU ray cast" : "fixed-point CPU",
                 size.c_str(), size.c_str(), s.wall, 1.0 / s.wall, s.cpu);
   }
-  std::printf("\ntargets (llvmpipe): volume <= 0.25 s at 512, <= 0.6 s at 1024; slice >= 60 fps at 512\n");
+  if (a.gpu)
+    std::printf("\ntargets (GPU, issue 13): volume >= 120 fps at 1024x1024, slice >= 500 fps%s\n",
+                device.find("llvmpipe") != std::string::npos ? "; NOT MET HERE: --gpu found no GPU, this ran on llvmpipe" : "");
+  else
+    std::printf("\ntargets (llvmpipe, issue 13): engine volume / VTK fixed-point <= 0.6 at 512 and 1024; brain volume "
+                "<= 0.6 x the speed-up rows' first row; slice >= 60 fps at 1024x1024\n");
   return 0;
 }

@@ -22,20 +22,24 @@ struct limner_headless {
 
 namespace {
 
-EGLDisplay open_device_display(PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display) {
+// hardware_only: skip Mesa's software device (llvmpipe), which Mesa lists among the devices.
+EGLDisplay open_device_display(PFNEGLGETPLATFORMDISPLAYEXTPROC get_platform_display, bool hardware_only = false) {
   auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  auto query_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
   if (!get_platform_display || !query_devices) return EGL_NO_DISPLAY;
   EGLDeviceEXT devices[8];
   EGLint count = 0;
   if (query_devices(8, devices, &count))
     for (EGLint i = 0; i < count; ++i) {
+      const char* ext = query_string ? query_string(devices[i], EGL_EXTENSIONS) : nullptr;
+      if (hardware_only && ext && std::string(ext).find("EGL_MESA_device_software") != std::string::npos) continue;
       EGLDisplay d = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
       if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
     }
   return EGL_NO_DISPLAY;
 }
 
-// LIMNER_EGL_PLATFORM=device tries EGL devices (a GPU) before Mesa's surfaceless platform.
+// LIMNER_EGL_PLATFORM=device tries the hardware EGL devices (a GPU) before Mesa's surfaceless platform.
 EGLDisplay open_display() {
   auto get_platform_display =
       reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
@@ -43,7 +47,7 @@ EGLDisplay open_display() {
   const std::string extensions = client ? client : "";
   const char* platform = std::getenv("LIMNER_EGL_PLATFORM");
   if (platform && std::string(platform) == "device")
-    if (EGLDisplay d = open_device_display(get_platform_display); d != EGL_NO_DISPLAY) return d;
+    if (EGLDisplay d = open_device_display(get_platform_display, true); d != EGL_NO_DISPLAY) return d;
   if (get_platform_display && extensions.find("EGL_MESA_platform_surfaceless") != std::string::npos) {
     EGLDisplay d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
