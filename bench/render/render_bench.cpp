@@ -226,10 +226,13 @@ void bench_speedups(const std::string& name, std::span<const std::byte> pack_byt
     }
     std::printf("\nspeed-ups, %s, volume %dx%d (fastest of %d rounds of %d frames; load average %.2f):\n", name.c_str(),
                 size, size, a.rounds, a.frames, load);
-    std::printf("| step | s/frame | CPU s/frame | / row above | / first row |\n|---|---:|---:|---:|---:|\n");
-    for (int i = 0; i < n; ++i)
-      std::printf("| %s | %.4f | %.4f | %.2f | %.2f |\n", steps[i].what, best[i].wall, best[i].cpu,
-                  best[i].wall / best[i > 0 ? i - 1 : 0].wall, best[i].wall / best[0].wall);
+    std::printf("| step | s/frame | CPU s/frame | / row above, wall (CPU) | / first row, wall (CPU) |\n"
+                "|---|---:|---:|---:|---:|\n");
+    for (int i = 0; i < n; ++i) {
+      const Timing& above = best[i > 0 ? i - 1 : 0];
+      std::printf("| %s | %.4f | %.4f | %.2f (%.2f) | %.2f (%.2f) |\n", steps[i].what, best[i].wall, best[i].cpu,
+                  best[i].wall / above.wall, best[i].cpu / above.cpu, best[i].wall / best[0].wall, best[i].cpu / best[0].cpu);
+    }
     std::fflush(stdout);
   }
   for (int i = 0; i < n; ++i) {

@@ -278,6 +278,7 @@ void panel(App& a) {
 
 constexpr double kPreviewSeconds = 1.0 / 25;  // what a preview may take: leaves room for 15+ window fps
 constexpr double kSettleSeconds = 0.15;        // no change for this long: render the full frame
+constexpr double kMinPreviewScale = 0.125;     // 128 x 128 in a 1024 x 1024 window
 
 struct Framebuffer {
   GLuint fbo = 0, colour = 0;
@@ -321,7 +322,7 @@ limner_status render_preview(App& a, Progressive& prog, Framebuffer& preview, Fr
   prog.last_seconds = glfwGetTime() - t0;
   // Cost goes with the pixel count: aim the next preview at kPreviewSeconds.
   const double ideal = prog.scale * std::sqrt(kPreviewSeconds / std::max(prog.last_seconds, 1e-4));
-  prog.scale = std::clamp(0.5 * prog.scale + 0.5 * ideal, 0.2, 1.0);
+  prog.scale = std::clamp(0.5 * prog.scale + 0.5 * ideal, kMinPreviewScale, 1.0);
   prog.last_change = glfwGetTime();
   prog.pending_full = true;
   return st;
