@@ -322,12 +322,18 @@ void Renderer::update_objects() {
     min_value_ = std::min(min_value_, lowest);
   }
   min_value_ = std::max(0.0f, min_value_ - 1.0f / 512.0f);  // margin for value quantisation
-  std::vector<uint8_t> skip = compute_skip_distances(scene_, bricks_, activity, scene_.tf);
+  activity_ = std::move(activity);
+  skip_dirty_ = true;  // the skip grid is for volume frames only: update_skip_grid makes it when one is drawn
+  objects_dirty_ = false;
+}
+
+void Renderer::update_skip_grid() {
+  std::vector<uint8_t> skip = compute_skip_distances(scene_, bricks_, activity_, scene_.tf);
   if (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) std::fill(skip.begin(), skip.end(), uint8_t(0));
   glBindTexture(GL_TEXTURE_3D, tex_skip_);
   glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, 0, GLsizei(bricks_.dims[0]), GLsizei(bricks_.dims[1]), GLsizei(bricks_.dims[2]),
                   GL_RED_INTEGER, GL_UNSIGNED_BYTE, skip.data());
-  objects_dirty_ = false;
+  skip_dirty_ = false;
 }
 
 Status Renderer::set_opacity_table(uint32_t table, const float* values, size_t count) {
@@ -409,6 +415,7 @@ Status Renderer::render(int width, int height) {
   if (auto st = view.mode == LIMNER_MODE_SLICE ? ensure_program(slice_, "slice.frag") : ensure_program(volume_, "volume.frag"); !st)
     return st;
   if (objects_dirty_) update_objects();
+  if (skip_dirty_ && view.mode == LIMNER_MODE_VOLUME) update_skip_grid();
   glViewport(0, 0, width, height);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);

@@ -71,6 +71,7 @@ class Renderer {
   Renderer() = default;
   Status upload(const limner_renderer_options& options);
   void update_objects();
+  void update_skip_grid();  // skip distances from BRCK and activity_; before a volume frame
   bool tf_2d() const { return scene_.tf_gradient_bins > 1; }  // value x gradient tables
   void bind_common(Program& program, Vec3 light_world);
   Status ensure_program(Program& program, const char* fragment_stage);
@@ -81,6 +82,8 @@ class Renderer {
   BrickGrid bricks_;
   uint32_t flags_ = 0;
   bool objects_dirty_ = true;
+  bool skip_dirty_ = true;                 // the skip grid lags activity_ (see update_skip_grid)
+  std::vector<ObjectActivity> activity_;  // per object, as update_objects last found it
   bool has_labels_ = false;
   bool has_boundary_ = false;  // BNDY uploaded: smooth object outlines
   float value_scale_ = 1, value_bias_ = 0;
