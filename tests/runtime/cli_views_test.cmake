@@ -148,18 +148,27 @@ if(rc EQUAL 0 OR NOT err MATCHES "no view named 'nope' \\(the pack has 'volume',
 endif()
 
 # A read-only folder: the new pack cannot be written beside the old one. As root, permissions do
-# not stop writes, so the save runs as nobody (setpriv); the pack stays readable to it.
-file(MAKE_DIRECTORY ${WORK}/ro)
-file(COPY ${PACK} DESTINATION ${WORK}/ro)
-file(CHMOD ${WORK}/ro PERMISSIONS OWNER_READ OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
-file(CHMOD ${WORK}/ro/views.limner PERMISSIONS OWNER_READ GROUP_READ WORLD_READ)
-set(as_user)
+# not stop writes, so the save runs as nobody (setpriv). Nobody may not reach the build tree (a
+# clone in a 0700 folder), so the tool, its library and the pack are staged under /tmp.
+string(RANDOM LENGTH 10 ro_tag)
+set(ro_root /tmp/limner_views_ro_${ro_tag})
+get_filename_component(play_dir ${PLAY} DIRECTORY)
+file(GLOB play_libs ${play_dir}/liblimner_runtime.so*)
+file(MAKE_DIRECTORY ${ro_root}/bin ${ro_root}/ro)
+file(COPY ${PLAY} ${play_libs} DESTINATION ${ro_root}/bin FOLLOW_SYMLINK_CHAIN)
+file(COPY ${PACK} DESTINATION ${ro_root}/ro)
+file(CHMOD ${ro_root} ${ro_root}/bin ${ro_root}/ro
+     PERMISSIONS OWNER_READ OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+file(CHMOD ${ro_root}/ro/views.limner PERMISSIONS OWNER_READ GROUP_READ WORLD_READ)
+set(as_user ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${ro_root}/bin)
 execute_process(COMMAND id -u OUTPUT_VARIABLE uid OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(uid EQUAL 0)
-  set(as_user ${SETPRIV} --reuid=65534 --regid=65534 --clear-groups)
+  list(APPEND as_user ${SETPRIV} --reuid=65534 --regid=65534 --clear-groups)
 endif()
 set(saved_pack ${PACK})
-set(PACK ${WORK}/ro/views.limner)
-refused("read-only folder" "cannot create a temporary file beside it: (Permission denied|Read-only)" ${as_user} ${PLAY} views ${PACK} rename volume v2)
+set(PACK ${ro_root}/ro/views.limner)
+refused("read-only folder" "cannot create a temporary file beside it: (Permission denied|Read-only)" ${as_user}
+        ${ro_root}/bin/limner-play views ${PACK} rename volume v2)
 set(PACK ${saved_pack})
-file(CHMOD ${WORK}/ro PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+file(CHMOD ${ro_root} ${ro_root}/bin ${ro_root}/ro PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+file(REMOVE_RECURSE ${ro_root})
