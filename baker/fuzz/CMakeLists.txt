@@ -1,5 +1,5 @@
 # libFuzzer targets of the baker (LIMNER_FUZZ=ON with the baker, clang): the recipe parser, the
-# volume readers and the MASK decoder. scripts/test runs each for a bounded time with its
+# volume readers, the VIEW schema and the MASK codec. scripts/test runs each for a bounded time with its
 # dictionary and seed corpus (corpus/<target>/, <target>.dict).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "LIMNER_FUZZ needs clang (CC=clang CXX=clang++)")
@@ -31,6 +31,9 @@ limner_baker_fuzzer(fuzz_recipe SOURCES ${BAKER}/src/pipeline/recipe.cpp ${CMAKE
 file(GLOB LIMNER_FUZZ_IO_SOURCES CONFIGURE_DEPENDS ${BAKER}/src/io/*.cpp)
 limner_baker_fuzzer(fuzz_volume_readers SOURCES ${LIMNER_FUZZ_IO_SOURCES}
                     LIBS limner_nifti limner_teem limner_oiio OpenVDB::openvdb ZLIB::ZLIB nlohmann_json::nlohmann_json)
+# The VIEW schema (view_section/): parse, write, parse again.
+limner_baker_fuzzer(fuzz_view_section SOURCES ${CMAKE_SOURCE_DIR}/view_section/src/view_section.cpp
+                    LIBS nlohmann_json::nlohmann_json)
 # The MASK codec (encode_object_masks / decode_object_masks), structure-aware: see the target.
 limner_baker_fuzzer(fuzz_mask_decoder SOURCES ${BAKER}/src/pipeline/mask_vdb.cpp ${BAKER}/src/pipeline/mask_distance.cpp
                     LIBS OpenVDB::openvdb TBB::tbb)
