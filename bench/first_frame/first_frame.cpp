@@ -26,6 +26,7 @@
 #include "limner/limner.h"
 #include "limner/pack.h"
 #include "limner/pack_gpu.h"
+#include "limner/pack_views.h"
 #include "limner/pipeline.h"
 
 namespace {
@@ -45,15 +46,9 @@ limner::Result<std::vector<std::byte>> derive_at_load(const std::string& path) {
   std::vector<uint8_t> labels;
   if (const auto* mask = reader->find(pack::kKindMask)) {
     auto bytes = reader->read(*mask);
-    auto objs = reader->read(*reader->find(pack::kKindObjects));
-    if (!bytes || !objs) return make_error(Errc::corrupt, "MASK/OBJS");
-    std::vector<MaskObject> objects;
-    const uint32_t n = reader->find(pack::kKindObjects)->dims[0];
-    for (uint32_t i = 0; i < n; ++i) {
-      pack::ObjectParams o;
-      std::memcpy(&o, objs->bytes().data() + i * (objs->size() / n), sizeof o);
-      objects.push_back({std::string(o.name, strnlen(o.name, sizeof o.name)), o.label});
-    }
+    auto table = read_objects(*reader);  // the format's view of OBJS
+    if (!bytes || !table) return make_error(Errc::corrupt, "MASK/OBJS");
+    const std::vector<MaskObject> objects = mask_objects(table->to_vector());
     auto dense = decode_object_masks(bytes->bytes(), {dims[0], dims[1], dims[2]}, objects);
     if (!dense) return dense.error();
     labels.assign(dense->begin(), dense->end());

@@ -2,17 +2,14 @@
 #include "fixture.h"
 #include "limner/pipeline.h"
 
-#include <cstring>
 #include <stdexcept>
 
 namespace limner::test {
 
 std::vector<std::byte> mask_stream(const std::vector<uint8_t>& object_of_voxel, const std::array<uint32_t, 3>& dims,
                                    const std::vector<pack::ObjectParams>& objects) {
-  std::vector<MaskObject> named;
-  for (const auto& o : objects) named.push_back({std::string(o.name, strnlen(o.name, sizeof o.name)), o.label});
   const std::vector<uint16_t> index(object_of_voxel.begin(), object_of_voxel.end());
-  auto bytes = encode_object_masks({dims[0], dims[1], dims[2]}, index, named, {1, 1, 1});
+  auto bytes = encode_object_masks({dims[0], dims[1], dims[2]}, index, mask_objects(objects), {1, 1, 1});
   if (!bytes) throw std::runtime_error("fixture mask: " + bytes.error().message);
   return std::move(*bytes);
 }

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <atomic>
+#include <cstring>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -116,6 +117,12 @@ struct MaskObject {
   std::string name;    // the grid's name (ObjectParams.name); a name used twice gets "#2", "#3"...
   uint32_t label = 0;  // ObjectParams.label, stored as the grid's int metadata "limner_label"
 };
+// The MaskObject of every OBJS record, in order (names up to their NUL).
+inline std::vector<MaskObject> mask_objects(std::span<const pack::ObjectParams> records) {
+  std::vector<MaskObject> out;
+  for (const pack::ObjectParams& r : records) out.push_back({std::string(r.name, strnlen(r.name, sizeof r.name)), r.label});
+  return out;
+}
 // The 1.2 MASK payload: one FloatGrid level set per object that has voxels, in `objects` order.
 // object_of_voxel: per voxel (x fastest) the index into `objects` + 1, 0 = none. Values are signed
 // distances in world units (spacing) to the object's voxel faces, negative exactly at its voxels.

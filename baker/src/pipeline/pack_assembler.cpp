@@ -105,9 +105,8 @@ Status PackAssembler::add_gpu_ready() {
 Status PackAssembler::add_mask() {
   const Inputs& in = parts_.in;
   if (in.object_of_voxel.empty()) return {};
-  std::vector<MaskObject> objects;  // named and labelled as in OBJS
-  for (const pack::ObjectParams& p : parts_.tables.records) objects.push_back({p.name, p.label});
-  auto vdb = encode_object_masks(in.volume.grid.dims, in.object_of_voxel, objects, in.volume.grid.spacing);
+  auto vdb = encode_object_masks(in.volume.grid.dims, in.object_of_voxel, mask_objects(parts_.tables.records),
+                                 in.volume.grid.spacing);
   if (!vdb.ok()) return vdb.error();
   return add(pack::kKindMask, volume_shape(pack::kElemBytes), *vdb, parts_.recipe.settings.compression);
 }

@@ -1,12 +1,11 @@
 // limner-bake upgrade: a 1.0 / 1.1 pack becomes a 1.2 pack without re-synthesis. Every section
 // but MASK is copied byte for byte (entry and stored bytes); MASK is rewritten in the per-object
 // form, and LABL, GRAD and BRCK are added (SPEC.md section 5, "1.2").
-#include <cstring>
 #include <filesystem>
 #include <map>
-#include <optional>
 
 #include "limner/pack_gpu.h"
+#include "limner/pack_views.h"
 #include "limner/pipeline.h"
 #include "limner/temp_file.h"
 
@@ -15,17 +14,6 @@ namespace {
 
 bool is_gpu_section(uint32_t kind) {
   return kind == pack::kKindLabels || kind == pack::kKindGradients || kind == pack::kKindBricks;
-}
-
-// OBJS records of the old pack (their first 160 bytes, SPEC.md OBJS).
-std::vector<pack::ObjectParams> old_objects(const PackReader& old, const SectionData* objs) {
-  std::vector<pack::ObjectParams> out;
-  const auto* e = old.find(pack::kKindObjects);
-  if (!e || !objs || e->dims[0] == 0) return out;
-  const size_t record = objs->size() / e->dims[0];
-  out.resize(e->dims[0]);
-  for (size_t i = 0; i < out.size(); ++i) std::memcpy(&out[i], objs->bytes().data() + i * record, sizeof(pack::ObjectParams));
-  return out;
 }
 
 // The old Int32Grid "labels" mask as OBJS index + 1 per voxel (0 for labels no record names).
@@ -49,10 +37,8 @@ Result<std::vector<uint8_t>> old_labels(const PackReader& old, const pack::Secti
 Result<std::vector<std::byte>> object_mask_stream(const std::array<uint32_t, 3>& dims, std::span<const uint8_t> labels,
                                                   const std::vector<pack::ObjectParams>& objects,
                                                   const std::array<float, 3>& spacing) {
-  std::vector<MaskObject> mask_objects;
-  for (const auto& o : objects) mask_objects.push_back({std::string(o.name, strnlen(o.name, sizeof o.name)), o.label});
   const std::vector<uint16_t> object_of_voxel(labels.begin(), labels.end());
-  return encode_object_masks({dims[0], dims[1], dims[2]}, object_of_voxel, mask_objects, spacing);
+  return encode_object_masks({dims[0], dims[1], dims[2]}, object_of_voxel, mask_objects(objects), spacing);
 }
 
 }  // namespace
@@ -68,13 +54,12 @@ Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::
   const std::array<uint32_t, 3> dims{svol->dims[0], svol->dims[1], svol->dims[2]};
   auto volume = old.read(*svol);
   if (!volume) return std::move(volume).error();
-  std::optional<SectionData> objs;
-  if (const auto* e = old.find(pack::kKindObjects)) {
-    auto d = old.read(*e);
-    if (!d) return std::move(d).error();
-    objs = std::move(*d);
+  std::vector<pack::ObjectParams> objects;  // the format's view: record stride, count, labels
+  if (old.find(pack::kKindObjects)) {
+    auto table = read_objects(old);
+    if (!table) return std::move(table).error();
+    objects = table->to_vector();
   }
-  const std::vector<pack::ObjectParams> objects = old_objects(old, objs ? &*objs : nullptr);
 
   std::vector<uint8_t> labels;
   PackWriter writer;
