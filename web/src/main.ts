@@ -1,0 +1,182 @@
+// The page: loads a pack (?pack=URL, file picker, drag-and-drop), draws it with the WebGL2
+// renderer, applies the URL's render options, and reports `limner: ready` or
+// `limner: error: <message>` in the title after the first complete frame.
+import type GUI from 'lil-gui';
+import { buildPanel } from './gui';
+import { attachInteraction, orbit } from './interaction';
+import { fetchPack, openScene, readFile, type Progress } from './load';
+import { applyQuery, readPageParams, type PageParams } from './params';
+import { Renderer } from './render/renderer';
+
+const canvas = document.getElementById('view') as HTMLCanvasElement;
+const status = document.getElementById('status') as HTMLDivElement;
+const bar = document.getElementById('progress') as HTMLProgressElement;
+const picker = document.getElementById('picker') as HTMLInputElement;
+const overlay = document.getElementById('overlay') as HTMLDivElement;
+const choose = document.getElementById('choose') as HTMLButtonElement;
+
+let page: PageParams;
+let renderer: Renderer | null = null;
+let gui: GUI | null = null;
+let quality = 1;
+let interacting = false;
+let lastFullMs = 0;
+let scheduled = false;
+let firstFrameMs = 0, loadMs = 0;
+const gl = canvas.getContext('webgl2', { antialias: false, depth: false, stencil: false, alpha: true, premultipliedAlpha: false, preserveDrawingBuffer: true });
+
+function showStatus(text: string, fraction: number | null = null, error = false): void {
+  status.textContent = text;
+  status.hidden = text === '';
+  status.classList.toggle('error', error);
+  bar.hidden = fraction === null;
+  if (fraction !== null) bar.value = fraction;
+  overlay.hidden = status.hidden && bar.hidden && choose.hidden;  // ui=0 leaves only the canvas
+}
+
+function fail(message: string): void {
+  document.title = `limner: error: ${message}`;
+  showStatus(message, null, true);
+  canvas.hidden = renderer === null;
+}
+
+const progress: Progress = (stage, fraction) =>
+  showStatus(`${stage}${fraction !== null ? ` ${Math.round(fraction * 100)}%` : '…'}`, fraction);
+
+// Canvas size: `size` CSS pixels at device pixel ratio 1, or the window at the device ratio.
+function drawingSize(scale: number): [number, number] {
+  if (page.size) return [Math.max(1, Math.round(page.size[0] * scale)), Math.max(1, Math.round(page.size[1] * scale))];
+  const dpr = Math.min(window.devicePixelRatio || 1, 2) * quality * scale;
+  return [Math.max(1, Math.round(canvas.clientWidth * dpr)), Math.max(1, Math.round(canvas.clientHeight * dpr))];
+}
+
+function draw(scale = 1): number {
+  if (!renderer || !gl) return 0;
+  const [w, h] = drawingSize(scale);
+  if (canvas.width !== w || canvas.height !== h) [canvas.width, canvas.height] = [w, h];
+  const t0 = performance.now();
+  renderer.render(w, h);
+  const px = new Uint8Array(4);
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);  // waits for the frame: honest timings
+  return performance.now() - t0;
+}
+
+// While the camera moves, frames at a resolution that keeps them near 40 ms; a full one after.
+function requestDraw(): void {
+  if (scheduled) return;
+  scheduled = true;
+  requestAnimationFrame(() => {
+    scheduled = false;
+    if (interacting && lastFullMs > 50) draw(Math.min(1, Math.max(0.25, Math.sqrt(40 / lastFullMs))));
+    else lastFullMs = draw();
+    const err = gl!.getError();
+    if (err !== gl!.NO_ERROR) fail(`WebGL error 0x${err.toString(16)} while drawing`);
+  });
+}
+
+async function start(source: { url?: string; file?: File }): Promise<void> {
+  const t0 = performance.now();
+  try {
+    if (!gl) throw new Error('this browser has no WebGL2 (needed to draw packs)');
+    const { bytes, name } = source.url ? await fetchPack(source.url, progress) : await readFile(source.file!, progress);
+    const scene = await openScene(bytes, name, progress);
+    showStatus('uploading…');
+    await new Promise((r) => setTimeout(r, 0));
+    renderer = new Renderer(gl, scene);
+    applyQuery(renderer, page.query, (m) => console.warn(`limner: ${m}`));
+    loadMs = performance.now() - t0;
+    canvas.hidden = false;
+    lastFullMs = draw();
+    const err = gl.getError();
+    if (err !== gl.NO_ERROR) throw new Error(`WebGL error 0x${err.toString(16)} during the first frame`);
+    firstFrameMs = performance.now();
+    showStatus(scene.viewsError ? `views not shown: ${scene.viewsError}` : '');
+    if (page.ui) {
+      gui?.destroy();
+      gui = buildPanel(renderer, { changed: requestDraw, openFile: () => picker.click(), setQuality: (q) => { quality = q; requestDraw(); } },
+        (m) => showStatus(m));
+    }
+    document.title = 'limner: ready';
+  } catch (e) {
+    fail(e instanceof Error ? e.message : String(e));
+  }
+}
+
+// Test and bench hook (web/test/browser, bench/web): exact pixels and honest frame times.
+const hook = {
+  async pixels(): Promise<Uint8Array> {
+    if (!gl || !renderer) throw new Error('no frame yet');
+    const [w, h] = [canvas.width, canvas.height];
+    const raw = new Uint8Array(w * h * 4), out = new Uint8Array(w * h * 4);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, raw);
+    for (let y = 0; y < h; ++y) out.set(raw.subarray((h - 1 - y) * w * 4, (h - y) * w * 4), y * w * 4);
+    return out;
+  },
+  async pixelsBase64(): Promise<string> {
+    const px = await hook.pixels();
+    let s = '';
+    for (let i = 0; i < px.length; i += 0x8000) s += String.fromCharCode(...px.subarray(i, i + 0x8000));
+    return btoa(s);
+  },
+  async renderTimed(frames: number, opts: { turn?: boolean; mode?: 'slice' | 'volume'; size?: [number, number] } = {}): Promise<number[]> {
+    if (!renderer) throw new Error('no pack loaded');
+    if (opts.mode) renderer.view.mode = opts.mode;
+    if (opts.size) {
+      page.size = opts.size;
+      canvas.style.width = `${opts.size[0]}px`;
+      canvas.style.height = `${opts.size[1]}px`;
+    }
+    const times: number[] = [];
+    const plane = renderer.view.plane;
+    const span = 0.6 * Math.max(...renderer.scene.dims.map((d, k) => d * renderer!.scene.spacing[k]));
+    for (let i = 0; i < frames; ++i) {
+      if (opts.turn !== false) {
+        if (renderer.view.mode === 'volume') orbit(renderer, 360 / frames, 0);
+        else {  // the plane sweeps along its normal through the middle 60% of the volume
+          const t = (i / frames - 0.5) * span;
+          renderer.view.plane = { point: [0, 1, 2].map((k) => plane.point[k] + plane.normal[k] * t) as typeof plane.point, normal: plane.normal };
+        }
+      }
+      times.push(draw());
+    }
+    renderer.view.plane = plane;
+    return times;
+  },
+  stats(): { firstFrameMs: number; loadMs: number; textureBytes: number; jsHeapBytes: number | null } {
+    const memory = (performance as unknown as { memory?: { usedJSHeapSize: number } }).memory;
+    return { firstFrameMs, loadMs, textureBytes: renderer?.textureBytes ?? 0, jsHeapBytes: memory ? memory.usedJSHeapSize : null };
+  },
+};
+(window as unknown as { limner: typeof hook }).limner = hook;
+
+function main(): void {
+  try {
+    page = readPageParams(location.search);
+  } catch (e) {
+    page = { pack: null, size: null, ui: true, query: new URLSearchParams() };
+    fail(e instanceof Error ? e.message : String(e));
+    return;
+  }
+  document.body.classList.toggle('bare', !page.ui);
+  if (page.size) {
+    canvas.style.width = `${page.size[0]}px`;
+    canvas.style.height = `${page.size[1]}px`;
+    document.body.classList.add('fixed');
+  }
+  attachInteraction(canvas, () => renderer, (on) => { interacting = on; requestDraw(); });
+  window.addEventListener('resize', requestDraw);
+  picker.addEventListener('change', () => { if (picker.files?.[0]) void start({ file: picker.files[0] }); });
+  document.addEventListener('dragover', (e) => { e.preventDefault(); document.body.classList.add('dropping'); });
+  document.addEventListener('dragleave', () => document.body.classList.remove('dropping'));
+  document.addEventListener('drop', (e) => {
+    e.preventDefault();
+    document.body.classList.remove('dropping');
+    const file = e.dataTransfer?.files[0];
+    if (file) void start({ file });
+  });
+  if (page.pack) void start({ url: page.pack });
+  choose.hidden = page.pack !== null || !page.ui;
+  if (!page.pack) showStatus(page.ui ? 'Drop a .limner pack here, or choose one:' : 'no pack: add ?pack=URL');
+}
+
+main();

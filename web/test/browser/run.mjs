@@ -1,0 +1,376 @@
+// The web player in a real browser: Debian's Chromium, headless, WebGL2 on SwiftShader (no GPU),
+// against limner-play render (Mesa llvmpipe) of the same views of the brain sample.
+//
+//   npm run test:browser            (in web/, after npm run build)
+//   env: LIMNER_BRAIN_PACK (default <repo>/out/brain.limner), LIMNER_PLAY (default
+//        <repo>/build/release/runtime/limner-play), LIMNER_CHROMIUM (default /usr/bin/chromium),
+//        LIMNER_WEB_DIST (default web/dist)
+//
+// Thresholds: mean |web - native| over RGB <= 2/255 for slices and <= 4/255 for volumes, and 99 %
+// of pixels with every channel within 16/255. On a failure the web, native and diff PNGs go to
+// web/test-artifacts/ and their paths are printed. Exits non-zero on any failure.
+import { execFile } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { promisify } from 'node:util';
+import { startServer } from '../../serve.mjs';
+import { launchChromium, openPlayer, playerUrl, webPixels } from './chromium.mjs';
+import { compare, decodePng, diffImage, pixelDiff, readPng, writePng } from './images.mjs';
+
+const run = promisify(execFile);
+const here = path.dirname(fileURLToPath(import.meta.url));
+const webDir = path.resolve(here, '../..');
+const repo = path.resolve(webDir, '..');
+const dist = path.resolve(process.env.LIMNER_WEB_DIST || path.join(webDir, 'dist'));
+const play = process.env.LIMNER_PLAY || path.join(repo, 'build/release/runtime/limner-play');
+const brain = path.resolve(process.env.LIMNER_BRAIN_PACK || path.join(repo, 'out/brain.limner'));
+const artifacts = path.join(webDir, 'test-artifacts');
+const SLICE = { mean: 2, within: 0.99 };
+const VOLUME = { mean: 4, within: 0.99 };
+const TOL = 16;
+
+const started = Date.now();
+const failures = [];
+const secs = () => ((Date.now() - started) / 1000).toFixed(1).padStart(5);
+const say = (line) => console.log(`[${secs()} s] ${line}`);
+function fail(name, why) {
+  failures.push(`${name}: ${why}`);
+  say(`FAIL  ${name}: ${why}`);
+}
+const pass = (name, what) => say(`pass  ${name}: ${what}`);
+
+for (const [what, p] of [
+  ['the built player (cd web && npm run build)', path.join(dist, 'index.html')],
+  ['limner-play (LIMNER_PLAY)', play],
+  ['the brain pack (LIMNER_BRAIN_PACK; scripts/demo bakes out/brain.limner)', brain],
+]) {
+  if (!fs.existsSync(p)) {
+    console.error(`test:browser: missing ${what}: ${p}`);
+    process.exit(1);
+  }
+}
+
+// ---- native renders (limner-play render on llvmpipe), two at a time, started up front ----
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'limner-browser-'));
+const nativeEnv = { ...process.env, LIBGL_ALWAYS_SOFTWARE: '1' };
+let slots = Math.max(1, Math.min(2, os.cpus().length));
+const queue = [];
+function limited(fn) {
+  return new Promise((resolve, reject) => {
+    const go = () => {
+      --slots;
+      fn().then(resolve, reject).finally(() => {
+        ++slots;
+        if (queue.length) queue.shift()();
+      });
+    };
+    if (slots > 0) go();
+    else queue.push(go);
+  });
+}
+let nativeCount = 0;
+const nativeCache = new Map();
+// args: limner-play render options (without pack, --size, --out); resolves to an RGBA image.
+function native(args, [w, h]) {
+  const key = JSON.stringify([args, w, h]);
+  if (!nativeCache.has(key)) {
+    const out = path.join(tmp, `native_${nativeCount++}.png`);
+    const p = limited(async () => {
+      await run(play, ['render', brain, ...args, '--size', `${w}x${h}`, '--out', out, '--quiet'], { env: nativeEnv });
+      return readPng(out);
+    });
+    p.catch(() => {});
+    nativeCache.set(key, p);
+  }
+  return nativeCache.get(key);
+}
+
+const info = JSON.parse((await run(play, ['info', brain, '--json'], { maxBuffer: 64 << 20 })).stdout);
+const objects = info.objects.map((o) => o.name);
+
+// The cases that compare with native: web query parameters and the same view's limner-play options.
+const S512 = [512, 512];
+const compared = [
+  { name: 'slice z=0.5', web: [['mode', 'slice'], ['plane', 'z=0.5']], native: ['--mode', 'slice', '--plane', 'z=0.5'], size: S512, t: SLICE },
+  { name: 'volume default camera', web: [['mode', 'volume']], native: ['--mode', 'volume'], size: S512, t: VOLUME },
+  {
+    name: 'slice tilted plane',
+    web: [['mode', 'slice'], ['plane', '90.5,108.5,90.5,0.36,0.48,0.8']],
+    native: ['--mode', 'slice', '--plane', '90.5,108.5,90.5,0.36,0.48,0.8'],
+    size: S512,
+    t: SLICE,
+  },
+  {
+    name: 'volume cut x>0.5, cut z>0.7',
+    web: [['mode', 'volume'], ['cut', 'x>0.5'], ['cut', 'z>0.7']],
+    native: ['--mode', 'volume', '--cut', 'x>0.5', '--cut', 'z>0.7'],
+    size: S512,
+    t: VOLUME,
+  },
+  {
+    name: 'slice z=0.5 300x200 (non-square)',
+    web: [['mode', 'slice'], ['plane', 'z=0.5']],
+    native: ['--mode', 'slice', '--plane', 'z=0.5'],
+    size: [300, 200],
+    t: SLICE,
+  },
+];
+for (const c of compared) native(c.native, c.size);
+// Every object hidden in turn (native), to pick the one whose hiding changes most of the view.
+const hiddenNative = objects.map((name) => ({ name, volume: native(['--mode', 'volume', '--hide', name], S512) }));
+
+// ---- server and browser ----
+const packs = path.join(tmp, 'packs');
+fs.mkdirSync(packs);
+fs.symlinkSync(brain, path.join(packs, 'brain.limner'));
+const size = fs.statSync(brain).size;
+const fd = fs.openSync(brain, 'r');
+const truncations = [
+  ['inside the header', 100],
+  ['inside the sections', Math.floor(size / 2)],
+  ['inside the section table', size - 64],
+];
+for (const [, len] of truncations) {
+  const buf = Buffer.alloc(len);
+  fs.readSync(fd, buf, 0, len, 0);
+  fs.writeFileSync(path.join(packs, `truncated_${len}.limner`), buf);
+}
+fs.closeSync(fd);
+fs.writeFileSync(path.join(packs, 'notapack.limner'), 'This is a text file, not a Limner pack.\n'.repeat(200));
+
+const server = await startServer({ dist, packs: [packs] });
+const base = server.url;
+const browser = await launchChromium({ origin: base.replace(/\/$/, '') });
+say(`server ${base}, ${path.basename(play)} and Chromium ready; pack ${brain} (${(size / 1e6).toFixed(1)} MB)`);
+
+function saveArtifacts(name, images) {
+  fs.mkdirSync(artifacts, { recursive: true });
+  const slug = name.replace(/[^a-z0-9]+/gi, '_').replace(/^_|_$/g, '');
+  const paths = [];
+  for (const [kind, img] of Object.entries(images)) {
+    const p = path.join(artifacts, `${slug}-${kind}.png`);
+    writePng(p, img);
+    paths.push(p);
+  }
+  say(`      saved ${paths.join(' ')}`);
+}
+
+// Opens the player at size w x h with ui=0; resolves to { page, result, image } (image null unless ready).
+async function openAt(params, [w, h], name) {
+  const page = await browser.newPage({ width: Math.max(w, 64), height: Math.max(h, 64) });
+  const url = playerUrl(base, [['pack', 'packs/brain.limner'], ['size', `${w}x${h}`], ['ui', '0'], ...params]);
+  const result = await openPlayer(page, url);
+  result.url = url;
+  if (!result.ready) {
+    fail(name, `${result.title} (${url})${result.console.length ? '\n      ' + result.console.slice(-8).join('\n      ') : ''}`);
+    return { page, result, image: null };
+  }
+  const errors = result.console.filter((l) => l.startsWith('pageerror'));
+  if (errors.length) fail(name, `uncaught page errors: ${errors.join('; ')}`);
+  const data = await webPixels(page);
+  if (data.length !== w * h * 4) {
+    fail(name, `pixels() gave ${data.length} bytes, not ${w}x${h}x4 = ${w * h * 4}`);
+    return { page, result, image: null };
+  }
+  return { page, result, image: { width: w, height: h, data } };
+}
+
+function judge(name, web, nat, t) {
+  const c = compare(web, nat, TOL);
+  const what = `mean |d| ${c.mean.toFixed(2)}/255 (<= ${t.mean}), ${(100 * c.within).toFixed(2)}% within ${TOL}/255 (>= ${100 * t.within}%), max ${c.max}`;
+  if (c.mean <= t.mean && c.within >= t.within) pass(name, what);
+  else {
+    fail(name, what);
+    saveArtifacts(name, { web, native: nat, diff: diffImage(web, nat) });
+  }
+  return c;
+}
+
+const webImages = new Map();
+try {
+  // 1. Web against native, same views.
+  for (const c of compared) {
+    const { page, image } = await openAt(c.web, c.size, c.name);
+    if (image) {
+      webImages.set(c.name, image);
+      judge(`${c.name} ${c.size[0]}x${c.size[1]}`, image, await native(c.native, c.size), c.t);
+      if (c.name === 'slice z=0.5') {
+        // 2. A screenshot of the canvas agrees with pixels() (no colour management, no scaling).
+        const shot = decodePng(await page.screenshot({ clip: { x: 0, y: 0, width: c.size[0], height: c.size[1] } }));
+        const s = compare(shot, image, 2);
+        const what = `screenshot vs pixels(): mean |d| ${s.mean.toFixed(3)}/255 (<= 0.5), ${(100 * s.within).toFixed(2)}% within 2/255 (>= 99.9%), max ${s.max}`;
+        if (s.mean <= 0.5 && s.within >= 0.999) pass('screenshot', what);
+        else {
+          fail('screenshot', what);
+          saveArtifacts('screenshot', { screenshot: shot, pixels: image, diff: diffImage(shot, image) });
+        }
+      }
+    }
+    await page.close();
+  }
+
+  // 3. A hidden object leaves no trace: against native --hide, and where hiding it changes the
+  // native view (region R: some channel differs by more than 32/255), the web render must not
+  // look like the unhidden one.
+  const plainVolume = await native(['--mode', 'volume'], S512);
+  let pick = null;
+  for (const h of hiddenNative) {
+    const img = await h.volume;
+    let n = 0;
+    for (let i = 0; i < 512 * 512; ++i) if (pixelDiff(img, plainVolume, i) > 32) ++n;
+    if (!pick || n > pick.n) pick = { name: h.name, n };
+  }
+  const hidden = pick.name;
+  const region = (a, b) => {
+    const r = [];
+    for (let i = 0; i < a.width * a.height; ++i) if (pixelDiff(a, b, i) > 32) r.push(i);
+    return r;
+  };
+  for (const mode of ['volume', 'slice']) {
+    const plane = mode === 'slice' ? [['plane', 'z=0.5']] : [];
+    const nplane = mode === 'slice' ? ['--plane', 'z=0.5'] : [];
+    const name = `${mode} hide=${hidden}`;
+    const natHidden = await native(['--mode', mode, ...nplane, '--hide', hidden], S512);
+    const natShown = await native(['--mode', mode, ...nplane], S512);
+    const { page, image } = await openAt([['mode', mode], ...plane, ['hide', hidden]], S512, name);
+    await page.close();
+    if (!image) continue;
+    judge(`${name} 512x512 vs native --hide`, image, natHidden, mode === 'slice' ? SLICE : VOLUME);
+    const webShown = webImages.get(mode === 'slice' ? 'slice z=0.5' : 'volume default camera');
+    const R = region(natHidden, natShown);
+    let traces = 0;
+    let webChange = 0;
+    let nativeChange = 0;
+    for (const i of R) {
+      // A trace: the web pixel is close to the unhidden native render and far from the hidden one.
+      if (pixelDiff(image, natShown, i) <= TOL && pixelDiff(image, natHidden, i) > TOL) ++traces;
+      if (webShown) webChange += pixelDiff(image, webShown, i);
+      nativeChange += pixelDiff(natHidden, natShown, i);
+    }
+    const allowed = mode === 'slice' ? 0 : Math.floor(R.length * 0.001);
+    const changeRatio = webShown && nativeChange ? webChange / nativeChange : 0;
+    const what = `region ${R.length} px; ${traces} px still look like '${hidden}' (<= ${allowed}); web change there ${(changeRatio * 100).toFixed(1)}% of native's (>= 80%)`;
+    if (R.length > 1000 && traces <= allowed && changeRatio >= 0.8) pass(`${name} leaves no trace`, what);
+    else {
+      fail(`${name} leaves no trace`, what + (R.length <= 1000 ? ' (region too small to judge)' : ''));
+      saveArtifacts(`${name} trace`, { web: image, native_hidden: natHidden, native_shown: natShown, diff: diffImage(image, natHidden) });
+    }
+  }
+
+  // 4. Broken packs: an error title naming the problem, and the message shown on the page.
+  const broken = [
+    ...truncations.map(([where, len]) => ({ name: `truncated ${where} (${len} bytes)`, file: `truncated_${len}.limner`, word: /truncated/i })),
+    { name: 'not a pack', file: 'notapack.limner', word: null },
+    { name: 'missing URL (404)', file: 'missing.limner', word: null },
+  ];
+  for (const b of broken) {
+    const page = await browser.newPage({ width: 800, height: 600 });
+    const url = playerUrl(base, [['pack', `packs/${b.file}`], ['size', '256x256']]);
+    const r = await openPlayer(page, url, { timeout: 60000 });
+    if (r.ready || !r.title.startsWith('limner: error: ')) fail(b.name, `title '${r.title}', not 'limner: error: ...' (${url})`);
+    else if (b.word && !b.word.test(r.error)) fail(b.name, `error '${r.error}' does not say ${b.word}`);
+    else {
+      const body = await page.evaluate(() => document.body.innerText);
+      const shown = await page.getByText(r.error, { exact: false }).first().isVisible().catch(() => false);
+      if (!body.includes(r.error) || !shown) {
+        fail(b.name, `the message '${r.error}' is not visible on the page (body text: '${body.slice(0, 200)}')`);
+        fs.mkdirSync(artifacts, { recursive: true });
+        const shot = path.join(artifacts, `${b.file}-page.png`);
+        await page.screenshot({ path: shot });
+        say(`      saved ${shot}`);
+      } else pass(b.name, `'${r.title}', shown on the page`);
+    }
+    await page.close();
+  }
+
+  // 5. ui=0: only a canvas of exactly size CSS pixels at the top-left, at device pixel ratio 1.
+  {
+    const [w, h] = [300, 200];
+    const page = await browser.newPage({ width: 640, height: 480 });
+    const url = playerUrl(base, [['pack', 'packs/brain.limner'], ['mode', 'slice'], ['size', `${w}x${h}`], ['ui', '0']]);
+    const r = await openPlayer(page, url);
+    if (!r.ready) fail('ui=0', `${r.title} (${url})`);
+    else {
+      const g = await page.evaluate(() => {
+        const canvases = [...document.querySelectorAll('canvas')];
+        const c = canvases[0];
+        const rect = c ? c.getBoundingClientRect() : null;
+        const others = [...document.body.querySelectorAll('*')].filter((e) => {
+          if (e === c || e.contains(c)) return false;
+          const b = e.getBoundingClientRect();
+          const s = getComputedStyle(e);
+          return b.width > 0 && b.height > 0 && s.visibility !== 'hidden' && s.display !== 'none' && s.opacity !== '0';
+        });
+        return {
+          canvases: canvases.length,
+          rect: rect && [rect.x, rect.y, rect.width, rect.height],
+          backing: c && [c.width, c.height],
+          dpr: devicePixelRatio,
+          others: others.map((e) => e.tagName.toLowerCase() + (e.className ? '.' + e.className : '')),
+          scroll: [document.documentElement.scrollWidth, document.documentElement.scrollHeight],
+        };
+      });
+      const ok =
+        g.canvases === 1 &&
+        JSON.stringify(g.rect) === JSON.stringify([0, 0, w, h]) &&
+        JSON.stringify(g.backing) === JSON.stringify([w, h]) &&
+        g.dpr === 1 &&
+        g.others.length === 0 &&
+        g.scroll[0] <= 640 &&
+        g.scroll[1] <= 480;
+      const what = `${g.canvases} canvas, at ${JSON.stringify(g.rect)}, backing ${JSON.stringify(g.backing)}, dpr ${g.dpr}, other visible elements ${JSON.stringify(g.others)}, page scroll size ${g.scroll}`;
+      if (ok) pass('ui=0', what);
+      else fail('ui=0', what);
+    }
+    await page.close();
+  }
+
+  // 6. With the controls (no ui=0) the page still comes up without errors.
+  {
+    const page = await browser.newPage({ width: 1024, height: 768 });
+    const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['mode', 'slice']]));
+    const errors = r.console.filter((l) => l.startsWith('pageerror'));
+    if (!r.ready) fail('with controls', r.title);
+    else if (errors.length) fail('with controls', errors.join('; '));
+    else pass('with controls', `'${r.title}'`);
+    await page.close();
+  }
+
+  // 7. The server: MIME types and lengths the player relies on; nothing outside dist/ and packs/.
+  {
+    const problems = [];
+    const assets = fs.existsSync(path.join(dist, 'assets')) ? fs.readdirSync(path.join(dist, 'assets')) : [];
+    const want = { '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css' };
+    for (const a of ['index.html', ...assets.map((x) => `assets/${x}`)]) {
+      const res = await fetch(base + a, { method: 'HEAD' });
+      const type = res.headers.get('content-type') ?? '';
+      const expect = a.endsWith('.html') ? 'text/html' : want[path.extname(a)];
+      if (res.status !== 200) problems.push(`${a}: ${res.status}`);
+      else if (expect && !type.startsWith(expect)) problems.push(`${a}: ${type}`);
+      if (Number(res.headers.get('content-length')) !== fs.statSync(path.join(dist, a)).size) problems.push(`${a}: Content-Length`);
+    }
+    const head = await fetch(base + 'packs/brain.limner', { method: 'HEAD' });
+    if (Number(head.headers.get('content-length')) !== size) problems.push(`brain.limner Content-Length ${head.headers.get('content-length')}`);
+    for (const bad of ['packs/..%2Fpacks%2Fbrain.limner', '..%2Fpackage.json', 'assets/..%2F..%2Fpackage.json', 'packs/']) {
+      const res = await fetch(base + bad);
+      if (res.status !== 404) problems.push(`${bad}: ${res.status}, not 404`);
+    }
+    if (problems.length) fail('server', problems.join('; '));
+    else pass('server', `${assets.length + 1} dist files with their types and lengths, pack Content-Length ${size}, traversal refused`);
+  }
+
+  if (browser.foreign.length) fail('no foreign requests', browser.foreign.slice(0, 5).join(' '));
+  else pass('no foreign requests', 'the pages asked nothing of any other origin');
+} catch (e) {
+  fail('harness', e.stack || String(e));
+} finally {
+  await browser.close();
+  await server.close();
+  fs.rmSync(tmp, { recursive: true, force: true });
+}
+
+say(`${failures.length ? `${failures.length} FAILED` : 'all passed'} in ${((Date.now() - started) / 1000).toFixed(1)} s`);
+for (const f of failures) console.log(`  - ${f.split('\n')[0]}`);
+process.exit(failures.length ? 1 : 0);

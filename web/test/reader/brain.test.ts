@@ -1,0 +1,90 @@
+// The brain sample pack (format 1.2, 43 MB): every section verifies and decodes, every view
+// returns the shapes `limner-play info --json` reports, info itself matches, and a spread of
+// truncations is refused.
+import { beforeAll, describe, expect, it } from 'vitest';
+import {
+  Pack, PackError, packInfo, readAtlas, readBoundary, readBricks, readGradients, readLabels, readObjects, readOpacity,
+  readTiling, readViews, readVolume,
+} from '../../src/pack';
+import { brainPackPath, cppInfo, readBytes } from './helpers';
+
+type Section = { kind: string; dims: number[]; params: number[]; raw_size: number; element_type: string; channels: number; value_range: number[] };
+
+describe('brain sample pack', () => {
+  let path = '';
+  let bytes: Uint8Array;
+  let p: Pack;
+  let info: Record<string, any>;
+  const section = (kind: string) => (info.sections as Section[]).find((s) => s.kind === kind)!;
+
+  beforeAll(async () => {
+    path = brainPackPath();
+    bytes = readBytes(path);
+    p = await Pack.open(bytes, path);
+    info = cppInfo(path);
+  });
+
+  it('opens; packInfo equals limner-play info --json', () => {
+    expect(p.versionMajor).toBe(1);
+    expect(packInfo(p)).toEqual(info);
+  });
+
+  it('every checksum holds and every section decodes to raw_size', () => {
+    p.verifyAll();
+    for (const e of p.entries) expect(p.decode(e, { verify: false }).length, e.kind).toBe(e.rawSize);
+  });
+
+  it('every view reads and has the shape info reports', () => {
+    const v = readVolume(p);
+    const svol = section('SVOL');
+    expect(v.dims).toEqual(svol.dims);
+    expect(v.elementType).toBe(svol.element_type);
+    expect([v.valueMin, v.valueMax]).toEqual(svol.value_range);
+    const voxels = v.dims[0] * v.dims[1] * v.dims[2];
+    expect(v.data.length).toBe(voxels);
+    const objects = readObjects(p)!;
+    expect(objects.map((o) => o.name)).toEqual(info.objects.map((o: { name: string }) => o.name));
+    const atlas = readAtlas(p, objects)!;
+    expect({ slot_size: atlas.slotSize, sets: atlas.setCount, colours: atlas.colours, layers_per_set: atlas.layersPerSet,
+      gutter: atlas.gutter, dims: atlas.dims }).toEqual(info.atlas);
+    expect(atlas.data.length).toBe(section('ATLS').raw_size);
+    const tiling = readTiling(p, atlas)!;
+    expect([tiling.dims, tiling.colours, tiling.seed]).toEqual([info.tiling.dims, info.tiling.colours, info.tiling.seed]);
+    expect(tiling.cubes.length).toBe(tiling.dims[0] * tiling.dims[1] * tiling.dims[2]);
+    const otfn = readOpacity(p, objects)!;
+    const o = section('OTFN');
+    expect([otfn.entries, otfn.tables]).toEqual([o.dims[0], o.dims[o.dims.length - 1]]);
+    expect(otfn.values.length).toBe(o.raw_size / 4);
+    const labels = readLabels(p, v.dims, objects.length)!;
+    expect(labels.length).toBe(voxels);
+    expect(Math.max(...new Set(labels))).toBeLessThanOrEqual(objects.length);
+    expect(readGradients(p, v.dims)!.length).toBe(4 * voxels);
+    const bricks = readBricks(p, v.dims, objects.length)!;
+    const b = section('BRCK');
+    expect(bricks.dims).toEqual(b.dims);
+    expect(bricks.brick).toBe(b.params[0]);
+    expect(bricks.objects.length).toBe(b.params[1]);
+    expect(bricks.ranges.length).toBe(2 * b.dims[0]! * b.dims[1]! * b.dims[2]!);
+    expect(bricks.offsets.length).toBe(b.dims[0]! * b.dims[1]! * b.dims[2]! + 1);
+    const boundary = readBoundary(p, v.dims, objects.length)!;
+    expect(boundary.length).toBe(2 * voxels);
+    // LABL and BNDY byte 0 name the same object everywhere (SPEC.md LABL).
+    for (let i = 0; i < voxels; i += 97) expect(boundary[2 * i]).toBe(labels[i]);
+    expect(readViews(p)).toEqual(info.views === undefined ? null : expect.anything());
+  });
+
+  it('a spread of truncations is refused as truncated', async () => {
+    const n = bytes.length;
+    const lengths = new Set<number>([0, 1, 11, 12, 13, 127, 128, 129, p.tableOffset, n - 1]);
+    for (let k = 0; lengths.size < 210; ++k) lengths.add(Math.floor((n * k) / 200) % n);
+    for (const len of lengths) {
+      let code = 'ok';
+      try {
+        await Pack.open(bytes.subarray(0, len));
+      } catch (e) {
+        code = e instanceof PackError ? e.code : String(e);
+      }
+      expect(code, `length ${len}`).toBe('truncated');
+    }
+  });
+});
