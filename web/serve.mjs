@@ -132,7 +132,7 @@ export function createServer({ dist = defaultDist, packs = [], log = null } = {}
     res.writeHead(status, headers);
     done(status);
     if (req.method === 'HEAD' || st.size === 0) return res.end();
-    const stream = fs.createReadStream(file, { start, end });
+    const stream = fs.createReadStream(file, { start, end, highWaterMark: 1 << 20 });  // 1 MiB reads: 64 KiB ones made a 43 MB pack take ~1 s on loopback
     stream.on('error', () => res.destroy());
     res.on('close', () => stream.destroy());
     stream.pipe(res);

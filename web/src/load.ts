@@ -46,14 +46,14 @@ export function describeError(e: unknown): string {
   return e instanceof Error ? e.message : String(e);
 }
 
-export async function openScene(bytes: Uint8Array, name: string, progress: Progress): Promise<Scene> {
+export async function openScene(bytes: Uint8Array, name: string, progress: Progress, phases?: Record<string, number>): Promise<Scene> {
   progress('checking', null);
   await new Promise((r) => setTimeout(r, 0));  // let the page paint the stage first
   try {
     const pack = await Pack.open(bytes, name);
     progress('decoding', null);
     await new Promise((r) => setTimeout(r, 0));
-    return loadScene(pack);
+    return loadScene(pack, phases);
   } catch (e) {
     throw new Error(`${name}: ${describeError(e)}`);
   }

@@ -6,7 +6,7 @@ import { buildPanel } from './gui';
 import { attachInteraction, orbit } from './interaction';
 import { fetchPack, openScene, readFile, type Progress } from './load';
 import { applyQuery, readPageParams, type PageParams } from './params';
-import { Renderer } from './render/renderer';
+import { prebuildProgram, Renderer } from './render/renderer';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const status = document.getElementById('status') as HTMLDivElement;
@@ -23,6 +23,8 @@ let interacting = false;
 let lastFullMs = 0;
 let scheduled = false;
 let firstFrameMs = 0, loadMs = 0;
+const phases: Record<string, number> = {};  // ms per loading phase, for bench/web
+function phase(name: string, since: number): number { const now = performance.now(); phases[name] = now - since; return now; }
 const gl = canvas.getContext('webgl2', { antialias: false, depth: false, stencil: false, alpha: true, premultipliedAlpha: false, preserveDrawingBuffer: true });
 
 function showStatus(text: string, fraction: number | null = null, error = false): void {
@@ -79,14 +81,19 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
   try {
     if (!gl) throw new Error('this browser has no WebGL2 (needed to draw packs)');
     const { bytes, name } = source.url ? await fetchPack(source.url, progress) : await readFile(source.file!, progress);
-    const scene = await openScene(bytes, name, progress);
+    let t = phase('fetch', t0);
+    const scene = await openScene(bytes, name, progress, phases);
+    t = phase('open+decode', t);
     showStatus('uploading…');
     await new Promise((r) => setTimeout(r, 0));
+    t = performance.now();
     renderer = new Renderer(gl, scene);
     applyQuery(renderer, page.query, (m) => console.warn(`limner: ${m}`));
+    t = phase('upload', t);
     loadMs = performance.now() - t0;
     canvas.hidden = false;
     lastFullMs = draw();
+    phase('first draw', t);
     const err = gl.getError();
     if (err !== gl.NO_ERROR) throw new Error(`WebGL error 0x${err.toString(16)} during the first frame`);
     firstFrameMs = performance.now();
@@ -142,9 +149,9 @@ const hook = {
     renderer.view.plane = plane;
     return times;
   },
-  stats(): { firstFrameMs: number; loadMs: number; textureBytes: number; jsHeapBytes: number | null } {
+  stats(): { firstFrameMs: number; loadMs: number; textureBytes: number; jsHeapBytes: number | null; phases: Record<string, number> } {
     const memory = (performance as unknown as { memory?: { usedJSHeapSize: number } }).memory;
-    return { firstFrameMs, loadMs, textureBytes: renderer?.textureBytes ?? 0, jsHeapBytes: memory ? memory.usedJSHeapSize : null };
+    return { firstFrameMs, loadMs, textureBytes: renderer?.textureBytes ?? 0, jsHeapBytes: memory ? memory.usedJSHeapSize : null, phases: { ...phases } };
   },
 };
 (window as unknown as { limner: typeof hook }).limner = hook;
@@ -174,7 +181,11 @@ function main(): void {
     const file = e.dataTransfer?.files[0];
     if (file) void start({ file });
   });
-  if (page.pack) void start({ url: page.pack });
+  if (page.pack) {
+    // The shader compiles (in the browser's GPU process) while the pack downloads.
+    if (gl) prebuildProgram(gl, page.query.get('mode') === 'slice' ? 'slice.frag' : 'volume.frag', () => renderer !== null);
+    void start({ url: page.pack });
+  }
   choose.hidden = page.pack !== null || !page.ui;
   if (!page.pack) showStatus(page.ui ? 'Drop a .limner pack here, or choose one:' : 'no pack: add ?pack=URL');
 }

@@ -79,14 +79,23 @@ function normaliseF32(data: Float32Array, lo: number, hi: number): Uint16Array {
 
 // Reads and checks everything the player draws (every section checksum included, as the C API
 // does at open). Errors are PackErrors naming the section and the field or byte.
-export function loadScene(pack: Pack): Scene {
-  pack.verifyAll();
-  const v = readVolume(pack);
+export function loadScene(pack: Pack, phases?: Record<string, number>): Scene {
+  let t = performance.now();
+  const lap = (name: string) => {
+    const now = performance.now();
+    if (phases) phases[name] = now - t;
+    t = now;
+  };
+  pack.verifyAll();  // every section once; the views below skip their own check
+  lap('verify checksums');
+  const nv = { verify: false };
+  const v = readVolume(pack, nv);
+  lap('SVOL');
   let lo = v.valueMin, hi = v.valueMax;
   if (hi === lo) hi = lo + 1;
-  const records = readObjects(pack);
+  const records = readObjects(pack, nv);
   const objects = records ? records.map(fixObject) : [bareVolumeObject(lo, hi)];
-  const opacity = readOpacity(pack, records);
+  const opacity = readOpacity(pack, records, nv);
   const tf = opacity ?? { entries: 256, gradientBins: 1, tables: 1, values: Float32Array.from({ length: 256 }, (_, i) => i / 255) };
   if (!opacity) for (const o of objects) o.opacityTf = 0;
 
@@ -94,21 +103,26 @@ export function loadScene(pack: Pack): Scene {
   if (objects.some((o) => o.flags & ObjectFlags.hasCubes)) {
     if (!pack.find('ATLS') || !pack.find('TILE'))
       throw new PackError('not_found', 'objects use cubes but the pack lacks an ATLS or TILE section');
-    atlas = readAtlas(pack, records ?? []);
-    tiling = atlas ? readTiling(pack, atlas) : null;
+    atlas = readAtlas(pack, records ?? [], nv);
+    tiling = atlas ? readTiling(pack, atlas, nv) : null;
   }
+  lap('OBJS, OTFN, ATLS, TILE');
 
   const segmented = objects.some((o) => !(o.flags & ObjectFlags.byValueRange));
   let labels: Uint8Array | null = null;
   if (segmented || pack.find('MASK')) {
     if (!pack.find('LABL')) throw needsUpgrade(pack, 'LABL');
-    labels = readLabels(pack, v.dims, objects.length);
+    labels = readLabels(pack, v.dims, objects.length, nv);
   }
+  lap('LABL');
   if (!pack.find('GRAD')) throw needsUpgrade(pack, 'GRAD');
-  const gradients = readGradients(pack, v.dims)!;
+  const gradients = readGradients(pack, v.dims, nv)!;
   if (!pack.find('BRCK')) throw needsUpgrade(pack, 'BRCK');
-  const bricks = readBricks(pack, v.dims, objects.length)!;
-  const boundary = readBoundary(pack, v.dims, objects.length);
+  lap('GRAD');
+  const bricks = readBricks(pack, v.dims, objects.length, nv)!;
+  lap('BRCK');
+  const boundary = readBoundary(pack, v.dims, objects.length, nv);
+  lap('BNDY');
   if (boundary) {
     if (!labels) throw new PackError('corrupt', 'BNDY section: present but the pack has no LABL section');
     for (let i = 0; i < labels.length; ++i)
