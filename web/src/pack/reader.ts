@@ -9,7 +9,7 @@ import {
 } from './format';
 import { checkEntryShape, readRawEntry, type RawEntry } from './shape';
 import { fourccCode, hex0x, initHasher, xxh64 } from './util';
-import { decodeZstd } from './zstd';
+import { decodeZstd, initZstd } from './zstd';
 
 export interface SectionEntry {
   index: number;
@@ -94,7 +94,7 @@ export class Pack {
 
   /** Opens `bytes` (the whole file). Reads the header and the table only. */
   static async open(bytes: Uint8Array, name = 'pack'): Promise<Pack> {
-    await initHasher();
+    await Promise.all([initHasher(), initZstd()]);
     return Pack.parse(bytes, name);
   }
 

@@ -110,6 +110,27 @@ const compared = [
     t: VOLUME,
   },
   {
+    name: 'volume camera, opacity, background, light, sample-distance',
+    web: [['camera', '150,-20,0.8'], ['opacity', 'frontal=0.3'], ['background', '0.2,0.3,0.4'], ['light', '1,0,1'], ['sample-distance', '1']],
+    native: ['--camera', '150,-20,0.8', '--opacity', 'frontal=0.3', '--background', '0.2,0.3,0.4', '--light', '1,0,1', '--sample-distance', '1'],
+    size: S512,
+    t: VOLUME,
+  },
+  {
+    name: 'slice x=0.4 slice-view',
+    web: [['mode', 'slice'], ['plane', 'x=0.4'], ['slice-view', '10,-5,1.5']],
+    native: ['--mode', 'slice', '--plane', 'x=0.4', '--slice-view', '10,-5,1.5'],
+    size: S512,
+    t: SLICE,
+  },
+  {
+    name: 'volume eye, target, up, fov',
+    web: [['eye', '400,-150,250'], ['target', '90,100,80'], ['up', '0,0,1'], ['fov', '40']],
+    native: ['--eye', '400,-150,250', '--target', '90,100,80', '--up', '0,0,1', '--fov', '40'],
+    size: S512,
+    t: VOLUME,
+  },
+  {
     name: 'slice z=0.5 300x200 (non-square)',
     web: [['mode', 'slice'], ['plane', 'z=0.5']],
     native: ['--mode', 'slice', '--plane', 'z=0.5'],

@@ -34,6 +34,32 @@ describe('brain sample pack', () => {
     for (const e of p.entries) expect(p.decode(e, { verify: false }).length, e.kind).toBe(e.rawSize);
   });
 
+  it('damaged large zstd payloads (the WebAssembly decoder) decode to raw_size or fail as corrupt', async () => {
+    const damaged = bytes.slice();
+    const q = await Pack.open(damaged, path);  // the table stays intact; decode below skips the section checksum
+    for (const kind of ['ATLS', 'BNDY', 'LABL']) {
+      const e = p.entries.find((x) => x.kind === kind)!;
+      const good = p.decode(e, { verify: false });
+      let refused = 0;
+      for (let k = 0; k < 24; ++k) {
+        const at = e.offset + 16 + Math.floor((((k * 7919) % 997) / 997) * (e.storedSize - 32));
+        damaged[at] ^= 0x5a;
+        try {
+          const out = q.decode(q.entries[e.index], { verify: false });
+          expect(out.length).toBe(e.rawSize);
+          expect(out.length === good.length && out.every((b, i) => b === good[i])).toBe(false);  // the checksum is what catches these
+        } catch (err) {
+          expect(err, `${kind} byte ${at}`).toBeInstanceOf(PackError);
+          expect((err as PackError).code).toBe('corrupt');
+          ++refused;
+        } finally {
+          damaged[at] ^= 0x5a;
+        }
+      }
+      expect(refused, `${kind}: some damaged frames are refused by the decoder itself`).toBeGreaterThan(0);
+    }
+  });
+
   it('every view reads and has the shape info reports', () => {
     const v = readVolume(p);
     const svol = section('SVOL');
@@ -76,7 +102,8 @@ describe('brain sample pack', () => {
   it('a spread of truncations is refused as truncated', async () => {
     const n = bytes.length;
     const lengths = new Set<number>([0, 1, 11, 12, 13, 127, 128, 129, p.tableOffset, n - 1]);
-    for (let k = 0; lengths.size < 210; ++k) lengths.add(Math.floor((n * k) / 200) % n);
+    for (let k = 0; k < 200; ++k) lengths.add(Math.floor((n * k) / 200) + (k % 7) * 13);
+    expect(lengths.size).toBeGreaterThan(200);
     for (const len of lengths) {
       let code = 'ok';
       try {
