@@ -88,7 +88,11 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
     await new Promise((r) => setTimeout(r, 0));
     t = performance.now();
     renderer = new Renderer(gl, scene);
-    applyQuery(renderer, page.query, (m) => console.warn(`limner: ${m}`));
+    try {
+      applyQuery(renderer, page.query, (m) => console.warn(`limner: ${m}`));
+    } catch (e) {
+      throw new Error(`${name}: ${e instanceof Error ? e.message : String(e)}`);  // a bad parameter, named with the pack
+    }
     t = phase('upload', t);
     loadMs = performance.now() - t0;
     canvas.hidden = false;

@@ -8,6 +8,13 @@ import { chromium } from 'playwright-core';
 
 export const chromiumPath = process.env.LIMNER_CHROMIUM || '/usr/bin/chromium';
 
+// WebGL2 on the CPU: SwiftShader (Chromium's own, what a machine without a GPU gets) or Mesa's
+// llvmpipe through ANGLE's GL-on-EGL back end (the rasteriser limner-play runs on here).
+export const webglArgs = {
+  swiftshader: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  llvmpipe: ['--use-angle=gl-egl'],
+};
+
 export const chromiumArgs = [
   '--no-sandbox',
   '--disable-background-networking',
@@ -16,13 +23,12 @@ export const chromiumArgs = [
   '--no-first-run',
   '--disable-quic',
   '--force-color-profile=srgb',
-  '--use-angle=swiftshader',
-  '--enable-unsafe-swiftshader',
   '--ignore-gpu-blocklist',
 ];
 
 // Resolves to { context, newPage(viewport), foreign: [urls aborted], close() }.
-export async function launchChromium({ origin }) {
+export async function launchChromium({ origin, webgl = process.env.LIMNER_WEBGL || 'swiftshader' }) {
+  if (!webglArgs[webgl]) throw new Error(`unknown WebGL back end '${webgl}' (swiftshader or llvmpipe)`);
   if (!fs.existsSync(chromiumPath)) {
     throw new Error(`no Chromium at ${chromiumPath} (Debian package chromium: scripts/setup installs it)`);
   }
@@ -30,7 +36,7 @@ export async function launchChromium({ origin }) {
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: chromiumPath,
     headless: true,
-    args: chromiumArgs,
+    args: [...chromiumArgs, ...webglArgs[webgl]],
     viewport: { width: 1024, height: 768 },
     deviceScaleFactor: 1,
     acceptDownloads: false,

@@ -73,12 +73,12 @@ function limited(fn) {
 let nativeCount = 0;
 const nativeCache = new Map();
 // args: limner-play render options (without pack, --size, --out); resolves to an RGBA image.
-function native(args, [w, h]) {
-  const key = JSON.stringify([args, w, h]);
+function native(args, [w, h], pack = brain) {
+  const key = JSON.stringify([args, w, h, pack]);
   if (!nativeCache.has(key)) {
     const out = path.join(tmp, `native_${nativeCount++}.png`);
     const p = limited(async () => {
-      await run(play, ['render', brain, ...args, '--size', `${w}x${h}`, '--out', out, '--quiet'], { env: nativeEnv });
+      await run(play, ['render', pack, ...args, '--size', `${w}x${h}`, '--out', out, '--quiet'], { env: nativeEnv });
       return readPng(out);
     });
     p.catch(() => {});
@@ -161,6 +161,37 @@ for (const [, len] of truncations) {
 fs.closeSync(fd);
 fs.writeFileSync(path.join(packs, 'notapack.limner'), 'This is a text file, not a Limner pack.\n'.repeat(200));
 
+// A copy of the brain pack with a saved view (VIEW section), added by limner-play views.
+const viewed = path.join(packs, 'brain_views.limner');
+fs.copyFileSync(brain, viewed);
+const lessonOptions = ['--mode', 'volume', '--camera', '200,15,0.9', '--hide', 'temporal', '--cut', 'x>0.6', '--opacity', 'occipital=0.5'];
+await run(play, ['views', viewed, 'add', 'lesson', ...lessonOptions]);
+
+// Real volumes of other element types (u16 MR, f32 CT from ../shared/data, PROVENANCE.md), baked
+// here: the u16 path uploads R16F (SwiftShader has no EXT_texture_norm16), the f32 one normalises.
+const sharedData = path.resolve(repo, '../shared/data/segmented');
+const bake = process.env.LIMNER_BAKE || path.join(repo, 'build/release/baker/limner-bake');
+const otherPacks = [];
+if (fs.existsSync(sharedData) && fs.existsSync(bake)) {
+  const recipes = {
+    mr_u16: { volume: 'pyradiomics_brain1_image.nrrd', labels: 'pyradiomics_brain1_label.nrrd', objects: [{ name: 'lesion', label: 1, sample: { box: [100, 100, 8, 8, 8, 8] }, cube_size: 4 }] },
+    ct_f32: {
+      volume: 'totalseg_abdomen_ct_122x101x30_i16.nii.gz', labels: 'totalseg_abdomen_ct_seg_122x101x30_u8.nii.gz',
+      objects: [['liver', 5], ['spleen', 1], ['kidney_right', 2], ['kidney_left', 3], ['aorta', 52]].map(([name, label]) => ({ name, label, sample: { box: [40, 30, 8, 8, 8, 8] }, cube_size: 4 })),
+    },
+  };
+  for (const [name, r] of Object.entries(recipes)) {
+    const recipe = path.join(tmp, `${name}.json`);
+    fs.writeFileSync(recipe, JSON.stringify({ volume: path.join(sharedData, r.volume), labels: path.join(sharedData, r.labels), settings: { seed: 3, edges: 'none', compression: 'zstd' }, objects: r.objects }));
+    await run(bake, ['bake', recipe, '--out', path.join(packs, `${name}.limner`), '--force']);
+    otherPacks.push(`${name}.limner`);
+  }
+} else {
+  say(`note  no ../shared/data or limner-bake: the u16 and f32 volume cases are skipped`);
+}
+for (const p of otherPacks) for (const args of [['--mode', 'slice'], ['--mode', 'volume']]) native(args, S512, path.join(packs, p));
+native(['--view', 'lesson'], S512, viewed);
+
 const server = await startServer({ dist, packs: [packs] });
 const base = server.url;
 const browser = await launchChromium({ origin: base.replace(/\/$/, '') });
@@ -179,9 +210,9 @@ function saveArtifacts(name, images) {
 }
 
 // Opens the player at size w x h with ui=0; resolves to { page, result, image } (image null unless ready).
-async function openAt(params, [w, h], name) {
+async function openAt(params, [w, h], name, packFile = 'brain.limner') {
   const page = await browser.newPage({ width: Math.max(w, 64), height: Math.max(h, 64) });
-  const url = playerUrl(base, [['pack', 'packs/brain.limner'], ['size', `${w}x${h}`], ['ui', '0'], ...params]);
+  const url = playerUrl(base, [['pack', `packs/${packFile}`], ['size', `${w}x${h}`], ['ui', '0'], ...params]);
   const result = await openPlayer(page, url);
   result.url = url;
   if (!result.ready) {
@@ -356,6 +387,85 @@ try {
     if (!r.ready) fail('with controls', r.title);
     else if (errors.length) fail('with controls', errors.join('; '));
     else pass('with controls', `'${r.title}'`);
+    await page.close();
+  }
+
+  // 8. Other element types: the same views against native.
+  for (const p of otherPacks) {
+    for (const mode of ['slice', 'volume']) {
+      const name = `${p} ${mode}`;
+      const { page, image } = await openAt([['mode', mode]], S512, name, p);
+      await page.close();
+      if (image) judge(`${name} 512x512`, image, await native(['--mode', mode], S512, path.join(packs, p)), mode === 'slice' ? SLICE : VOLUME);
+    }
+  }
+
+  // 9. A saved view: view=NAME against limner-play render --view NAME; an unknown name is an error.
+  {
+    const { page, image } = await openAt([['view', 'lesson']], S512, 'view=lesson', 'brain_views.limner');
+    await page.close();
+    if (image) {
+      judge('view=lesson 512x512 vs native --view lesson', image, await native(['--view', 'lesson'], S512, viewed), VOLUME);
+      const plain = webImages.get('volume default camera');
+      const moved = plain ? compare(image, plain, TOL) : null;
+      if (!moved || moved.mean < 5) fail('view=lesson differs from the default view', moved ? `mean |d| ${moved.mean.toFixed(2)}` : 'no default image');
+    }
+    const bad = await browser.newPage({ width: 256, height: 256 });
+    const r = await openPlayer(bad, playerUrl(base, [['pack', 'packs/brain_views.limner'], ['view', 'nope'], ['size', '64x64'], ['ui', '0']]));
+    if (!r.error || !/^brain_views\.limner: no view named 'nope'.*'lesson'/.test(r.error)) fail('view=nope', `title '${r.title}'`);
+    else pass('view=nope', `'${r.title}'`);
+    await bad.close();
+  }
+
+  // 10. Mouse and panel: a drag orbits, the wheel zooms, a slice drag pans, a checkbox hides an object.
+  {
+    const page = await browser.newPage({ width: 900, height: 600 });
+    const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['mode', 'volume']]));
+    if (!r.ready) fail('interaction', r.title);
+    else {
+      const settle = () => page.evaluate(() => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => requestAnimationFrame(ok)), 400)));
+      const grab = async () => {
+        await settle();
+        const d = await page.evaluate(() => [document.getElementById('view').width, document.getElementById('view').height]);
+        return { width: d[0], height: d[1], data: await webPixels(page) };
+      };
+      const changed = (a, b) => (a.width === b.width && a.height === b.height ? compare(a, b, TOL).mean : 255);
+      const steps = [];
+      const before = await grab();
+      await page.mouse.move(300, 300);
+      await page.mouse.down();
+      await page.mouse.move(420, 280, { steps: 6 });
+      await page.mouse.up();
+      const orbited = await grab();
+      steps.push(['drag orbits', changed(before, orbited)]);
+      await page.mouse.move(300, 300);
+      await page.mouse.wheel(0, -400);
+      const zoomed = await grab();
+      steps.push(['wheel zooms', changed(orbited, zoomed)]);
+      const folder = page.locator('.lil-gui', { has: page.locator(':scope > .lil-title', { hasText: /^frontal$/ }) });
+      await folder.locator(':scope > .lil-title').click();  // opens the object's folder
+      await folder.getByRole('checkbox').first().click();
+      const hidden = await grab();
+      steps.push(['the visible checkbox hides frontal', changed(zoomed, hidden)]);
+      await page.locator('.lil-gui select').first().selectOption('slice');
+      const slice = await grab();
+      await page.mouse.move(300, 300);
+      await page.mouse.down();
+      await page.mouse.move(360, 330, { steps: 4 });
+      await page.mouse.up();
+      const panned = await grab();
+      steps.push(['mode slice', changed(hidden, slice)], ['slice drag pans', changed(slice, panned)]);
+      const title = await page.title();
+      const errors = r.console.filter((l) => l.startsWith('pageerror'));
+      const what = steps.map(([k, v]) => `${k} (mean |d| ${v.toFixed(1)})`).join(', ');
+      if (title !== 'limner: ready' || errors.length || steps.some(([, v]) => v < 1)) {
+        fail('interaction', `${what}; title '${title}'${errors.length ? '; ' + errors.join('; ') : ''}`);
+        saveArtifacts('interaction', { before, orbited, zoomed, hidden, slice, panned });
+      } else {
+        pass('interaction', what);
+        if (process.env.LIMNER_KEEP_IMAGES) saveArtifacts('interaction', { before, orbited, zoomed, hidden, slice, panned });
+      }
+    }
     await page.close();
   }
 
