@@ -176,6 +176,10 @@ function main(): void {
   }
   attachInteraction(canvas, () => renderer, (on) => { interacting = on; requestDraw(); });
   window.addEventListener('resize', requestDraw);
+  canvas.addEventListener('webglcontextlost', (e) => {
+    e.preventDefault();
+    fail('the WebGL context was lost (the GPU was reset or ran out of memory); reload the page');
+  });
   picker.addEventListener('change', () => { if (picker.files?.[0]) void start({ file: picker.files[0] }); });
   document.addEventListener('dragover', (e) => { e.preventDefault(); document.body.classList.add('dropping'); });
   document.addEventListener('dragleave', () => document.body.classList.remove('dropping'));
