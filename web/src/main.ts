@@ -76,8 +76,15 @@ function requestDraw(): void {
   });
 }
 
+// The URL's render options apply to the pack the URL names; a dropped or chosen pack opens with
+// its own defaults (its objects may have other names).
 async function start(source: { url?: string; file?: File }): Promise<void> {
   const t0 = performance.now();
+  renderer?.dispose();
+  renderer = null;
+  gui?.destroy();
+  gui = null;
+  document.title = 'limner';
   try {
     if (!gl) throw new Error('this browser has no WebGL2 (needed to draw packs)');
     const { bytes, name } = source.url ? await fetchPack(source.url, progress) : await readFile(source.file!, progress);
@@ -89,7 +96,7 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
     t = performance.now();
     renderer = new Renderer(gl, scene);
     try {
-      applyQuery(renderer, page.query, (m) => console.warn(`limner: ${m}`));
+      if (source.url) applyQuery(renderer, page.query, (m) => console.warn(`limner: ${m}`));
     } catch (e) {
       throw new Error(`${name}: ${e instanceof Error ? e.message : String(e)}`);  // a bad parameter, named with the pack
     }
@@ -103,7 +110,6 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
     firstFrameMs = performance.now();
     showStatus(scene.viewsError ? `views not shown: ${scene.viewsError}` : '');
     if (page.ui) {
-      gui?.destroy();
       gui = buildPanel(renderer, { changed: requestDraw, openFile: () => picker.click(), setQuality: (q) => { quality = q; requestDraw(); } },
         (m) => showStatus(m));
     }

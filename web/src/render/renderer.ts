@@ -211,6 +211,15 @@ export class Renderer {
 
   markObjectsDirty(): void { this.objectsDirty = true; }
 
+  // Frees the pack's textures and buffers (another pack replaces this one; programs are kept).
+  dispose(): void {
+    const gl = this.gl;
+    for (const t of Object.values(this.tex)) gl.deleteTexture(t);
+    gl.deleteBuffer(this.ubo);
+    gl.deleteVertexArray(this.vao);
+    this.textureBytes = 0;
+  }
+
   private texture3d(internal: number, format: number, type: number, dims: readonly number[], data: ArrayBufferView | null, linear: boolean): WebGLTexture {
     const gl = this.gl;
     const t = gl.createTexture()!;

@@ -190,6 +190,7 @@ if (fs.existsSync(sharedData) && fs.existsSync(bake)) {
   say(`note  no ../shared/data or limner-bake: the u16 and f32 volume cases are skipped`);
 }
 for (const p of otherPacks) for (const args of [['--mode', 'slice'], ['--mode', 'volume']]) native(args, S512, path.join(packs, p));
+if (otherPacks.length) native([], [640, 480], path.join(packs, otherPacks[otherPacks.length - 1]));
 native(['--view', 'lesson'], S512, viewed);
 
 const server = await startServer({ dist, packs: [packs] });
@@ -464,6 +465,27 @@ try {
       } else {
         pass('interaction', what);
         if (process.env.LIMNER_KEEP_IMAGES) saveArtifacts('interaction', { before, orbited, zoomed, hidden, slice, panned });
+      }
+    }
+    await page.close();
+  }
+
+  // 11. A pack from the file picker replaces the first, with its own defaults (the URL's options
+  // name the first pack's objects and do not carry over).
+  if (otherPacks.length) {
+    const file = otherPacks[otherPacks.length - 1];  // the CT: a volume with much to see
+    const page = await browser.newPage({ width: 640, height: 480 });
+    const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['mode', 'slice'], ['hide', 'frontal']]));
+    if (!r.ready) fail('file picker', r.title);
+    else {
+      await page.setInputFiles('#picker', path.join(packs, file));
+      const ok = await page
+        .waitForFunction((f) => document.title === 'limner: ready' && (document.querySelector('.lil-title')?.textContent ?? '').includes(f), file, { timeout: 60000 })
+        .then(() => true, () => false);
+      if (!ok) fail('file picker', `title '${await page.title()}' after choosing ${file}`);
+      else {
+        const image = { width: 640, height: 480, data: await webPixels(page) };
+        judge(`file picker: ${file} 640x480 vs native defaults`, image, await native([], [640, 480], path.join(packs, file)), VOLUME);
       }
     }
     await page.close();
