@@ -99,5 +99,6 @@ export function buildPanel(r: Renderer, hooks: PanelHooks, warn: (msg: string) =
   look.close();
   gui.add(state, 'reset').name('reset camera');
   gui.add(state, 'open').name('open a pack…');
+  if (window.innerWidth < 700) gui.close();  // a phone or a narrow window: the view first, the panel a tap away
   return gui;
 }

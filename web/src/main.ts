@@ -80,6 +80,8 @@ function requestDraw(): void {
 // its own defaults (its objects may have other names).
 async function start(source: { url?: string; file?: File }): Promise<void> {
   const t0 = performance.now();
+  document.body.classList.remove('empty');
+  choose.hidden = true;
   renderer?.dispose();
   renderer = null;
   gui?.destroy();
@@ -201,7 +203,8 @@ function main(): void {
     void start({ url: page.pack });
   }
   choose.hidden = page.pack !== null || !page.ui;
-  if (!page.pack) showStatus(page.ui ? 'Drop a .limner pack here, or choose one:' : 'no pack: add ?pack=URL');
+  document.body.classList.toggle('empty', !page.pack && page.ui);
+  if (!page.pack) showStatus(page.ui ? 'Limner: illustrated CT and MRI volumes.\nDrop a .limner pack here, or choose one.' : 'no pack: add ?pack=URL');
 }
 
 main();
