@@ -470,6 +470,45 @@ try {
     await page.close();
   }
 
+  // 10b. Touch (a Chromebook's screen): one finger orbits, two fingers spread apart zoom in.
+  {
+    const page = await browser.newPage({ width: 600, height: 600 });
+    const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['size', '512x512'], ['ui', '0']]));
+    if (!r.ready) fail('touch', r.title);
+    else {
+      const cdp = await page.context().newCDPSession(page);
+      await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: true, maxTouchPoints: 5 });
+      const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], i) => ({ x, y, id: i + 1 })) });
+      const grab = async () => {
+        await page.evaluate(() => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => requestAnimationFrame(ok)), 400)));
+        return { width: 512, height: 512, data: await webPixels(page) };
+      };
+      const lit = (img) => {  // pixels of the volume, not the black background
+        let n = 0;
+        for (let i = 0; i < 512 * 512; ++i) if (img.data[4 * i] + img.data[4 * i + 1] + img.data[4 * i + 2] > 30) ++n;
+        return n;
+      };
+      const before = await grab();
+      await touch('touchStart', [[250, 250]]);
+      for (let k = 1; k <= 6; ++k) await touch('touchMove', [[250 + 15 * k, 250]]);
+      await touch('touchEnd', []);
+      const orbited = await grab();
+      await touch('touchStart', [[230, 256], [280, 256]]);
+      for (let k = 1; k <= 6; ++k) await touch('touchMove', [[230 - 10 * k, 256], [280 + 10 * k, 256]]);
+      await touch('touchEnd', []);
+      const pinched = await grab();
+      const drag = compare(before, orbited, TOL).mean;
+      const grow = lit(pinched) / Math.max(1, lit(orbited));
+      const what = `one-finger drag changes the view (mean |d| ${drag.toFixed(1)}), a spreading pinch shows the volume ${grow.toFixed(2)}x as large`;
+      if (drag >= 1 && grow >= 1.2 && (await page.title()) === 'limner: ready') pass('touch', what);
+      else {
+        fail('touch', what);
+        saveArtifacts('touch', { before, orbited, pinched });
+      }
+    }
+    await page.close();
+  }
+
   // 11. A pack from the file picker replaces the first, with its own defaults (the URL's options
   // name the first pack's objects and do not carry over).
   if (otherPacks.length) {
