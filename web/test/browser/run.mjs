@@ -160,6 +160,7 @@ for (const [, len] of truncations) {
 }
 fs.closeSync(fd);
 fs.writeFileSync(path.join(packs, 'notapack.limner'), 'This is a text file, not a Limner pack.\n'.repeat(200));
+fs.symlinkSync(path.join(repo, 'tests/golden/golden_v1_0.limner'), path.join(packs, 'golden_v1_0.limner'));  // no GPU-ready sections
 
 // A copy of the brain pack with a saved view (VIEW section), added by limner-play views.
 const viewed = path.join(packs, 'brain_views.limner');
@@ -315,7 +316,8 @@ try {
   // 4. Broken packs: an error title naming the problem, and the message shown on the page.
   const broken = [
     ...truncations.map(([where, len]) => ({ name: `truncated ${where} (${len} bytes)`, file: `truncated_${len}.limner`, word: /truncated/i })),
-    { name: 'not a pack', file: 'notapack.limner', word: null },
+    { name: 'not a pack', file: 'notapack.limner', word: /not_a_pack/ },
+    { name: 'a format 1.0 pack', file: 'golden_v1_0.limner', word: /unsupported_version: pack format 1\.0 .*limner-bake upgrade/ },
     { name: 'missing URL (404)', file: 'missing.limner', word: null },
   ];
   for (const b of broken) {
