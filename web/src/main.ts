@@ -76,6 +76,19 @@ function requestDraw(): void {
   });
 }
 
+// A panel slider being dragged draws like a moving camera: previews, then one full frame once
+// it has rested for 200 ms.
+let restTimer = 0;
+function changedBriefly(): void {
+  interacting = true;
+  window.clearTimeout(restTimer);
+  restTimer = window.setTimeout(() => {
+    interacting = false;
+    requestDraw();
+  }, 200);
+  requestDraw();
+}
+
 // The URL's render options apply to the pack the URL names; a dropped or chosen pack opens with
 // its own defaults (its objects may have other names).
 async function start(source: { url?: string; file?: File }): Promise<void> {
@@ -112,7 +125,7 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
     firstFrameMs = performance.now();
     showStatus(scene.viewsError ? `views not shown: ${scene.viewsError}` : '');
     if (page.ui) {
-      gui = buildPanel(renderer, { changed: requestDraw, openFile: () => picker.click(), setQuality: (q) => { quality = q; requestDraw(); } },
+      gui = buildPanel(renderer, { changed: changedBriefly, openFile: () => picker.click(), setQuality: (q) => { quality = q; requestDraw(); } },
         (m) => showStatus(m));
     }
     document.title = 'limner: ready';
