@@ -8,6 +8,7 @@ import { extent } from './scene';
 export interface PanelHooks {
   changed(): void;
   openFile(): void;
+  shareLink(): void;  // a link that redraws this view
   setQuality(scale: number): void;  // drawing-buffer pixels per CSS pixel (of the device ratio)
 }
 
@@ -28,6 +29,7 @@ export function buildPanel(r: Renderer, hooks: PanelHooks, warn: (msg: string) =
     view: '',
     background: '#000000',
     open: () => hooks.openFile(),
+    share: () => hooks.shareLink(),
     reset: () => {
       v.camera = orbitCamera(s, 60, 25, 1);
       Object.assign(v, { panX: 0, panY: 0, zoom: 1, rotation: 0 });
@@ -98,6 +100,7 @@ export function buildPanel(r: Renderer, hooks: PanelHooks, warn: (msg: string) =
   });
   look.close();
   gui.add(state, 'reset').name('reset camera');
+  gui.add(state, 'share').name('link to this view');
   gui.add(state, 'open').name('open a pack…');
   if (window.innerWidth < 700) gui.close();  // a phone or a narrow window: the view first, the panel a tap away
   return gui;

@@ -5,7 +5,7 @@ import type GUI from 'lil-gui';
 import { buildPanel } from './gui';
 import { attachInteraction, orbit } from './interaction';
 import { fetchPack, openScene, readFile, type Progress } from './load';
-import { applyQuery, readPageParams, type PageParams } from './params';
+import { applyQuery, readPageParams, viewQuery, type PageParams } from './params';
 import { prebuildProgram, Renderer } from './render/renderer';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
@@ -17,6 +17,7 @@ const choose = document.getElementById('choose') as HTMLButtonElement;
 
 let page: PageParams;
 let renderer: Renderer | null = null;
+let packFromUrl = false;  // the pack shown came from ?pack= (a link can name it)
 let gui: GUI | null = null;
 let quality = 1;
 let interacting = false;
@@ -76,6 +77,31 @@ function requestDraw(): void {
   });
 }
 
+function currentLink(): string {
+  const q = viewQuery(renderer!);
+  for (const key of ['ui', 'size']) {
+    const v = page.query.get(key);
+    if (v !== null) q.set(key, v);
+  }
+  const url = new URL(location.href);
+  url.search = '';
+  const pack = page.query.get('pack');
+  return `${url.href}?${pack !== null && packFromUrl ? `pack=${encodeURIComponent(pack)}&` : ''}${q.toString()}`;
+}
+
+// "link to this view": into the address bar, and the clipboard where the browser allows it
+// (secure pages only), else shown to copy by hand.
+async function shareLink(): Promise<void> {
+  const link = currentLink();
+  history.replaceState(null, '', link);
+  try {
+    await navigator.clipboard.writeText(link);
+    showStatus('link to this view copied');
+  } catch {
+    showStatus(`link to this view:\n${link}`);
+  }
+}
+
 // A panel slider being dragged draws like a moving camera: previews, then one full frame once
 // it has rested for 200 ms.
 let restTimer = 0;
@@ -97,6 +123,7 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
   choose.hidden = true;
   renderer?.dispose();
   renderer = null;
+  packFromUrl = source.url !== undefined;
   gui?.destroy();
   gui = null;
   document.title = 'limner';
@@ -125,7 +152,7 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
     firstFrameMs = performance.now();
     showStatus(scene.viewsError ? `views not shown: ${scene.viewsError}` : '');
     if (page.ui) {
-      gui = buildPanel(renderer, { changed: changedBriefly, openFile: () => picker.click(), setQuality: (q) => { quality = q; requestDraw(); } },
+      gui = buildPanel(renderer, { changed: changedBriefly, openFile: () => picker.click(), shareLink: () => void shareLink(), setQuality: (q) => { quality = q; requestDraw(); } },
         (m) => showStatus(m));
     }
     document.title = 'limner: ready';
@@ -173,6 +200,11 @@ const hook = {
     }
     renderer.view.plane = plane;
     return times;
+  },
+  // A link to the current view: this page's pack, size and ui, and the view's parameters.
+  link(): string {
+    if (!renderer) throw new Error('no pack loaded');
+    return currentLink();
   },
   stats(): { firstFrameMs: number; loadMs: number; textureBytes: number; jsHeapBytes: number | null; phases: Record<string, number> } {
     const memory = (performance as unknown as { memory?: { usedJSHeapSize: number } }).memory;

@@ -201,3 +201,34 @@ export function applyCut(v: ViewState, cut: string, ext: Vec3): void {
   }
   v.clips.push({ point, normal: normalised(normal) });
 }
+
+// The inverse of applyQuery: parameters that redraw the renderer's current view, for links.
+// What limner-play render has no option for is left out: a slice's rotation, a world-space
+// light, and showing an object its record hides.
+export function viewQuery(r: Renderer): URLSearchParams {
+  const s = r.scene, v = r.view, ext = extent(s);
+  const q = new URLSearchParams();
+  const list = (xs: readonly number[]) => xs.map((x) => String(x)).join(',');
+  q.set('mode', v.mode);
+  q.set('eye', list(v.camera.eye));
+  q.set('target', list(v.camera.target));
+  q.set('up', list(v.camera.up));
+  q.set('fov', String(v.camera.fov));
+  q.set('plane', list([...v.plane.point, ...v.plane.normal]));
+  if (v.panX !== 0 || v.panY !== 0 || v.zoom !== 1) q.set('slice-view', list([v.panX, v.panY, v.zoom]));
+  for (const c of v.clips) q.append('cut', `plane:${list([...c.point, ...c.normal])}`);
+  if (v.ellipsoid) {
+    const e = v.ellipsoid;
+    q.append('cut', `ellipsoid:${list([...e.center.map((c, i) => c / ext[i]), ...e.radii.map((c, i) => c / ext[i]), e.falloff])}`);
+  }
+  const defaults = objectDefaults(s);
+  r.params.forEach((p, i) => {
+    const name = s.objects[i].name;
+    if (!p.visible && defaults[i].visible) q.append('hide', name);
+    if (p.opacity !== defaults[i].opacity) q.append('opacity', `${name}=${p.opacity}`);
+  });
+  if (v.background.some((c, i) => c !== [0, 0, 0, 1][i])) q.set('background', list(v.background));
+  if (v.lightViewRelative && v.light.some((c, i) => c !== [-0.4, 0.6, 1][i])) q.set('light', list(v.light));
+  if (v.sampleDistance !== 0.5) q.set('sample-distance', String(v.sampleDistance));
+  return q;
+}

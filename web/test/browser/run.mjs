@@ -511,6 +511,49 @@ try {
     await page.close();
   }
 
+  // 10c. "link to this view": after a drag, a zoom, a hidden object and a clip plane, the link
+  // (also put in the address bar) redraws the same pixels in a new tab.
+  {
+    const page = await browser.newPage({ width: 800, height: 600 });
+    const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['size', '512x512']]));
+    if (!r.ready) fail('link', r.title);
+    else {
+      const settle = () => page.evaluate(() => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => requestAnimationFrame(ok)), 400)));
+      await page.mouse.move(200, 250);
+      await page.mouse.down();
+      await page.mouse.move(120, 200, { steps: 5 });
+      await page.mouse.up();
+      await page.mouse.wheel(0, -200);
+      const folder = page.locator('.lil-gui', { has: page.locator(':scope > .lil-title', { hasText: /^parietal$/ }) });
+      await folder.locator(':scope > .lil-title').click();
+      await folder.getByRole('checkbox').first().click();
+      const cut = page.locator('.lil-gui', { has: page.locator(':scope > .lil-title', { hasText: /^cutaway/ }) });
+      await cut.locator(':scope > .lil-title').click();
+      await cut.locator('select').selectOption('y');
+      await settle();
+      await page.getByText('link to this view', { exact: true }).click();
+      await settle();
+      const link = await page.evaluate(() => window.limner.link());
+      const shown = page.url() === link;
+      const a = { width: 512, height: 512, data: await webPixels(page) };
+      const other = await browser.newPage({ width: 600, height: 600 });
+      const r2 = await openPlayer(other, link);
+      if (!r2.ready) fail('link', `${r2.title} (${link})`);
+      else {
+        const b = { width: 512, height: 512, data: await webPixels(other) };
+        const c = compare(a, b, 0);
+        const what = `mean |d| ${c.mean.toFixed(3)}, max ${c.max}; in the address bar: ${shown}; ${link.length} characters: ${decodeURIComponent(link.slice(link.indexOf('?')))}`;
+        if (c.max <= 1 && shown && /hide=parietal/.test(link) && /cut=plane/.test(decodeURIComponent(link))) pass('link to this view', what);
+        else {
+          fail('link to this view', what);
+          saveArtifacts('link', { original: a, reopened: b, diff: diffImage(a, b) });
+        }
+      }
+      await other.close();
+    }
+    await page.close();
+  }
+
   // 11. A pack from the file picker replaces the first, with its own defaults (the URL's options
   // name the first pack's objects and do not carry over).
   if (otherPacks.length) {
