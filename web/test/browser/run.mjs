@@ -110,6 +110,13 @@ const compared = [
     t: VOLUME,
   },
   {
+    name: 'volume ellipsoid cutaway',
+    web: [['mode', 'volume'], ['camera', '20,30'], ['cut', 'ellipsoid:0.6,0.5,0.6,0.3,0.35,0.3,0.15']],
+    native: ['--mode', 'volume', '--camera', '20,30', '--cut', 'ellipsoid:0.6,0.5,0.6,0.3,0.35,0.3,0.15'],
+    size: S512,
+    t: VOLUME,
+  },
+  {
     name: 'volume camera, opacity, background, light, sample-distance',
     web: [['camera', '150,-20,0.8'], ['opacity', 'frontal=0.3'], ['background', '0.2,0.3,0.4'], ['light', '1,0,1'], ['sample-distance', '1']],
     native: ['--camera', '150,-20,0.8', '--opacity', 'frontal=0.3', '--background', '0.2,0.3,0.4', '--light', '1,0,1', '--sample-distance', '1'],
