@@ -18,7 +18,8 @@ import { promisify } from 'node:util';
 const run = promisify(execFile);
 const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const { startServer } = await import(path.join(repo, 'web/serve.mjs'));
-const { launchChromium, openPlayer, playerUrl } = await import(path.join(repo, 'web/test/browser/chromium.mjs'));
+const { launchChromium, openPlayer, playerUrl, chromiumArgs } = await import(path.join(repo, 'web/test/browser/chromium.mjs'));
+chromiumArgs.push('--js-flags=--expose-gc');  // the JS heap is read after a full collection: what the page keeps
 
 const args = process.argv.slice(2);
 const opt = (name, dflt) => {
@@ -70,7 +71,10 @@ try {
       const page = await browser.newPage({ width: 512, height: 512 });
       const res = await openPlayer(page, playerUrl(server.url, [['pack', `packs/${name}`], ['mode', mode], ['size', '512x512'], ['ui', '0']]));
       if (!res.ready) throw new Error(`${mode}: ${res.title}`);
-      const s = await page.evaluate(() => window.limner.stats());
+      const s = await page.evaluate(() => {
+        window.gc?.();
+        return window.limner.stats();
+      });
       if (r === 0 && mode === 'volume') web.cold = s.firstFrameMs;
       else web.first[mode].push(s.firstFrameMs);
       web.load.push(s.loadMs);

@@ -148,6 +148,16 @@ export function loadScene(pack: Pack, phases?: Record<string, number>): Scene {
   };
 }
 
+// What a renderer keeps once the voxels are on the GPU (as the runtime frees its voxel arrays
+// after upload): every voxel array dropped, and with them the pack's bytes they are views of.
+export function withoutVoxels(s: Scene): Scene {
+  return {
+    ...s, volume8: null, volume16: null, labels: null, gradients: new Uint8Array(0), boundary: null,
+    atlas: s.atlas && { ...s.atlas, data: new Uint8Array(0) },
+    tiling: s.tiling && { ...s.tiling, cubes: new Uint16Array(0) },
+  };
+}
+
 // Value -> object index + 1 over the objects shown (SPEC OBJS: the first visible value-range
 // record whose range holds the value).
 export function buildValueLut(s: Scene, visible: boolean[]): Uint8Array {

@@ -3,7 +3,7 @@
 // uniforms are the runtime's, computed the same way, so both players draw the same pixels.
 import { mat4, vec3 } from 'gl-matrix';
 import { ObjectFlags } from '../pack';
-import { buildValueLut, extent, kValueLutSize, type Scene } from '../scene';
+import { buildValueLut, extent, kValueLutSize, withoutVoxels, type Scene } from '../scene';
 import { shaderSource, type Stage } from './shaders';
 import { computeSkipDistances, type ObjectActivity } from './skip';
 
@@ -190,14 +190,19 @@ export class Renderer {
   private vao: WebGLVertexArrayObject;
   private readonly tf2d: boolean;
   private readonly hasBoundary: boolean;
+  private readonly hasLabels: boolean;
+  readonly scene: Scene;  // geometry, objects and tables; the voxel arrays live on the GPU only
 
-  constructor(private gl: WebGL2RenderingContext, readonly scene: Scene) {
+  constructor(private gl: WebGL2RenderingContext, scene: Scene) {
+    this.scene = scene;
+    this.hasLabels = scene.labels !== null;
     this.view = defaultView(scene);
     this.params = objectDefaults(scene);
     this.tf2d = scene.tf.gradientBins > 1;
     this.hasBoundary = scene.boundary !== null;
     this.valueLut = buildValueLut(scene, this.params.map((p) => p.visible));
     this.tex = this.upload();
+    this.scene = withoutVoxels(scene);
     this.ubo = gl.createBuffer()!;
     gl.bindBuffer(gl.UNIFORM_BUFFER, this.ubo);
     gl.bufferData(gl.UNIFORM_BUFFER, 16384, gl.DYNAMIC_DRAW);
@@ -403,7 +408,7 @@ export class Renderer {
     gl.uniform3f(p.u('u_inv_dims'), 1 / s.dims[0], 1 / s.dims[1], 1 / s.dims[2]);
     gl.uniform3f(p.u('u_spacing'), s.spacing[0], s.spacing[1], s.spacing[2]);
     gl.uniform2f(p.u('u_value_scale_bias'), this.valueScale, this.valueBias);
-    gl.uniform1i(p.u('u_has_labels'), s.labels ? 1 : 0);
+    gl.uniform1i(p.u('u_has_labels'), this.hasLabels ? 1 : 0);
     gl.uniform1i(p.u('u_has_value_objects'), s.hasValueObjects ? 1 : 0);
     const t = s.tiling, a = s.atlas;
     gl.uniform3i(p.u('u_tiling_dims'), t ? t.dims[0] : 1, t ? t.dims[1] : 1, t ? t.dims[2] : 1);
