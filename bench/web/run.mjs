@@ -71,10 +71,8 @@ try {
       const page = await browser.newPage({ width: 512, height: 512 });
       const res = await openPlayer(page, playerUrl(server.url, [['pack', `packs/${name}`], ['mode', mode], ['size', '512x512'], ['ui', '0']]));
       if (!res.ready) throw new Error(`${mode}: ${res.title}`);
-      const s = await page.evaluate(() => {
-        window.gc?.();
-        return window.limner.stats();
-      });
+      await page.evaluate(() => { window.gc?.(); window.gc?.(); });  // a task of its own: array buffers are freed after it
+      const s = await page.evaluate(() => window.limner.stats());
       if (r === 0 && mode === 'volume') web.cold = s.firstFrameMs;
       else web.first[mode].push(s.firstFrameMs);
       web.load.push(s.loadMs);
