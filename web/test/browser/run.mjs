@@ -177,28 +177,38 @@ await run(play, ['views', viewed, 'add', 'lesson', ...lessonOptions]);
 
 // Real volumes of other element types (u16 MR, f32 CT from ../shared/data, PROVENANCE.md), baked
 // here: the u16 path uploads R16F (SwiftShader has no EXT_texture_norm16), the f32 one normalises.
-const sharedData = path.resolve(repo, '../shared/data/segmented');
+const sharedData = path.resolve(repo, '../shared/data');
 const bake = process.env.LIMNER_BAKE || path.join(repo, 'build/release/baker/limner-bake');
 const otherPacks = [];
 if (fs.existsSync(sharedData) && fs.existsSync(bake)) {
+  const seg = (f) => path.join(sharedData, 'segmented', f);
   const recipes = {
-    mr_u16: { volume: 'pyradiomics_brain1_image.nrrd', labels: 'pyradiomics_brain1_label.nrrd', objects: [{ name: 'lesion', label: 1, sample: { box: [100, 100, 8, 8, 8, 8] }, cube_size: 4 }] },
+    mr_u16: { volume: seg('pyradiomics_brain1_image.nrrd'), labels: seg('pyradiomics_brain1_label.nrrd'), objects: [{ name: 'lesion', label: 1, sample: { box: [100, 100, 8, 8, 8, 8] }, cube_size: 4 }] },
     ct_f32: {
-      volume: 'totalseg_abdomen_ct_122x101x30_i16.nii.gz', labels: 'totalseg_abdomen_ct_seg_122x101x30_u8.nii.gz',
+      volume: seg('totalseg_abdomen_ct_122x101x30_i16.nii.gz'), labels: seg('totalseg_abdomen_ct_seg_122x101x30_u8.nii.gz'),
       objects: [['liver', 5], ['spleen', 1], ['kidney_right', 2], ['kidney_left', 3], ['aorta', 52]].map(([name, label]) => ({ name, label, sample: { box: [40, 30, 8, 8, 8, 8] }, cube_size: 4 })),
+    },
+    // Unsegmented: objects by value range, found through the value -> object table.
+    engine_values: {
+      volume: path.join(sharedData, 'volumes/engine_ct_256x256x128_u8.nii.gz'),
+      objects: [
+        { name: 'housing', value_range: [90, 170], sample: { box: [60, 60, 40, 16, 16, 16] }, cube_size: 8, opacity: 0.5 },
+        { name: 'dense', value_range: [170, 255], sample: { box: [60, 60, 40, 16, 16, 16] }, cube_size: 8 },
+      ],
     },
   };
   for (const [name, r] of Object.entries(recipes)) {
     const recipe = path.join(tmp, `${name}.json`);
-    fs.writeFileSync(recipe, JSON.stringify({ volume: path.join(sharedData, r.volume), labels: path.join(sharedData, r.labels), settings: { seed: 3, edges: 'none', compression: 'zstd' }, objects: r.objects }));
+    fs.writeFileSync(recipe, JSON.stringify({ ...r, settings: { seed: 3, edges: 'none', compression: 'zstd' } }));
     await run(bake, ['bake', recipe, '--out', path.join(packs, `${name}.limner`), '--force']);
     otherPacks.push(`${name}.limner`);
   }
 } else {
-  say(`note  no ../shared/data or limner-bake: the u16 and f32 volume cases are skipped`);
+  say(`note  no ../shared/data or limner-bake: the u16, f32 and value-range cases are skipped`);
 }
 for (const p of otherPacks) for (const args of [['--mode', 'slice'], ['--mode', 'volume']]) native(args, S512, path.join(packs, p));
-if (otherPacks.length) native([], [640, 480], path.join(packs, otherPacks[otherPacks.length - 1]));
+if (otherPacks.includes('engine_values.limner')) native(['--mode', 'volume', '--hide', 'housing'], S512, path.join(packs, 'engine_values.limner'));
+if (otherPacks.length) native([], [640, 480], path.join(packs, 'ct_f32.limner'));
 native(['--view', 'lesson'], S512, viewed);
 
 const server = await startServer({ dist, packs: [packs] });
@@ -410,6 +420,13 @@ try {
     }
   }
 
+  if (otherPacks.includes('engine_values.limner')) {  // a hidden value-range object hands its values on
+    const name = 'engine_values.limner volume hide=housing';
+    const { page, image } = await openAt([['mode', 'volume'], ['hide', 'housing']], S512, name, 'engine_values.limner');
+    await page.close();
+    if (image) judge(`${name} 512x512`, image, await native(['--mode', 'volume', '--hide', 'housing'], S512, path.join(packs, 'engine_values.limner')), VOLUME);
+  }
+
   // 9. A saved view: view=NAME against limner-play render --view NAME; an unknown name is an error.
   {
     const { page, image } = await openAt([['view', 'lesson']], S512, 'view=lesson', 'brain_views.limner');
@@ -564,7 +581,7 @@ try {
   // 11. A pack from the file picker replaces the first, with its own defaults (the URL's options
   // name the first pack's objects and do not carry over).
   if (otherPacks.length) {
-    const file = otherPacks[otherPacks.length - 1];  // the CT: a volume with much to see
+    const file = 'ct_f32.limner';  // the CT: a volume with much to see
     const page = await browser.newPage({ width: 640, height: 480 });
     const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['mode', 'slice'], ['hide', 'frontal']]));
     if (!r.ready) fail('file picker', r.title);
