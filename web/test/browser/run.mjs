@@ -259,6 +259,15 @@ function judge(name, web, nat, t) {
   return c;
 }
 
+// After input: the debounced full frame (200 ms after the last change) and two animation frames.
+const settle = (page) => page.evaluate(() => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => requestAnimationFrame(ok)), 400)));
+// The canvas as it is once settled, at its drawing-buffer size.
+async function grab(page) {
+  await settle(page);
+  const [width, height] = await page.evaluate(() => [document.getElementById('view').width, document.getElementById('view').height]);
+  return { width, height, data: await webPixels(page) };
+}
+
 const webImages = new Map();
 try {
   // 1. Web against native, same views.
@@ -450,37 +459,31 @@ try {
     const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['mode', 'volume']]));
     if (!r.ready) fail('interaction', r.title);
     else {
-      const settle = () => page.evaluate(() => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => requestAnimationFrame(ok)), 400)));
-      const grab = async () => {
-        await settle();
-        const d = await page.evaluate(() => [document.getElementById('view').width, document.getElementById('view').height]);
-        return { width: d[0], height: d[1], data: await webPixels(page) };
-      };
       const changed = (a, b) => (a.width === b.width && a.height === b.height ? compare(a, b, TOL).mean : 255);
       const steps = [];
-      const before = await grab();
+      const before = await grab(page);
       await page.mouse.move(300, 300);
       await page.mouse.down();
       await page.mouse.move(420, 280, { steps: 6 });
       await page.mouse.up();
-      const orbited = await grab();
+      const orbited = await grab(page);
       steps.push(['drag orbits', changed(before, orbited)]);
       await page.mouse.move(300, 300);
       await page.mouse.wheel(0, -400);
-      const zoomed = await grab();
+      const zoomed = await grab(page);
       steps.push(['wheel zooms', changed(orbited, zoomed)]);
       const folder = page.locator('.lil-gui', { has: page.locator(':scope > .lil-title', { hasText: /^frontal$/ }) });
       await folder.locator(':scope > .lil-title').click();  // opens the object's folder
       await folder.getByRole('checkbox').first().click();
-      const hidden = await grab();
+      const hidden = await grab(page);
       steps.push(['the visible checkbox hides frontal', changed(zoomed, hidden)]);
       await page.locator('.lil-gui select').first().selectOption('slice');
-      const slice = await grab();
+      const slice = await grab(page);
       await page.mouse.move(300, 300);
       await page.mouse.down();
       await page.mouse.move(360, 330, { steps: 4 });
       await page.mouse.up();
-      const panned = await grab();
+      const panned = await grab(page);
       steps.push(['mode slice', changed(hidden, slice)], ['slice drag pans', changed(slice, panned)]);
       const title = await page.title();
       const errors = r.console.filter((l) => l.startsWith('pageerror'));
@@ -505,24 +508,20 @@ try {
       const cdp = await page.context().newCDPSession(page);
       await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: true, maxTouchPoints: 5 });
       const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], i) => ({ x, y, id: i + 1 })) });
-      const grab = async () => {
-        await page.evaluate(() => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => requestAnimationFrame(ok)), 400)));
-        return { width: 512, height: 512, data: await webPixels(page) };
-      };
       const lit = (img) => {  // pixels of the volume, not the black background
         let n = 0;
         for (let i = 0; i < 512 * 512; ++i) if (img.data[4 * i] + img.data[4 * i + 1] + img.data[4 * i + 2] > 30) ++n;
         return n;
       };
-      const before = await grab();
+      const before = await grab(page);
       await touch('touchStart', [[250, 250]]);
       for (let k = 1; k <= 6; ++k) await touch('touchMove', [[250 + 15 * k, 250]]);
       await touch('touchEnd', []);
-      const orbited = await grab();
+      const orbited = await grab(page);
       await touch('touchStart', [[230, 256], [280, 256]]);
       for (let k = 1; k <= 6; ++k) await touch('touchMove', [[230 - 10 * k, 256], [280 + 10 * k, 256]]);
       await touch('touchEnd', []);
-      const pinched = await grab();
+      const pinched = await grab(page);
       const drag = compare(before, orbited, TOL).mean;
       const grow = lit(pinched) / Math.max(1, lit(orbited));
       const what = `one-finger drag changes the view (mean |d| ${drag.toFixed(1)}), a spreading pinch shows the volume ${grow.toFixed(2)}x as large`;
@@ -542,7 +541,6 @@ try {
     const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['size', '512x512']]));
     if (!r.ready) fail('link', r.title);
     else {
-      const settle = () => page.evaluate(() => new Promise((ok) => setTimeout(() => requestAnimationFrame(() => requestAnimationFrame(ok)), 400)));
       await page.mouse.move(200, 250);
       await page.mouse.down();
       await page.mouse.move(120, 200, { steps: 5 });
@@ -554,9 +552,9 @@ try {
       const cut = page.locator('.lil-gui', { has: page.locator(':scope > .lil-title', { hasText: /^cutaway/ }) });
       await cut.locator(':scope > .lil-title').click();
       await cut.locator('select').selectOption('y');
-      await settle();
+      await settle(page);
       await page.getByText('link to this view', { exact: true }).click();
-      await settle();
+      await settle(page);
       const link = await page.evaluate(() => window.limner.link());
       const shown = page.url() === link;
       const a = { width: 512, height: 512, data: await webPixels(page) };
