@@ -6,7 +6,8 @@ import { buildPanel } from './gui';
 import { attachInteraction, orbit } from './interaction';
 import { fetchPack, openScene, readFile, type Progress } from './load';
 import { applyQuery, readPageParams, viewQuery, type PageParams } from './params';
-import { prebuildProgram, Renderer } from './render/renderer';
+import { prebuildProgram } from './render/program';
+import { Renderer } from './render/renderer';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const status = document.getElementById('status') as HTMLDivElement;
