@@ -33,6 +33,9 @@ uniform float u_max_step;      // adaptive step: the longest step through sample
 #ifndef LIMNER_CUBE_CACHE
 #define LIMNER_CUBE_CACHE 1     // the tiling lookup only when the tiling cell or the object changes
 #endif
+#ifndef LIMNER_REFINE_ENTRY
+#define LIMNER_REFINE_ENTRY LIMNER_JITTER  // the first surface found again at a quarter step (below)
+#endif
 #ifndef LIMNER_FILL_AT_TERMINATION
 #define LIMNER_FILL_AT_TERMINATION 1  // a terminated ray's rest takes the colour of its last sample
 #endif
@@ -67,6 +70,7 @@ void main() {
     }
   }
 
+  float t_start = t_near;  // where the ray enters the box and the kept half-spaces
 #if LIMNER_JITTER
   // Interleaved gradient noise: a fixed offset in [0, 1) step per pixel, so a still view renders
   // the same every time and every ray keeps its own regular sample grid.
@@ -81,6 +85,10 @@ void main() {
   ObjectGpu ob = objects[0];
   ivec3 cube_cell = ivec3(-1);     // the tiling cell whose cube index `cube` holds
   int cube = 0;
+#if LIMNER_REFINE_ENTRY
+  bool refined = false;   // the first contributing sample has been looked for again
+  bool refining = false;  // marching the step before it at a quarter step
+#endif
   for (int steps = 0; steps < 16384; ++steps) {
     if (t >= t_far) break;
     vec3 p = ro + rd * t;
@@ -112,6 +120,9 @@ void main() {
     }
     dt = value < u_min_value ? min(dt * 2.0, u_max_step) : u_step;
 #endif
+#if LIMNER_REFINE_ENTRY
+    if (refining) dt = 0.25 * u_step;
+#endif
     int o = value >= u_min_value ? object_at(p, value) : 0;
     if (o > 0 && o - 1 != cached) {
       cached = o - 1;
@@ -130,6 +141,23 @@ void main() {
         alpha *= smoothstep(1.0, 1.0 + u_ellipsoid_falloff, e);
       }
       if (alpha > 0.002) {
+#if LIMNER_REFINE_ENTRY
+        // The ray's first sample that shows anything: march the step before it again at a quarter
+        // of the step (from the entry face itself when that lies within it), so the depth where a
+        // surface is first seen no longer follows the per-pixel jitter, which drew a fine
+        // crosshatch on surfaces seen close up, at grazing angles and on cut faces.
+        if (!refined) {
+          refined = true;
+          refining = true;
+          float t_lo = t - u_step;
+          t = t_lo <= t_start ? t_start : t_lo + 0.25 * u_step;
+          continue;
+        }
+        if (refining) {
+          refining = false;
+          dt = u_step;
+        }
+#endif
 #if !LIMNER_TF_2D
         g = texture(u_gradient, uvw);
 #endif

@@ -249,6 +249,7 @@ Status Renderer::upload(const limner_renderer_options& options) {
   define("LIMNER_JITTER", !(flags_ & LIMNER_RENDERER_NO_JITTER));
   define("LIMNER_CUBE_CACHE", !(flags_ & LIMNER_RENDERER_NO_LOOKUP_CACHE));
   define("LIMNER_FILL_AT_TERMINATION", !(flags_ & LIMNER_RENDERER_OLD_TERMINATION));
+  define("LIMNER_REFINE_ENTRY", !(flags_ & (LIMNER_RENDERER_NO_ENTRY_REFINEMENT | LIMNER_RENDERER_NO_JITTER)));
   defines_ = defines;  // the programs are built on first use: a slice never waits for the volume shader
   return gl_status("texture setup");
 }

@@ -117,6 +117,9 @@ enum {
   LIMNER_RENDERER_NO_LOOKUP_CACHE = 1u << 7,
   /* stop at accumulated opacity 0.98 and drop the rest, not at 0.95 with the rest filled in */
   LIMNER_RENDERER_OLD_TERMINATION = 1u << 8,
+  /* the first surface a ray finds taken where the jittered sample grid hits it, not found again
+     at a quarter step (a fine crosshatch on close-ups and cut faces; for comparisons) */
+  LIMNER_RENDERER_NO_ENTRY_REFINEMENT = 1u << 9,
   LIMNER_RENDERER_NO_SPEEDUPS = (1u << 5) | (1u << 6) | (1u << 7) | (1u << 8) /* today's ray march before issue 13 */
 };
 

@@ -56,7 +56,8 @@ export class Program {
 // and issue 13's speed-ups, all on.
 export function programDefines(tf2d: boolean, boundary: boolean): string {
   return `#define LIMNER_TF_2D ${tf2d ? 1 : 0}\n#define LIMNER_BOUNDARY ${boundary ? 1 : 0}\n` +
-    '#define LIMNER_ADAPTIVE_STEP 1\n#define LIMNER_JITTER 1\n#define LIMNER_CUBE_CACHE 1\n#define LIMNER_FILL_AT_TERMINATION 1\n';
+    '#define LIMNER_ADAPTIVE_STEP 1\n#define LIMNER_JITTER 1\n#define LIMNER_CUBE_CACHE 1\n#define LIMNER_FILL_AT_TERMINATION 1\n' +
+    '#define LIMNER_REFINE_ENTRY 1\n';
 }
 
 const programs = new WeakMap<WebGL2RenderingContext, Map<string, Program>>();
