@@ -7,18 +7,18 @@ set(LIMNER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=
 
 # The reader's sources are built again with the sanitizers and coverage instrumentation.
 file(GLOB LIMNER_FUZZ_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/format/src/*.cpp)
-add_executable(fuzz_pack_reader fuzz_pack_reader.cpp ${LIMNER_FUZZ_FORMAT_SOURCES})
-target_include_directories(fuzz_pack_reader PRIVATE ${CMAKE_SOURCE_DIR}/format/include ${CMAKE_SOURCE_DIR}/format/src
-                                                   ${CMAKE_SOURCE_DIR}/tests/format)  # reseal.h
-target_compile_options(fuzz_pack_reader PRIVATE ${LIMNER_FUZZ_FLAGS})
-target_link_options(fuzz_pack_reader PRIVATE ${LIMNER_FUZZ_FLAGS})
-target_link_libraries(fuzz_pack_reader PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH Threads::Threads)
+
+# One libFuzzer target over the reader's sources, with reseal.h.
+function(limner_format_fuzz_target name)
+  add_executable(${name} ${name}.cpp ${LIMNER_FUZZ_FORMAT_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/format/include ${CMAKE_SOURCE_DIR}/format/src
+                                             ${CMAKE_SOURCE_DIR}/tests/format)  # reseal.h
+  target_compile_options(${name} PRIVATE ${LIMNER_FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE ${LIMNER_FUZZ_FLAGS})
+  target_link_libraries(${name} PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH Threads::Threads)
+endfunction()
+limner_format_fuzz_target(fuzz_pack_reader)
 
 # libFuzzer target for the section views (pack_views.h). scripts/test runs it for 20 s with
 # pack.dict and the seeds in corpus/ (views_*.limner come from tests/format/make_fuzz_seeds.cpp).
-add_executable(fuzz_pack_views fuzz_pack_views.cpp ${LIMNER_FUZZ_FORMAT_SOURCES})
-target_include_directories(fuzz_pack_views PRIVATE ${CMAKE_SOURCE_DIR}/format/include ${CMAKE_SOURCE_DIR}/format/src
-                                                  ${CMAKE_SOURCE_DIR}/tests/format)  # reseal.h
-target_compile_options(fuzz_pack_views PRIVATE ${LIMNER_FUZZ_FLAGS})
-target_link_options(fuzz_pack_views PRIVATE ${LIMNER_FUZZ_FLAGS})
-target_link_libraries(fuzz_pack_views PRIVATE limner_warnings zstd::libzstd_shared PkgConfig::XXHASH Threads::Threads)
+limner_format_fuzz_target(fuzz_pack_views)

@@ -35,8 +35,6 @@ void exercise(const std::byte* data, size_t size) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  exercise(reinterpret_cast<const std::byte*>(data), size);
-  std::vector<std::byte> copy(reinterpret_cast<const std::byte*>(data), reinterpret_cast<const std::byte*>(data) + size);
-  if (limner::test::reseal(copy, limner::test::Reseal::everything)) exercise(copy.data(), copy.size());
+  limner::test::fuzz_as_is_and_resealed(data, size, exercise);
   return 0;
 }

@@ -46,4 +46,14 @@ inline bool reseal(std::vector<std::byte>& b, Reseal what = Reseal::header_and_t
   return true;
 }
 
+// A fuzz input as it came, then (when it is long enough) resealed, so that mutations also reach
+// the checks behind the checksums: `exercise(bytes, size)` runs on both.
+template <class Exercise>
+void fuzz_as_is_and_resealed(const uint8_t* data, size_t size, Exercise&& exercise) {
+  const auto* bytes = reinterpret_cast<const std::byte*>(data);
+  exercise(bytes, size);
+  std::vector<std::byte> copy(bytes, bytes + size);
+  if (reseal(copy, Reseal::everything)) exercise(copy.data(), copy.size());
+}
+
 }  // namespace limner::test

@@ -2,6 +2,7 @@
 // pointer pinches (zoom), the wheel zooms, right/middle button or shift-drag pans the volume.
 import { vec3 } from 'gl-matrix';
 import type { Renderer, Vec3 } from './render/renderer';
+import { extent } from './scene';
 
 export function attachInteraction(canvas: HTMLCanvasElement, renderer: () => Renderer | null, changed: (interacting: boolean) => void): void {
   const pointers = new Map<number, { x: number; y: number }>();
@@ -95,8 +96,7 @@ function panVolume(r: Renderer, dx: number, dy: number, canvas: HTMLCanvasElemen
 }
 
 function panSlice(r: Renderer, dx: number, dy: number, canvas: HTMLCanvasElement): void {
-  const s = r.scene;
-  const ext = [s.dims[0] * s.spacing[0], s.dims[1] * s.spacing[1], s.dims[2] * s.spacing[2]];
+  const ext = extent(r.scene);
   const aspect = canvas.clientWidth / canvas.clientHeight;
   const base = (0.5 * Math.max(...ext)) / Math.max(r.view.zoom, 1e-3);
   const halfV = aspect >= 1 ? base : base / aspect;

@@ -8,6 +8,7 @@ import { fetchPack, openScene, readFile, type Progress } from './load';
 import { applyQuery, readPageParams, viewQuery, type PageParams } from './params';
 import { prebuildProgram } from './render/program';
 import { Renderer } from './render/renderer';
+import { extent } from './scene';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const status = document.getElementById('status') as HTMLDivElement;
@@ -188,7 +189,7 @@ const hook = {
     }
     const times: number[] = [];
     const plane = renderer.view.plane;
-    const span = 0.6 * Math.max(...renderer.scene.dims.map((d, k) => d * renderer!.scene.spacing[k]));
+    const span = 0.6 * Math.max(...extent(renderer.scene));
     for (let i = 0; i < frames; ++i) {
       if (opts.turn !== false) {
         if (renderer.view.mode === 'volume') orbit(renderer, 360 / frames, 0);

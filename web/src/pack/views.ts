@@ -150,13 +150,18 @@ function parseObject(j: Json, path: string): NamedView['objects'][number] {
   if (o.has('ambient')) out.ambient = numberIn(o.get('ambient'), `${path}.ambient`, 0, 16, '0..16');
   if (o.has('diffuse')) out.diffuse = numberIn(o.get('diffuse'), `${path}.diffuse`, 0, 16, '0..16');
   if (o.has('silhouette_rgb')) {
-    const rgb = numbers(o.get('silhouette_rgb'), `${path}.silhouette_rgb`, 3);
-    for (const c of rgb) if (!(c >= 0 && c <= 1)) refuse(`${path}.silhouette_rgb`, 'must be 0..1');
-    out.silhouetteRgb = rgb;
+    out.silhouetteRgb = unitNumbers(o.get('silhouette_rgb'), `${path}.silhouette_rgb`, 3);
   }
   if (o.has('silhouette_strength'))
     out.silhouetteStrength = numberIn(o.get('silhouette_strength'), `${path}.silhouette_strength`, 0, 1, '0..1');
   return out;
+}
+
+// n numbers, each 0..1 (colours).
+function unitNumbers(j: Json | undefined, path: string, n: number): number[] {
+  const xs = numbers(j, path, n);
+  for (const c of xs) if (!(c >= 0 && c <= 1)) refuse(path, 'must be 0..1');
+  return xs;
 }
 
 function parseNamed(j: Json, path: string): NamedView {
@@ -201,9 +206,7 @@ function parseNamed(j: Json, path: string): NamedView {
     v.light = { direction, viewRelative };
   }
   if (o.has('background')) {
-    const bg = numbers(o.get('background'), `${path}.background`, 4);
-    for (const c of bg) if (!(c >= 0 && c <= 1)) refuse(`${path}.background`, 'must be 0..1');
-    v.background = bg;
+    v.background = unitNumbers(o.get('background'), `${path}.background`, 4);
   }
   if (o.has('sample_distance'))
     v.sampleDistance = numberIn(o.get('sample_distance'), `${path}.sample_distance`, 0.05, 8, '0.05..8 voxels');
