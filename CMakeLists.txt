@@ -69,6 +69,8 @@ if(LIMNER_BUILD_BAKER)
   add_library(limner_teem INTERFACE)
   target_link_libraries(limner_teem INTERFACE ${TEEM_LIBRARY})
   find_package(Boost 1.74 REQUIRED)            # Boost.Graph is header-only for max-flow
+  find_package(Eigen3 3.3 CONFIG REQUIRED)     # solid synthesis: PCA of example neighbourhoods
+  find_package(nanoflann CONFIG REQUIRED)      # solid synthesis: k-d tree nearest-neighbour search
 endif()
 if(LIMNER_BUILD_RUNTIME)
   set(OpenGL_GL_PREFERENCE GLVND)

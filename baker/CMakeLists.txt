@@ -6,7 +6,7 @@ target_include_directories(limner_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(limner_baker
   PUBLIC limner_format limner_view_section
-  PRIVATE limner_warnings limner_oiio OpenVDB::openvdb TBB::tbb Boost::headers limner_nifti
+  PRIVATE limner_warnings limner_oiio OpenVDB::openvdb TBB::tbb Boost::headers Eigen3::Eigen nanoflann::nanoflann limner_nifti
           limner_teem ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(limner_baker PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")
 

@@ -1,0 +1,74 @@
+// Solid texture synthesis from a 2D example (Kopf et al. 2007, "Solid Texture Synthesis from 2D
+// Exemplars"): a periodic RGB volume whose slices along x, y and z each look like the example.
+// Multi-resolution; at every level the solid alternates a search step (for voxels on a sparse
+// grid, the nearest example neighbourhood of each of its three axis-aligned slice
+// neighbourhoods, through a k-d tree on PCA-reduced neighbourhoods) and an optimisation step
+// (each voxel becomes the robustly weighted mean of what the overlapping matches predict for it,
+// with the histogram re-weighting that keeps the example's colour distribution).
+//
+// Guided ("texture by numbers", after Hertzmann et al. 2001): each example pixel and each voxel
+// carries a guide value; matches then come from example regions whose guide agrees with the
+// voxel's, so the guide volume decides where each material lies and the example how it looks.
+// Details and measurements: docs/solid.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "limner/result.h"
+#include "limner/volume.h"
+
+namespace limner {
+
+struct SolidOptions {
+  std::array<int64_t, 3> size{64, 64, 64};  // voxels; each a power of two times the coarsest level
+  int levels = 3;                           // pyramid levels (the coarsest solid is size / 2^(levels-1))
+  int neighbourhood = 7;                    // slice neighbourhood side in pixels (odd)
+  int pca_dims = 16;                        // neighbourhoods are searched in this many PCA dimensions
+  std::vector<int> iterations{4, 3, 2};     // per level, coarsest first (the last entry repeats)
+  float robust_power = 0.8f;                // r of Kopf et al.: weights |distance|^(r-2)
+  float histogram_weight = 1.0f;            // strength of the histogram re-weighting (0 = off)
+  // Each voxel takes the example colour, among those its matches predict, nearest to their
+  // weighted mean (as discrete solvers do) rather than the mean itself, which blurs where
+  // matches disagree.
+  bool discrete = true;
+  // After each optimisation, every channel's distribution is made the example's (quantiles).
+  bool match_histograms = true;
+  float search_eps = 0.5f;                  // nanoflann's approximate search: within (1 + eps) of the nearest
+  uint64_t seed = 1;
+  // Guidance, both empty or both set: one value per example pixel (example.width * height) and
+  // one per voxel of `size` (x fastest). Values in the same units on both sides.
+  std::vector<float> example_guide;
+  std::vector<float> solid_guide;
+  float guide_weight = 1.0f;  // 1 = the guide counts as much as the whole colour neighbourhood
+};
+
+struct SolidReport {
+  double seconds = 0;
+  int levels = 0;
+  int64_t searches = 0;            // nearest-neighbour queries, all levels
+  std::vector<double> level_seconds;
+  double final_energy = 0;         // mean squared neighbourhood distance at the finest level's last search
+};
+
+// A solid of options.size voxels (RGB in [0,1], 3 channels, periodic along every axis) from
+// `example` (its mask, if any, limits the neighbourhoods searched to those wholly inside).
+// Errors: an example too small for the pyramid and neighbourhood, sizes that do not halve
+// `levels - 1` times into at least a neighbourhood, guides of the wrong size.
+Result<Volume> synthesize_solid(const Image& example, const SolidOptions& options, SolidReport* report = nullptr);
+
+// How much texture a scan region carries of its own: the standard deviation of its values over
+// the scan's robust range (its 1st to 99th percentile). Resolution-free, unlike a correlation,
+// which interpolation raises. On CT soft-tissue organs it is 0.01-0.02 (uniform tissue plus
+// noise), on abdominal MR organs about 0.04, on bone, lung, bowel and brain regions 0.08-0.35.
+double texture_contrast(std::span<const float> region_values, float range_lo, float range_hi);
+// The 1st and 99th percentiles of a scalar volume (of every 8th value).
+std::array<float, 2> robust_range(std::span<const float> values);
+
+// Below this texture_contrast, "auto" synthesizes the sample from the example; at or above it,
+// the scan's own structure is used (docs/solid.md).
+inline constexpr double kTextureContrastThreshold = 0.05;
+
+}  // namespace limner
