@@ -63,7 +63,7 @@ class BakeTest : public ::testing::Test {
 
   // Two objects; `b_extra` is spliced into object b.
   static std::string recipe_text(const std::string& a_extra = "", const std::string& b_extra = "") {
-    return R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"seed": 5},
+    return R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"seed": 5, "colours": 2},
       "objects": [
         {"name": "a", "label": 1, "cube_size": 4, "render_scale": 2, "ambient": 0.2, "diffuse": 0.8,
          "silhouette": {"colour": [0.1, 0.2, 0.3], "strength": 0.6},
@@ -220,7 +220,8 @@ TEST_F(BakeTest, SameSeedSamePackWhateverTheThreads) {
 // The colour count and the opacity-table size are the recipe's, in every section that carries them.
 TEST_F(BakeTest, ColoursAndOpacityEntriesComeFromTheRecipe) {
   std::string text = recipe_text();
-  text.replace(text.find(R"("seed": 5)"), 9, R"("seed": 5, "colours": 3, "opacity_entries": 40)");
+  const std::string settings = R"("seed": 5, "colours": 2)";
+  text.replace(text.find(settings), settings.size(), R"("seed": 5, "colours": 3, "opacity_entries": 40)");
   auto rep = run(recipe(text), "k3.limner");
   ASSERT_TRUE(rep.ok()) << rep.error().message;
   auto p = PackReader::open(path("k3.limner"));
@@ -285,7 +286,7 @@ TEST_F(BakeTest, CubesFromCarriesExactlyThoseCubes) {
   ASSERT_TRUE(run(recipe(recipe_text()), "library.limner").ok());
   auto lib = PackReader::open(path("library.limner"));
   const auto b_cubes = set_texels(*lib, 1, 4);
-  const std::string text = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
+  const std::string text = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"colours": 2},
       "objects": [{"name": "left", "label": 1, "cubes_from": "library.limner#b"},
                   {"name": "right", "label": 2, "cube_size": 4}]})";
   auto rep = run(recipe(text), "borrow.limner");

@@ -144,12 +144,12 @@ namespace {
 
 TEST_F(RecipeTest, ColoursPerAxisAreTwoToFourAndPartOfTheSettingsHash) {
   const std::string body = R"("volume": "vol.nii.gz", "labels": "lab.nii.gz", "objects": [{"name": "a", "label": 1}])";
-  auto two = parse("{" + body + "}");
-  ASSERT_TRUE(two.ok()) << two.error().message;
-  EXPECT_EQ(two->settings.colours, 2);
-  auto three = parse(R"({"settings": {"colours": 3}, )" + body + "}");
+  auto three = parse("{" + body + "}");  // 3 by default: 81 cubes repeat visibly less than 16
   ASSERT_TRUE(three.ok()) << three.error().message;
   EXPECT_EQ(three->settings.colours, 3);
+  auto two = parse(R"({"settings": {"colours": 2}, )" + body + "}");
+  ASSERT_TRUE(two.ok()) << two.error().message;
+  EXPECT_EQ(two->settings.colours, 2);
   EXPECT_NE(two->settings_json, three->settings_json);  // a rebake with other colours rebuilds the cubes
   expect_error(R"({"settings": {"colours": 5}, )" + body + "}", "settings.colours");
   expect_error(R"({"settings": {"colours": 1}, )" + body + "}", "settings.colours");
@@ -167,6 +167,43 @@ TEST_F(RecipeTest, OpacityEntriesAreTwoTo2048AndNotPartOfTheSettingsHash) {
   EXPECT_EQ(plain->settings_json, small->settings_json);
   expect_error(R"({"settings": {"opacity_entries": 1}, )" + body + "}", "settings.opacity_entries");
   expect_error(R"({"settings": {"opacity_entries": 4096}, )" + body + "}", "settings.opacity_entries");
+}
+
+}  // namespace
+}  // namespace limner
+
+namespace limner {
+namespace {
+
+TEST_F(RecipeTest, SampleSourcesAndExamplePixelSize) {
+  auto r = parse(with_object(R"({"name": "b", "label": 2, "sample": "example",
+      "example": {"image": "ex.png", "pixel_mm": 0.25}})"));
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->objects[0].sample.source, SampleSpec::Source::automatic);  // "auto" by default
+  EXPECT_FLOAT_EQ(r->objects[0].render_scale, 0.f);                        // chosen by the bake
+  EXPECT_EQ(r->objects[1].sample.source, SampleSpec::Source::example);
+  EXPECT_FLOAT_EQ(r->objects[1].example->pixel_mm, 0.25f);
+
+  auto g = parse(with_object(R"({"name": "b", "label": 2, "sample": {"guided": true, "box": [0, 0, 0, 32, 32, 32]},
+      "example": "ex.png"})"));
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  EXPECT_EQ(g->objects[1].sample.source, SampleSpec::Source::guided);
+  EXPECT_EQ(g->objects[1].sample.kind, SampleSpec::Kind::box);
+
+  auto s = parse(with_object(R"({"name": "b", "label": 2, "sample": "scan", "example": "ex.png"})"));
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s->objects[1].sample.source, SampleSpec::Source::scan);
+  auto box = parse(with_object(R"({"name": "b", "label": 2, "sample": {"box": [0, 0, 0, 32, 32, 32]}})"));
+  ASSERT_TRUE(box.ok()) << box.error().message;
+  EXPECT_EQ(box->objects[1].sample.source, SampleSpec::Source::scan);  // a given box is the scan's
+
+  expect_error(with_object(R"({"name": "b", "label": 2, "sample": "example"})"), "objects[1].sample");
+  expect_error(with_object(R"({"name": "b", "label": 2, "sample": {"guided": true}})"), "needs an \"example\"");
+  expect_error(with_object(R"({"name": "b", "label": 2, "sample": {"guided": 1}, "example": "ex.png"})"),
+               "objects[1].sample.guided");
+  expect_error(with_object(R"({"name": "b", "label": 2, "sample": "photo", "example": "ex.png"})"), "objects[1].sample");
+  expect_error(with_object(R"({"name": "b", "label": 2, "example": {"image": "ex.png", "pixel_mm": 0}})"),
+               "objects[1].example.pixel_mm");
 }
 
 }  // namespace

@@ -176,6 +176,12 @@ struct ObjectReport {
   double sample_inside = 0;            // auto: fraction of the box inside the object's region
   int sample_pass = 0;                 // auto: 1 = mostly inside the region, 2 = whole dataset
   int64_t region_voxels = 0;
+  std::string texture_source;          // baked: "scan", "example" or "guided" (docs/solid.md)
+  double texture_contrast = 0;         // of the object's scan region, texture_contrast() (1: a colour sample)
+  float render_scale = 0;              // as baked (effective_render_scale)
+  int example_factor = 0;              // solids: given example pixels per working pixel
+  double example_pixel_mm = 0;         // solids: one given example pixel on the object, in mm
+  double solid_seconds = 0;            // solids: synthesis
   double seconds = 0;                  // all of it; split below
   double select_seconds = 0, example_seconds = 0, transfer_seconds = 0, cubes_seconds = 0;
 };

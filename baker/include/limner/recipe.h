@@ -26,6 +26,14 @@ struct SampleSpec {
     box,        // {"box": [x,y,z,w,h,d]}: exactly this box
   };
   Kind kind = Kind::automatic;
+  // What the texture's structure comes from (docs/solid.md):
+  enum class Source {
+    automatic,  // "auto": the scan's sample if its region has contrast of its own (texture_contrast), else the example's solid
+    scan,       // the scan's sample, recoloured from the example (the paper's method); a given box or label
+    example,    // "example": a solid synthesized from the example alone
+    guided,     // {"guided": true, ...}: a solid from the example, guided by the scan's sample
+  };
+  Source source = Source::automatic;
   std::string volume;  // absolute path; empty = the recipe's volume
   std::string labels;  // absolute path; empty = the recipe's labels (Kind::label with another volume)
   int32_t label = 0;
@@ -37,6 +45,7 @@ struct ExampleSpec {
   std::string image;                  // absolute path
   std::optional<std::array<int, 4>> crop;  // x, y, w, h in pixels
   std::string mask;                   // absolute path of a mask image; empty = none
+  float pixel_mm = 0;                 // how large one example pixel appears on the object; 0 = chosen by the bake
 };
 
 struct ObjectSpec {
@@ -47,7 +56,7 @@ struct ObjectSpec {
   SampleSpec sample;
   std::optional<ExampleSpec> example;  // none: the sample's own colours/greys (paper Fig. 9a)
   int cube_size = 16;
-  float render_scale = 4;             // voxels per cube edge
+  float render_scale = 0;             // voxels per cube edge; 0 = chosen by the bake (effective_render_scale)
   float ambient = 0.35f, diffuse = 0.65f;
   std::array<float, 3> silhouette_rgb{0, 0, 0};
   float silhouette_strength = 0;
@@ -66,8 +75,8 @@ struct RecipeSettings {
   float threshold = 0.05f;            // colour cluster fit threshold, in (0,1)
   int max_clusters = 6;               // colour clusters per fit, 1..12 (bake time grows fast with it)
   int example_pixels = 65536;         // examples are subsampled to at most this many pixels (shrink_example)
-  int colours = 2;                    // Wang cube colours per axis of every set and the shared tiling:
-                                      // 2 (16 cubes, the paper's minimum) .. 4; 3 (81) repeats less
+  int colours = 3;                    // Wang cube colours per axis of every set and the shared tiling:
+                                      // 2 (16 cubes, the paper's minimum) .. 4; 3 (81) repeats visibly less
   int opacity_entries = 256;          // entries of each object's opacity table (OTFN); a render
                                       // setting, so not part of settings_json (the cubes' hash)
   pack::Codec compression = pack::kCodecZstd;

@@ -59,6 +59,9 @@ const LabelVolume* sample_labels(const Recipe& recipe, size_t index, const Input
 Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
   const ObjectSpec& o = recipe.objects[index];
   if (!o.cubes_from_pack.empty()) return {};
+  // A solid from the example needs no box of the scan; "auto" then takes the solid.
+  const bool may_use_solid = o.example && (o.sample.source == SampleSpec::Source::example ||
+                                           o.sample.source == SampleSpec::Source::automatic);
   const Volume& sv = sample_volume_of(recipe, index, in);
   const std::string file =
       fs::path(o.sample.volume.empty() ? recipe.volume : o.sample.volume).filename().string();
@@ -91,7 +94,7 @@ Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
     return {};
   }
   for (size_t a = 0; a < 3; ++a)
-    if (d[a] < 2 * C)
+    if (d[a] < 2 * C && !may_use_solid)
       return make_error(Errc::bad_input, tag + ": the sample volume " + file + " is " + dims +
                                              " voxels, smaller than two cubes (" + std::to_string(2 * C) +
                                              " voxels) along " + "xyz"[a] + "; lower cube_size to at most " +
@@ -301,10 +304,17 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
 
   auto t = Clock::now();
   std::optional<Image> example;
+  std::optional<WorkingExample> working;  // for solids
+  std::string working_error;
   if (o.example) {
-    auto img = load_example(*o.example, recipe.settings.example_pixels);
-    if (!img.ok()) return make_error(img.error().code, tag + ".example: " + img.error().message);
-    example = std::move(*img);
+    auto full = load_example_full(*o.example);
+    if (!full.ok()) return make_error(full.error().code, tag + ".example: " + full.error().message);
+    if (o.sample.source != SampleSpec::Source::scan) {
+      auto we = working_example(*full, *o.example, in.volume.grid);
+      if (we.ok()) working = std::move(*we);
+      else working_error = we.error().message;
+    }
+    example = shrink_example(std::move(*full), recipe.settings.example_pixels);  // subsampled: keeps the colour sigmas
   }
   w.report.example_seconds = seconds_since(t);
   t = Clock::now();
@@ -312,8 +322,9 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   Box box = o.sample.box;  // inside the volume and large enough: check_sample
   if (o.sample.kind != SampleSpec::Kind::box) {
     const SampleChoice choice = select_sample(recipe, index, in, sv, slo, shi, example ? &*example : nullptr);
-    if (choice.box.voxel_count() == 0)  // check_sample refused such volumes already
-      return make_error(Errc::bad_input, tag + ": the sample volume is smaller than two cubes on an axis");
+    if (choice.box.voxel_count() == 0 && !working)  // check_sample refused such volumes unless a solid may serve
+      return make_error(Errc::bad_input, tag + ": the sample volume is smaller than two cubes on an axis" +
+                                             (working_error.empty() ? "" : "; " + working_error));
     box = choice.box;
     w.report.sample_distance = choice.distance, w.report.sample_inside = choice.inside,
     w.report.sample_pass = choice.pass;
@@ -325,7 +336,16 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
 
   const int64_t C = o.cube_size;
   Volume sample = crop(sv, box);
-  if (example) {
+  w.report.texture_contrast = scan_contrast(recipe, index, in, sv, sample);
+  auto source = choose_texture_source(o, sample, w.report.texture_contrast, example.has_value(), working.has_value());
+  if (!source.ok()) return make_error(source.error().code, tag + ".sample: " + source.error().message + working_error);
+  w.report.texture_source = *source == SampleSpec::Source::example ? "example"
+                            : *source == SampleSpec::Source::guided ? "guided" : "scan";
+  if (*source != SampleSpec::Source::scan) {
+    const uint64_t seed = derive_seed(recipe.settings.seed, xxhash64(o.name.data(), o.name.size()) ^ 0x501D);
+    if (auto st = make_solid_sample(*source, *working, *example, recipe, o, in.volume.grid, seed, sample, w); !st.ok())
+      return make_error(st.error().code, tag + ": " + st.error().message);
+  } else if (example) {
     TransferOptions to;
     to.threshold = recipe.settings.threshold;
     to.max_clusters = recipe.settings.max_clusters;
@@ -335,7 +355,7 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
     w.transfer_clusters = int(tr.example.clusters.size());
     sample = std::move(*rgb);
   }
-  w.report.transfer_seconds = seconds_since(t);
+  w.report.transfer_seconds = seconds_since(t) - w.report.solid_seconds;
   t = Clock::now();
   CubeSynthesisOptions co;
   co.cube_size = int(C);

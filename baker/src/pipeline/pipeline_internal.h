@@ -18,6 +18,7 @@
 #include "limner/pipeline.h"
 #include "limner/recipe.h"
 #include "limner/result.h"
+#include "limner/solid.h"
 #include "limner/volume.h"
 
 namespace limner::detail {
@@ -74,6 +75,38 @@ SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in,
                            float hi, const Image* example);
 // Example, sample selection, colour transfer and cube synthesis of object `index`.
 Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w);
+
+// ---- the sample synthesized from the example (solid_sample.cpp, docs/solid.md) ----
+// The example as solid synthesis takes it: box-shrunk by `factor` so that its features are a
+// few pixels wide (or as example.pixel_mm asks), at most 256 pixels on its longer side.
+struct WorkingExample {
+  Image image;
+  int factor = 1;                 // pixels of the given example per working pixel
+  double correlation_length = 0;  // of the given example's luma, in its pixels
+};
+Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spec, const VolumeGrid& grid);
+// A periodic RGB solid of side^3 voxels (guided_by null), or guided by a recoloured scan sample
+// (its l channel) on that sample's grid, whose sides must be multiples of 4.
+Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t seed, const Volume* guided_by,
+                             SolidReport& report);
+int64_t solid_side(int cube_size);     // 4 cubes, within 32..128
+Volume crop_for_solid(const Volume& v);  // the corner box whose sides are multiples of 4, at most 128
+float mean_spacing(const VolumeGrid& g);
+// texture_contrast of the object's region in its sample volume (1 for colour volumes).
+double scan_contrast(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, const Volume& sample);
+// Where the object's texture comes from (SampleSpec::Source, never automatic): "auto" takes the
+// scan's sample when its contrast reaches kTextureContrastThreshold or when there is no usable
+// example. An explicit solid without a usable example is an error.
+Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volume& scan_sample, double contrast,
+                                                 bool has_example, bool has_working_example);
+// Replaces `sample` (the scan's) by the solid: from the example alone, or guided by `sample`
+// recoloured from `example` (Eq. 1-3). Fills the report's solid fields.
+Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, const Image& example,
+                         const Recipe& recipe, const ObjectSpec& o, const VolumeGrid& pack_grid, uint64_t seed,
+                         Volume& sample, ObjectWork& w);
+// Volume voxels per cube edge: the recipe's render_scale, else from example.pixel_mm (a working
+// pixel per texel), else half a voxel per texel.
+float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid);
 
 // ---- MASK level sets (mask_distance.cpp) ----
 struct VoxelBox {  // inclusive voxel bounds; empty while hi < lo

@@ -101,12 +101,21 @@ class Checker {
 
 void parse_sample(Checker& c, const json& v, const std::string& path, ObjectSpec& o, bool segmented) {
   if (v.is_string()) {
-    if (v.get<std::string>() != "auto") c.problem(path, "expected \"auto\" or an object, got " + v.dump());
+    const std::string s = v.get<std::string>();
+    if (s == "example") o.sample.source = SampleSpec::Source::example;
+    else if (s == "scan") o.sample.source = SampleSpec::Source::scan;
+    else if (s != "auto") c.problem(path, "expected \"auto\", \"scan\", \"example\" or an object, got " + v.dump());
     o.sample.kind = SampleSpec::Kind::automatic;
     return;
   }
-  if (!v.is_object()) return c.problem(path, "expected \"auto\" or an object");
-  c.known_keys(v, path, {"volume", "labels", "label", "box", "auto"});
+  if (!v.is_object()) return c.problem(path, "expected \"auto\", \"scan\", \"example\" or an object");
+  c.known_keys(v, path, {"volume", "labels", "label", "box", "auto", "guided"});
+  // A box, a label or another volume names the scan's sample.
+  if (v.contains("label") || v.contains("box") || v.contains("volume")) o.sample.source = SampleSpec::Source::scan;
+  if (v.contains("guided")) {
+    if (!v["guided"].is_boolean()) c.problem(path + ".guided", "expected true or false");
+    else if (v["guided"].get<bool>()) o.sample.source = SampleSpec::Source::guided;
+  }
   if (v.contains("volume")) c.file(v["volume"], path + ".volume", o.sample.volume);
   if (v.contains("labels")) c.file(v["labels"], path + ".labels", o.sample.labels);
   const int kinds = int(v.contains("label")) + int(v.contains("box")) + int(v.contains("auto"));
@@ -139,7 +148,8 @@ void parse_example(Checker& c, const json& v, const std::string& path, ObjectSpe
     return;
   }
   if (!v.is_object()) return c.problem(path, "expected an image path or an object {\"image\": ...}");
-  c.known_keys(v, path, {"image", "crop", "mask"});
+  c.known_keys(v, path, {"image", "crop", "mask", "pixel_mm"});
+  if (v.contains("pixel_mm")) c.number(v["pixel_mm"], path + ".pixel_mm", 1e-4f, 1e3f, e.pixel_mm);
   if (!v.contains("image")) c.problem(path + ".image", "missing");
   else c.file(v["image"], path + ".image", e.image);
   if (v.contains("crop")) {
@@ -207,6 +217,8 @@ void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec
   }
   if (v.contains("sample")) parse_sample(c, v["sample"], path + ".sample", o, segmented);
   if (v.contains("example")) parse_example(c, v["example"], path + ".example", o);
+  if (!o.example && (o.sample.source == SampleSpec::Source::example || o.sample.source == SampleSpec::Source::guided))
+    c.problem(path + ".sample", "a solid from the example needs an \"example\"");
 
   int64_t cube = 0;
   if (v.contains("cube_size") && c.integer(v["cube_size"], path + ".cube_size", 4, 64, cube)) o.cube_size = int(cube);

@@ -1,0 +1,211 @@
+// The 3D sample synthesized from the example (docs/solid.md): the example at the working scale
+// where its features are a few pixels wide, the solid, and the guides of guided synthesis.
+#include <algorithm>
+#include <cmath>
+
+#include "limner/color_transfer.h"
+#include "limner/solid.h"
+#include "pipeline_internal.h"
+
+namespace limner::detail {
+namespace {
+
+constexpr double kFeaturePixels = 4;   // working scale: the example's correlation length, in pixels
+constexpr int kMaxWorkingSide = 256;   // the working example's longer side at most
+constexpr int kSolidLevels = 3;
+constexpr int kNeighbourhood = 7;
+constexpr int kMinWorkingSide = 2 * kNeighbourhood << (kSolidLevels - 1);
+
+std::vector<float> luma(const Image& im) {
+  std::vector<float> y(size_t(im.width) * size_t(im.height));
+  for (size_t p = 0; p < y.size(); ++p)
+    y[p] = 0.2126f * im.rgb[3 * p] + 0.7152f * im.rgb[3 * p + 1] + 0.0722f * im.rgb[3 * p + 2];
+  return y;
+}
+
+// The first lag (along x and y, averaged) at which the luma's autocorrelation falls below 1/2.
+double correlation_length(const Image& im) {
+  const std::vector<float> y = luma(im);
+  double mean = 0;
+  for (float v : y) mean += v;
+  mean /= double(std::max<size_t>(1, y.size()));
+  double variance = 0;
+  for (float v : y) variance += (v - mean) * (v - mean);
+  variance /= double(std::max<size_t>(1, y.size()));
+  if (variance < 1e-12) return 1;
+  const int max_lag = std::min(64, std::min(im.width, im.height) / 2);
+  double found[2] = {double(max_lag), double(max_lag)};
+  for (int axis = 0; axis < 2; ++axis)
+    for (int lag = 1; lag < max_lag; ++lag) {
+      double sum = 0;
+      int64_t count = 0;
+      const int dx = axis == 0 ? lag : 0, dy = axis == 1 ? lag : 0;
+      for (int r = 0; r + dy < im.height; r += 2)
+        for (int c = 0; c + dx < im.width; ++c) {
+          sum += (y[size_t(r) * size_t(im.width) + size_t(c)] - mean) * (y[size_t(r + dy) * size_t(im.width) + size_t(c + dx)] - mean);
+          ++count;
+        }
+      if (sum / double(std::max<int64_t>(1, count)) / variance < 0.5) {
+        found[axis] = lag;
+        break;
+      }
+    }
+  return 0.5 * (found[0] + found[1]);
+}
+
+Image box_shrink(const Image& im, int f) {
+  if (f <= 1) return im;
+  Image out;
+  out.width = im.width / f, out.height = im.height / f;
+  out.rgb.assign(size_t(out.width) * size_t(out.height) * 3, 0.0f);
+  if (!im.mask.empty()) out.mask.assign(size_t(out.width) * size_t(out.height), 1);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      const size_t o = size_t(y) * size_t(out.width) + size_t(x);
+      for (int j = 0; j < f; ++j)
+        for (int i = 0; i < f; ++i) {
+          const size_t p = size_t(y * f + j) * size_t(im.width) + size_t(x * f + i);
+          for (int c = 0; c < 3; ++c) out.rgb[3 * o + size_t(c)] += im.rgb[3 * p + size_t(c)] / float(f * f);
+          if (!im.mask.empty() && !im.mask[p]) out.mask[o] = 0;
+        }
+    }
+  return out;
+}
+
+// l of l-alpha-beta, smoothed by a box of 3 along each axis (so that noise does not guide).
+std::vector<float> example_guide(const Image& im) {
+  std::vector<float> l(size_t(im.width) * size_t(im.height)), out(l.size());
+  for (size_t p = 0; p < l.size(); ++p) l[p] = rgb_to_lab({im.rgb[3 * p], im.rgb[3 * p + 1], im.rgb[3 * p + 2]})[0];
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      float s = 0;
+      int n = 0;
+      for (int j = std::max(0, y - 1); j <= std::min(im.height - 1, y + 1); ++j)
+        for (int i = std::max(0, x - 1); i <= std::min(im.width - 1, x + 1); ++i) s += l[size_t(j) * size_t(im.width) + size_t(i)], ++n;
+      out[size_t(y) * size_t(im.width) + size_t(x)] = s / float(n);
+    }
+  return out;
+}
+
+std::vector<float> solid_guide(const Volume& rgb) {
+  const auto d = rgb.grid.dims;
+  std::vector<float> l(size_t(rgb.grid.voxel_count())), out(l.size());
+  for (size_t v = 0; v < l.size(); ++v) l[v] = rgb_to_lab({rgb.data[3 * v], rgb.data[3 * v + 1], rgb.data[3 * v + 2]})[0];
+  for (int64_t z = 0; z < d[2]; ++z)
+    for (int64_t y = 0; y < d[1]; ++y)
+      for (int64_t x = 0; x < d[0]; ++x) {
+        float s = 0;
+        for (int k = -1; k <= 1; ++k)
+          for (int j = -1; j <= 1; ++j)
+            for (int i = -1; i <= 1; ++i)  // periodic, as the solid
+              s += l[size_t(((x + i + d[0]) % d[0]) + d[0] * (((y + j + d[1]) % d[1]) + d[1] * ((z + k + d[2]) % d[2])))];
+        out[size_t(x + d[0] * (y + d[1] * z))] = s / 27.0f;
+      }
+  return out;
+}
+
+}  // namespace
+
+float mean_spacing(const VolumeGrid& g) { return (g.spacing[0] + g.spacing[1] + g.spacing[2]) / 3.0f; }
+
+int pixel_mm_factor(const ExampleSpec& e, const VolumeGrid& grid) {
+  return std::max(1, int(std::lround(0.5 * mean_spacing(grid) / e.pixel_mm)));
+}
+
+float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid) {
+  if (o.render_scale > 0) return o.render_scale;
+  if (o.example && o.example->pixel_mm > 0)  // one working pixel (factor x pixel_mm) per texel
+    return std::clamp(float(o.cube_size) * float(pixel_mm_factor(*o.example, grid)) * o.example->pixel_mm /
+                          mean_spacing(grid), 0.25f, 64.0f);
+  return float(o.cube_size) / 2;  // a texel is half a voxel
+}
+
+Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spec, const VolumeGrid& grid) {
+  WorkingExample w;
+  w.correlation_length = correlation_length(full);
+  int f = spec.pixel_mm > 0 ? pixel_mm_factor(spec, grid) : std::max(1, int(std::lround(w.correlation_length / kFeaturePixels)));
+  f = std::max(f, (std::max(full.width, full.height) + kMaxWorkingSide - 1) / kMaxWorkingSide);
+  f = std::max(1, std::min(f, std::min(full.width, full.height) / kMinWorkingSide));
+  w.factor = f;
+  w.image = box_shrink(full, f);
+  if (std::min(w.image.width, w.image.height) < kMinWorkingSide)
+    return make_error(Errc::bad_input, "the example (" + std::to_string(full.width) + "x" + std::to_string(full.height) +
+                                           " pixels) is smaller than " + std::to_string(kMinWorkingSide) +
+                                           " pixels on a side, too small for a solid texture");
+  return w;
+}
+
+Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t seed, const Volume* guided_by,
+                             SolidReport& report) {
+  SolidOptions o;
+  o.levels = kSolidLevels, o.neighbourhood = kNeighbourhood, o.seed = seed;
+  o.size = {side, side, side};
+  if (guided_by) {
+    o.size = guided_by->grid.dims;
+    o.example_guide = example_guide(ex.image);
+    o.solid_guide = solid_guide(*guided_by);
+  }
+  return synthesize_solid(ex.image, o, &report);
+}
+
+int64_t solid_side(int cube_size) { return std::clamp<int64_t>(4 * int64_t(cube_size), 32, 128); }
+
+Volume crop_for_solid(const Volume& v) {
+  Box b;
+  const int64_t step = int64_t(1) << (kSolidLevels - 1);
+  for (size_t a = 0; a < 3; ++a) b.size[a] = std::min<int64_t>(128, v.grid.dims[a] / step * step);
+  return crop(v, b);
+}
+
+double scan_contrast(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, const Volume& sample) {
+  if (sv.channels != 1) return 1.0;  // a colour sample is the material itself
+  const std::vector<uint8_t> region = sample_region(recipe, index, in, sv);
+  std::vector<float> values;
+  for (size_t v = 0; v < region.size(); ++v)
+    if (region[v]) values.push_back(sv.data[v]);
+  if (values.empty()) values = sample.data;
+  const auto range = robust_range(sv.data);
+  return texture_contrast(values, range[0], range[1]);
+}
+
+Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volume& scan_sample, double contrast,
+                                                 bool has_example, bool has_working_example) {
+  using Source = SampleSpec::Source;
+  if (scan_sample.grid.voxel_count() == 0) {  // the scan is smaller than two cubes: only a solid can serve
+    if (!has_working_example) return make_error(Errc::bad_input, "the scan is too small for a sample and ");
+    return o.sample.source == Source::automatic ? Source::example : o.sample.source;
+  }
+  if (!has_example || o.sample.source == Source::scan) return Source::scan;
+  if (o.sample.source == Source::automatic)
+    return contrast < kTextureContrastThreshold && has_working_example ? Source::example : Source::scan;
+  if (!has_working_example) return make_error(Errc::bad_input, "no solid from this example: ");
+  return o.sample.source;
+}
+
+Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, const Image& example,
+                         const Recipe& recipe, const ObjectSpec& o, const VolumeGrid& pack_grid, uint64_t seed,
+                         Volume& sample, ObjectWork& w) {
+  SolidReport report;
+  Result<Volume> solid = make_error(Errc::bad_input, "");
+  if (source == SampleSpec::Source::guided) {
+    TransferOptions to;
+    to.threshold = recipe.settings.threshold;
+    to.max_clusters = recipe.settings.max_clusters;
+    TransferReport tr;
+    auto rgb = transfer_colors(crop_for_solid(sample), {}, example, to, &tr);
+    if (!rgb.ok()) return make_error(rgb.error().code, "colour transfer: " + rgb.error().message);
+    w.transfer_clusters = int(tr.example.clusters.size());
+    solid = example_solid(working, 0, seed, &*rgb, report);
+  } else {
+    solid = example_solid(working, solid_side(o.cube_size), seed, nullptr, report);
+  }
+  if (!solid.ok()) return make_error(solid.error().code, "solid texture: " + solid.error().message);
+  sample = std::move(*solid);
+  w.report.solid_seconds = report.seconds;
+  w.report.example_factor = working.factor;
+  w.report.example_pixel_mm =
+      effective_render_scale(o, pack_grid) * mean_spacing(pack_grid) / (double(o.cube_size) * working.factor);
+  return {};
+}
+
+}  // namespace limner::detail
