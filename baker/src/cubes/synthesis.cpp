@@ -131,17 +131,48 @@ CubesOutcome synthesize_all(const Volume& sample, const FaceVolumes& fv, const C
   return out;
 }
 
+std::vector<double> channel_means(const Volume& sample) {
+  std::vector<double> mean(size_t(sample.channels), 0.0);
+  const size_t n = sample.data.size() / size_t(sample.channels);
+  for (size_t v = 0; v < n; ++v)
+    for (int c = 0; c < sample.channels; ++c) mean[size_t(c)] += sample.data[v * size_t(sample.channels) + size_t(c)];
+  for (double& m : mean) m /= double(std::max<size_t>(1, n));
+  return mean;
+}
+
+// Of a few distinct candidates, the block with the fewest outliers (the 98th percentile of the
+// squared distance to the sample's mean): face, edge and corner volumes show on every cube of
+// their colour, so a rare feature in one (a white vessel in tissue) would repeat as a lattice.
+Origin typical_block(const Volume& sample, int C, SplitMix64& rng, BlockPicker& picker, const std::vector<double>& mean) {
+  constexpr int kCandidates = 12;
+  const int ch = sample.channels;
+  Origin best{};
+  double best_score = 1e300;
+  for (const Origin& o : picker.draw(rng, kCandidates)) {
+    const Block b = extract(sample, o, C);
+    std::vector<float> d(b.size() / size_t(ch));
+    for (size_t v = 0; v < d.size(); ++v) {
+      double s = 0;
+      for (int c = 0; c < ch; ++c) s += (b[v * size_t(ch) + size_t(c)] - mean[size_t(c)]) * (b[v * size_t(ch) + size_t(c)] - mean[size_t(c)]);
+      d[v] = float(s);
+    }
+    auto k = d.begin() + ptrdiff_t(double(d.size() - 1) * 0.98);
+    std::nth_element(d.begin(), k, d.end());
+    if (*k < best_score) best_score = *k, best = o;
+  }
+  picker.take(best);
+  return best;
+}
+
 FaceVolumes random_face_volumes(const Volume& sample, int colours, int C, SplitMix64& rng, BlockPicker* picker,
                                 std::vector<Origin>* origins) {
   FaceVolumes fv;
+  const std::vector<double> mean = channel_means(sample);
   for (int a = 0; a < 3; ++a) {
     fv[size_t(a)].resize(size_t(colours));
     for (int c = 0; c < colours; ++c) {
       Origin o = random_origin(rng, sample, C);
-      if (picker) {
-        o = picker->draw(rng, 1).front();
-        picker->take(o);
-      }
+      if (picker) o = typical_block(sample, C, rng, *picker, mean);
       if (origins) origins->push_back(o);
       fv[size_t(a)][size_t(c)] = extract(sample, o, C);
     }
@@ -222,9 +253,9 @@ Result<CubeSet> synthesize_cubes(const Volume& sample, const CubeSynthesisOption
     if (o.edges == EdgeMode::volumes) {
       const auto te = std::chrono::steady_clock::now();
       std::array<Block, 4> blocks;  // edge volumes of line directions x, y, z, then the corner volume
+      const std::vector<double> mean = channel_means(sample);
       for (Block& b : blocks) {
-        const Origin org = picker.draw(rng, 1).front();
-        picker.take(org);
+        const Origin org = typical_block(sample, C, rng, picker, mean);
         rep.edge_volume_origins.push_back(org);
         b = extract(sample, org, C);
       }
