@@ -164,6 +164,41 @@ Origin typical_block(const Volume& sample, int C, SplitMix64& rng, BlockPicker& 
   return best;
 }
 
+// Of many candidates, the block whose voxels near its centre line along `direction` (0..2), or
+// near its centre point (3), are closest to the sample's mean: one edge volume per direction and
+// one corner volume show at every cube edge and corner, so any feature there repeats as a grid of
+// dots in every slice; the plainest of them shows least.
+Origin plain_block(const Volume& sample, int C, int direction, SplitMix64& rng, BlockPicker& picker,
+                   const std::vector<double>& mean) {
+  constexpr int kCandidates = 48;
+  constexpr float kRadius = 3.0f;
+  const int ch = sample.channels;
+  const float centre = float(C) / 2;
+  Origin best{};
+  double best_score = 1e300;
+  for (const Origin& o : picker.draw(rng, kCandidates)) {
+    const Block b = extract(sample, o, C);
+    double sum = 0;
+    int64_t count = 0;
+    for (int z = 0; z < C; ++z)
+      for (int y = 0; y < C; ++y)
+        for (int x = 0; x < C; ++x) {
+          const float p[3] = {float(x) + 0.5f - centre, float(y) + 0.5f - centre, float(z) + 0.5f - centre};
+          float r2 = 0;
+          for (int a = 0; a < 3; ++a)
+            if (a != direction) r2 += p[a] * p[a];
+          if (r2 > kRadius * kRadius) continue;
+          const size_t v = (size_t(z) * size_t(C) + size_t(y)) * size_t(C) + size_t(x);
+          for (int c = 0; c < ch; ++c) sum += std::pow(b[v * size_t(ch) + size_t(c)] - mean[size_t(c)], 2);
+          ++count;
+        }
+    const double score = sum / double(std::max<int64_t>(1, count));
+    if (score < best_score) best_score = score, best = o;
+  }
+  picker.take(best);
+  return best;
+}
+
 FaceVolumes random_face_volumes(const Volume& sample, int colours, int C, SplitMix64& rng, BlockPicker* picker,
                                 std::vector<Origin>* origins) {
   FaceVolumes fv;
@@ -254,8 +289,9 @@ Result<CubeSet> synthesize_cubes(const Volume& sample, const CubeSynthesisOption
       const auto te = std::chrono::steady_clock::now();
       std::array<Block, 4> blocks;  // edge volumes of line directions x, y, z, then the corner volume
       const std::vector<double> mean = channel_means(sample);
-      for (Block& b : blocks) {
-        const Origin org = typical_block(sample, C, rng, picker, mean);
+      for (int d = 0; d < 4; ++d) {
+        Block& b = blocks[size_t(d)];
+        const Origin org = plain_block(sample, C, d, rng, picker, mean);
         rep.edge_volume_origins.push_back(org);
         b = extract(sample, org, C);
       }
