@@ -61,8 +61,8 @@ Result<Volume> synthesize_solid(const Image& example, const SolidOptions& option
 
 // How much texture a scan region carries of its own: the standard deviation of its values over
 // the scan's robust range (its 1st to 99th percentile). Resolution-free, unlike a correlation,
-// which interpolation raises. On CT soft-tissue organs it is 0.01-0.02 (uniform tissue plus
-// noise), on abdominal MR organs about 0.04, on bone, lung, bowel and brain regions 0.08-0.35.
+// which interpolation raises. Low for uniform tissue plus noise (CT soft tissue), high for bone,
+// air-filled organs and brain regions (docs/solid.md has the values).
 double texture_contrast(std::span<const float> region_values, float range_lo, float range_hi);
 // The 1st and 99th percentiles of a scalar volume (of every 8th value).
 std::array<float, 2> robust_range(std::span<const float> values);
