@@ -176,6 +176,9 @@ Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volu
     return o.sample.source == Source::automatic ? Source::example : o.sample.source;
   }
   if (!has_example || o.sample.source == Source::scan) return Source::scan;
+  // A value range bounds its own region's spread, so the contrast says nothing there: an
+  // unsegmented volume's material keeps the scan's texture unless the recipe asks otherwise.
+  if (o.sample.source == Source::automatic && o.by_value_range) return Source::scan;
   if (o.sample.source == Source::automatic)
     return contrast < kTextureContrastThreshold && has_working_example ? Source::example : Source::scan;
   if (!has_working_example) return make_error(Errc::bad_input, "no solid from this example: ");
