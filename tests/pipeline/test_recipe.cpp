@@ -208,3 +208,29 @@ TEST_F(RecipeTest, SampleSourcesAndExamplePixelSize) {
 
 }  // namespace
 }  // namespace limner
+
+namespace limner {
+namespace {
+
+// N objects of cube size 16 (atlas slot 18): 3 colours stack 6 layers per object.
+std::string many_objects(int n, const std::string& settings) {
+  std::string objects;
+  for (int i = 1; i <= n; ++i)
+    objects += std::string(i > 1 ? ", " : "") + R"({"name": "o)" + std::to_string(i) + R"(", "label": )" + std::to_string(i) + "}";
+  return R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", )" + settings + R"("objects": [)" + objects + "]}";
+}
+
+TEST_F(RecipeTest, ColoursFitTheAtlasEveryPlayerTakes) {
+  auto few = parse(many_objects(18, ""));  // 18 x 6 x 18 = 1944 texels deep
+  ASSERT_TRUE(few.ok()) << few.error().message;
+  EXPECT_EQ(few->settings.colours, 3);
+  auto many = parse(many_objects(41, ""));  // 41 x 6 x 18 = 4428: 2 colours (41 x 18 = 738)
+  ASSERT_TRUE(many.ok()) << many.error().message;
+  EXPECT_EQ(many->settings.colours, 2);
+  EXPECT_NE(few->settings_json.find("\"colours\":3"), std::string::npos);  // part of every cube hash
+  EXPECT_NE(many->settings_json.find("\"colours\":2"), std::string::npos);
+  expect_error(many_objects(41, R"("settings": {"colours": 3}, )"), "settings.colours: 3 colours give 81 cubes");
+}
+
+}  // namespace
+}  // namespace limner

@@ -76,7 +76,8 @@ struct RecipeSettings {
   int max_clusters = 6;               // colour clusters per fit, 1..12 (bake time grows fast with it)
   int example_pixels = 65536;         // examples are subsampled to at most this many pixels (shrink_example)
   int colours = 3;                    // Wang cube colours per axis of every set and the shared tiling:
-                                      // 2 (16 cubes, the paper's minimum) .. 4; 3 (81) repeats visibly less
+                                      // 2 (16 cubes, the paper's minimum) .. 4; 3 (81) repeats visibly less.
+                                      // Unset, 3 unless the atlas would exceed kPortable3DTextureSize, then 2
   int opacity_entries = 256;          // entries of each object's opacity table (OTFN); a render
                                       // setting, so not part of settings_json (the cubes' hash)
   pack::Codec compression = pack::kCodecZstd;

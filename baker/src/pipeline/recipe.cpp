@@ -256,6 +256,24 @@ void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec
   o.cube_settings_json = key.dump();
 }
 
+// The atlas stacks every object's cube set along z: 3 colours (81 cubes) unless that would be
+// deeper than every player's 3D textures, then 2 (16 cubes); a recipe's own choice must fit.
+void choose_colours(Checker& c, const json& root, Recipe& r) {
+  uint32_t slot = 1;
+  for (const ObjectSpec& o : r.objects) slot = std::max(slot, uint32_t(o.cube_size) + 2);
+  auto depth = [&](int k) { return uint64_t(r.objects.size()) * pack::atlas_layers(uint32_t(k)) * slot; };
+  const bool given = root.contains("settings") && root["settings"].is_object() && root["settings"].contains("colours");
+  if (!given) {
+    r.settings.colours = depth(3) <= pack::kPortable3DTextureSize ? 3 : 2;
+  } else if (depth(r.settings.colours) > pack::kPortable3DTextureSize) {
+    c.problem("settings.colours", std::to_string(r.settings.colours) + " colours give " +
+                                      std::to_string(pack::cube_count(uint32_t(r.settings.colours))) + " cubes per object: " +
+                                      std::to_string(r.objects.size()) + " objects need an atlas " +
+                                      std::to_string(depth(r.settings.colours)) + " texels deep, over the " +
+                                      std::to_string(pack::kPortable3DTextureSize) + " players take; use fewer colours");
+  }
+}
+
 void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
   if (!v.is_object()) return c.problem("settings", "expected an object");
   c.known_keys(v, "settings", {"seed", "edges", "threshold", "compression", "max_clusters", "example_pixels", "colours",
@@ -354,6 +372,7 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
   }
 
   if (root.contains("views")) parse_views(c, root["views"], r);
+  choose_colours(c, root, r);
 
   if (!c.problems().empty()) {
     std::string msg = origin + ": " + std::to_string(c.problems().size()) + " problem(s):";

@@ -35,6 +35,9 @@ inline constexpr uint32_t kMinColours = 1, kMaxColours = 16;
 // ATLS slot size S in texels (the atlas is 4S wide: 1024 at most, inside every GL 3D texture
 // limit) and cube sets M (one per textured object).
 inline constexpr uint32_t kMaxAtlasSlotSize = 256;
+// The 3D texture edge every player this project targets provides (GL_MAX_3D_TEXTURE_SIZE of Mesa
+// llvmpipe, of Chromium's SwiftShader and of desktop GPUs): the bake keeps atlases within it.
+inline constexpr uint32_t kPortable3DTextureSize = 2048;
 inline constexpr uint32_t kMaxAtlasSets = kMaxObjects;
 // OTFN: entries per table N, gradient bins G, tables T.
 inline constexpr uint32_t kMinOpacityEntries = 2, kMaxOpacityEntries = 4096;
