@@ -7,11 +7,17 @@
 // offset and its autocorrelation excess at C and 2C over the sample's, and the dependence of the
 // colour on the scan value (1 - within-bin variance / total, 64 quantile bins).
 //
-//   solid_bench [--quick]   (--quick: the first example only)
+//   solid_bench [--quick] [--example IMAGE] [--write DIR]
+//     --quick: the first example only; --example: this image (whole) instead of the four;
+//     --write: axial slices, 4 px per texel, to look at beside the example: of each sample
+//              (DIR/EXAMPLE_METHOD_sample.ppm) and of the texture its cubes compose, on a plane
+//              of cube faces (_faces.ppm: every cube there shows its face volume) and half a cube
+//              off it (_middle.ppm)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cctype>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -93,6 +99,30 @@ double dependence(const Volume& scan, const Volume& rgb) {
   return total > 0 ? 1.0 - within / total : 0.0;
 }
 
+std::string write_dir;
+
+// The axial slice z of an RGB volume, each texel 4x4 pixels, as a binary PPM.
+void write_slice(const Volume& v, int64_t z, const std::string& path) {
+  const auto d = v.grid.dims;
+  const int w = int(d[0]) * 4, h = int(d[1]) * 4;
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return;
+  std::fprintf(f, "P6\n%d %d\n255\n", w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float* c = v.data.data() + size_t(v.grid.index(x / 4, y / 4, z)) * 3;
+      for (int k = 0; k < 3; ++k) std::fputc(int(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255)), f);
+    }
+  std::fclose(f);
+}
+
+std::string file_name(const char* example, const char* method) {
+  std::string n = std::string(example) + "_" + method;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return write_dir + "/" + n;
+}
+
 void report(const char* example, const char* method, double seconds, const Volume& sample, const Image& ex,
             const Volume* scan) {
   const auto figure = looks_like::measure(to_image8(ex), slices(sample));
@@ -104,6 +134,11 @@ void report(const char* example, const char* method, double seconds, const Volum
     auto tiling = tiling_for({128, 128, 128}, 16, 3, 11);
     auto tex = compose(*set, *tiling, {128, 128, 128}, 16);
     const TextureProbe p = probe_texture(*tex, 16);
+    if (!write_dir.empty()) {
+      write_slice(sample, sample.grid.dims[2] / 2, file_name(example, method) + "_sample.ppm");
+      write_slice(*tex, 64, file_name(example, method) + "_faces.ppm");
+      write_slice(*tex, 64 + 8, file_name(example, method) + "_middle.ppm");
+    }
     face = p.worst_face, edge = p.worst_edge;
     ac_c = p.autocorrelation_c - autocorrelation(sample, 16);
     ac_2c = p.autocorrelation_2c - autocorrelation(sample, 32);
@@ -117,14 +152,25 @@ void report(const char* example, const char* method, double seconds, const Volum
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  std::string only;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    else if (std::strcmp(argv[i], "--example") == 0 && i + 1 < argc) only = argv[++i];
+    else if (std::strcmp(argv[i], "--write") == 0 && i + 1 < argc) write_dir = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: solid_bench [--quick] [--example IMAGE] [--write DIR]\n");
+      return 2;
+    }
+  }
   const std::string data = LIMNER_SHARED_DATA;
-  const std::vector<Example> examples = {
+  std::vector<Example> examples = {
       {"H&E, gland and stroma", data + "/colour/cptac_brca_he_wsi_1680x1547.png", {1120, 700, 300, 300}},
       {"H&E, stroma", data + "/colour/cptac_brca_he_wsi_1680x1547.png", {1230, 560, 170, 170}},
       {"photo: water", data + "/textures/embark_unsplash_1.jpg", {0, 0, 0, 0}},
       {"photo: smoke", data + "/textures/embark_unsplash_2.jpg", {0, 0, 0, 0}},
   };
+  if (!only.empty()) examples = {{"example", only, {0, 0, 0, 0}}};
   auto scan_volume = read_volume("/usr/share/mricron/templates/ch2.nii.gz");  // the sample's MRI (mricron-data)
   if (!scan_volume.ok()) {
     std::fprintf(stderr, "solid_bench: %s\n", scan_volume.error().message.c_str());

@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -140,25 +141,39 @@ std::vector<double> channel_means(const Volume& sample) {
   return mean;
 }
 
-// Of a few distinct candidates, the block with the fewest outliers (the 98th percentile of the
-// squared distance to the sample's mean): face, edge and corner volumes show on every cube of
-// their colour, so a rare feature in one (a white vessel in tissue) would repeat as a lattice.
-Origin typical_block(const Volume& sample, int C, SplitMix64& rng, BlockPicker& picker, const std::vector<double>& mean) {
+// Each channel's values at a few quantiles, from the 2nd to the 98th percentile.
+constexpr std::array<double, 7> kProfileQuantiles{0.02, 0.1, 0.25, 0.5, 0.75, 0.9, 0.98};
+
+std::vector<double> quantile_profile(const float* values, size_t voxels, int ch) {
+  std::vector<double> out;
+  std::vector<float> v(voxels);
+  for (int c = 0; c < ch; ++c) {
+    for (size_t i = 0; i < voxels; ++i) v[i] = values[i * size_t(ch) + size_t(c)];
+    for (double q : kProfileQuantiles) {
+      auto k = v.begin() + ptrdiff_t(double(voxels - 1) * q);
+      std::nth_element(v.begin(), k, v.end());
+      out.push_back(*k);
+    }
+  }
+  return out;
+}
+
+// Of a few distinct candidates, the block whose value distribution is most like the sample's
+// (the quantile profiles closest): face volumes show on every cube of their colour, so a rare
+// feature in one (a white vessel in tissue) would repeat as a lattice, and a plain one would
+// leave a plain band at every cube face; the representative block shows neither.
+Origin typical_block(const Volume& sample, int C, SplitMix64& rng, BlockPicker& picker,
+                     const std::vector<double>& profile) {
   constexpr int kCandidates = 12;
   const int ch = sample.channels;
   Origin best{};
   double best_score = 1e300;
   for (const Origin& o : picker.draw(rng, kCandidates)) {
     const Block b = extract(sample, o, C);
-    std::vector<float> d(b.size() / size_t(ch));
-    for (size_t v = 0; v < d.size(); ++v) {
-      double s = 0;
-      for (int c = 0; c < ch; ++c) s += (b[v * size_t(ch) + size_t(c)] - mean[size_t(c)]) * (b[v * size_t(ch) + size_t(c)] - mean[size_t(c)]);
-      d[v] = float(s);
-    }
-    auto k = d.begin() + ptrdiff_t(double(d.size() - 1) * 0.98);
-    std::nth_element(d.begin(), k, d.end());
-    if (*k < best_score) best_score = *k, best = o;
+    const std::vector<double> p = quantile_profile(b.data(), b.size() / size_t(ch), ch);
+    double score = 0;
+    for (size_t i = 0; i < p.size(); ++i) score += std::fabs(p[i] - profile[i]);
+    if (score < best_score) best_score = score, best = o;
   }
   picker.take(best);
   return best;
@@ -202,12 +217,14 @@ Origin plain_block(const Volume& sample, int C, int direction, SplitMix64& rng, 
 FaceVolumes random_face_volumes(const Volume& sample, int colours, int C, SplitMix64& rng, BlockPicker* picker,
                                 std::vector<Origin>* origins) {
   FaceVolumes fv;
-  const std::vector<double> mean = channel_means(sample);
+  const std::vector<double> profile =
+      picker ? quantile_profile(sample.data.data(), sample.data.size() / size_t(sample.channels), sample.channels)
+             : std::vector<double>{};
   for (int a = 0; a < 3; ++a) {
     fv[size_t(a)].resize(size_t(colours));
     for (int c = 0; c < colours; ++c) {
       Origin o = random_origin(rng, sample, C);
-      if (picker) o = typical_block(sample, C, rng, *picker, mean);
+      if (picker) o = typical_block(sample, C, rng, *picker, profile);
       if (origins) origins->push_back(o);
       fv[size_t(a)][size_t(c)] = extract(sample, o, C);
     }
