@@ -10,6 +10,8 @@ uniform vec3 u_spacing;
 uniform vec4 u_background;
 uniform int u_object_ids;     // measurement: the object index + 1 as red / 255
 
+const float kSliceRelief = 0.25;  // the emboss amplitude at a slope facing the light, times diffuse
+
 void main() {
   vec3 world = u_plane_center + v_ndc.x * u_plane_u + v_ndc.y * u_plane_v;
   vec3 p = world / u_spacing;
@@ -34,6 +36,9 @@ void main() {
   }
   vec4 g = texture(u_gradient, p * u_inv_dims);
   vec3 n = -(g.rgb * 2.0 - 1.0);  // outward from denser material, like a surface normal
-  float relief = mix(1.0, max(dot(n, u_light), 0.0), gradient_weight(g.a));
+  // Relief (paper 5.1) as an emboss: a slope facing the light is lighter and one facing away
+  // darker by as much, so a textured region keeps its example's mean brightness (a Lambert term
+  // would darken every gradient of the scan).
+  float relief = 1.0 + kSliceRelief * dot(n, u_light) * gradient_weight(g.a);
   frag_colour = vec4(clamp(colour * (ambient + diffuse * relief), 0.0, 1.0), 1.0);
 }
