@@ -39,6 +39,9 @@ uniform int u_layers_per_set;
 uniform vec2 u_tf_scale_bias;    // value -> table coordinate (texel centres)
 uniform vec2 u_grad_scale_bias;  // gradient magnitude -> table coordinate
 uniform vec3 u_light;            // unit direction towards the light, world space
+uniform mat3 u_tiling_turn;      // the tiling lattice's rotation (identity unless TILE is oblique)
+uniform vec3 u_tiling_pivot;     // voxel point it turns about: the volume's centre (0 if axis-aligned)
+uniform vec3 u_tiling_centre;    // tiling cell point the pivot maps to (0 if axis-aligned)
 
 float scalar_at(vec3 p) {
   return texture(u_volume, p * u_inv_dims).r * u_value_scale_bias.x + u_value_scale_bias.y;
@@ -125,8 +128,12 @@ vec3 cube_texel(vec3 q, ivec3 cell, int cube, ObjectGpu ob) {
   return texture(u_atlas, (origin + local) * u_inv_atlas_dims).rgb;
 }
 
+// Tiling-cell coordinates of voxel point p (SPEC.md "Texture lookup"): an oblique lattice keeps
+// every slice a viewer picks by axis off the planes of cube faces.
+vec3 tiling_point(vec3 p, ObjectGpu ob) { return u_tiling_turn * (p - u_tiling_pivot) * ob.extra.x + u_tiling_centre; }
+
 vec3 cube_colour(vec3 p, ObjectGpu ob) {
-  vec3 q = p * ob.extra.x;
+  vec3 q = tiling_point(p, ob);
   ivec3 cell = tiling_cell(q);
   return cube_texel(q, cell, cube_at(cell), ob);
 }

@@ -166,7 +166,7 @@ void main() {
         vec3 colour = vec3(value);
         if ((ob.info.x & 2) != 0) {
 #if LIMNER_CUBE_CACHE
-          vec3 q = p * ob.extra.x;
+          vec3 q = tiling_point(p, ob);
           ivec3 cell = tiling_cell(q);
           if (cell != cube_cell) {
             cube_cell = cell;

@@ -159,6 +159,9 @@ Status PackReader::Impl::parse() {
       return corrupt(where + ": uses zstd but the header does not require the zstd feature");
     if (e.kind == pack::kKindAtlas && e.params[pack::kAtlasGutter] > 0 && !(h.required_features & pack::kFeatureAtlasGutter))
       return corrupt(where + ": has a gutter but the header does not require the atlas-gutter feature");
+    if (e.kind == pack::kKindTiling && e.params[pack::kTilingOrientation] == pack::kTilingOblique &&
+        !(h.required_features & pack::kFeatureObliqueTiling))
+      return corrupt(where + ": is oblique but the header does not require the oblique-tiling feature");
     if (e.offset % pack::kSectionAlignment) return corrupt(where + ": offset is not a multiple of 64");
     if (e.offset < h.header_size) return corrupt(where + ": overlaps the header");
     if (e.offset > h.file_size || e.stored_size > h.file_size - e.offset)

@@ -167,6 +167,7 @@ Result<TilingView> read_tiling(const PackReader& reader, const AtlasView* atlas,
   t.dims = {e->dims[0], e->dims[1], e->dims[2]};
   t.colours = k;
   t.seed = e->params[pack::kTilingSeed];
+  t.oblique = e->params[pack::kTilingOrientation] == pack::kTilingOblique;
   t.element_type = want;
   t.data = std::move(*data);
   t.entry = *e;

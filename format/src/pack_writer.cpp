@@ -37,6 +37,8 @@ uint64_t features_of(std::span<const pack::SectionEntry> entries) {
     if (e.codec == pack::kCodecZstd) f |= pack::kFeatureZstd;
     if (e.kind == pack::kKindAtlas && e.params[pack::kAtlasGutter] > 0) f |= pack::kFeatureAtlasGutter;
     if (e.kind == pack::kKindMask) f |= pack::kFeatureObjectMasks;  // this writer writes 1.2 packs
+    if (e.kind == pack::kKindTiling && e.params[pack::kTilingOrientation] == pack::kTilingOblique)
+      f |= pack::kFeatureObliqueTiling;
   }
   return f;
 }

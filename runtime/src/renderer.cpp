@@ -54,6 +54,21 @@ Status gl_status(const char* what) {
   return make_error(e == GL_OUT_OF_MEMORY ? Errc::out_of_memory : Errc::gl_error, buf);
 }
 
+// SPEC.md "Texture lookup": q = R (p - X/2) / r + T/2 for an oblique tiling, else p / r.
+void set_tiling_placement(Program& p, const Scene& s) {
+  float turn[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  float pivot[3] = {0, 0, 0}, centre[3] = {0, 0, 0};
+  if (s.tiling_oblique) {
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col)  // GL matrices are column-major
+        turn[col * 3 + row] = float(pack::kObliqueTiling[row][col]) / float(pack::kObliqueTilingDenominator);
+    for (int a = 0; a < 3; ++a) pivot[a] = 0.5f * float(s.dims[size_t(a)]), centre[a] = 0.5f * float(s.tiling_dims[size_t(a)]);
+  }
+  glUniformMatrix3fv(p.uniform("u_tiling_turn"), 1, GL_FALSE, turn);
+  glUniform3fv(p.uniform("u_tiling_pivot"), 1, pivot);
+  glUniform3fv(p.uniform("u_tiling_centre"), 1, centre);
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Renderer>> Renderer::create(Scene scene, const limner_renderer_options& options) {
@@ -395,6 +410,7 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
               tiled ? GLint(s.tiling_dims[2]) : 1);
   if (tiled) glUniform3f(p.uniform("u_inv_atlas_dims"), 1.0f / s.atlas_dims[0], 1.0f / s.atlas_dims[1], 1.0f / s.atlas_dims[2]);
   else glUniform3f(p.uniform("u_inv_atlas_dims"), 1, 1, 1);
+  set_tiling_placement(p, s);
   glUniform1f(p.uniform("u_slot_size"), float(s.slot_size));
   glUniform1f(p.uniform("u_atlas_gutter"), float(s.atlas_gutter));
   glUniform1i(p.uniform("u_cube_clamp"), s.atlas_gutter == 0 || (flags_ & LIMNER_RENDERER_CLAMP_CUBES) ? 1 : 0);

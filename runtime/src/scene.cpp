@@ -91,6 +91,7 @@ Status load_atlas_and_tiling(const PackReader& reader, Scene& s) {
   auto t = read_tiling(reader, &*a);  // cube indices < k^4, neighbouring faces match
   if (!t) return t.error();
   s.tiling_dims = t->dims;
+  s.tiling_oblique = t->oblique;
   s.tiling.resize(t->cell_count());
   for (size_t i = 0; i < s.tiling.size(); ++i) s.tiling[i] = uint16_t(t->cube(i));
   return {};

@@ -39,6 +39,7 @@ struct Scene {
   // TILE
   std::array<uint32_t, 3> tiling_dims{};
   std::vector<uint16_t> tiling;
+  bool tiling_oblique = false;  // the lattice is turned by pack::kObliqueTiling about the volume's centre
 
   // ATLS
   std::array<uint32_t, 3> atlas_dims{};

@@ -60,6 +60,7 @@ json features_json(uint64_t bits) {
   if (bits & pack::kFeatureZstd) names.push_back("zstd");
   if (bits & pack::kFeatureAtlasGutter) names.push_back("atlas-gutter");
   if (bits & pack::kFeatureObjectMasks) names.push_back("object-masks");
+  if (bits & pack::kFeatureObliqueTiling) names.push_back("oblique-tiling");
   if (uint64_t rest = bits & ~pack::kKnownFeatures) names.push_back("0x" + hex64(rest));
   return names;
 }
@@ -127,6 +128,7 @@ Result<json> describe(const PackReader& reader) {
                        {"colours", colours},
                        {"cube_count", pack::cube_count(colours)},
                        {"seed", tiling->seed},
+                       {"oblique", tiling->oblique},
                        {"faces_match", true}};
     } else {
       out["tiling"] = {{"error", tiling.error().message}};
@@ -219,9 +221,9 @@ void print_human(const json& d) {
     std::printf("tiling: %s\n", d["tiling"]["error"].get<std::string>().c_str());
   } else if (d.contains("tiling")) {
     const auto& t = d["tiling"];
-    std::printf("tiling: %s cells, %s colours per axis (%s cubes), seed %s, neighbouring faces match\n",
-                num(t["dims"]).c_str(), t["colours"].dump().c_str(), t["cube_count"].dump().c_str(),
-                t["seed"].dump().c_str());
+    std::printf("tiling: %s cells%s, %s colours per axis (%s cubes), seed %s, neighbouring faces match\n",
+                num(t["dims"]).c_str(), t.value("oblique", false) ? " (oblique)" : "", t["colours"].dump().c_str(),
+                t["cube_count"].dump().c_str(), t["seed"].dump().c_str());
   }
   if (d.contains("objects_error")) std::printf("\nobjects: %s\n", d["objects_error"].get<std::string>().c_str());
   if (d.contains("objects")) {

@@ -1,4 +1,5 @@
 // Identifier, versions, features and the structural rules: each failure has its own error code.
+#include "limner/pack_views.h"
 #include "test_util.h"
 
 namespace limner {
@@ -83,6 +84,39 @@ TEST(Version, AtlasGutterIsARequiredFeature) {
   as.params[pack::kAtlasSlotSize] = 2;  // too small for any cube with a gutter
   PackWriter small;
   EXPECT_FALSE(small.add(pack::kKindAtlas, 0, as, test::bytes_of(atlas)).ok());
+}
+
+TEST(Version, ObliqueTilingIsARequiredFeature) {
+  // An oblique TILE requires the feature, so an older reader refuses the pack instead of drawing
+  // every texture on the axis-aligned lattice; the orientation without the bit is corrupt, and an
+  // orientation other than 0 or 1 is refused when added.
+  PackWriter w;
+  SectionShape ts = test::shape3(pack::kElemU8, 2, 2, 1);
+  ts.params[pack::kTilingColours] = 2;
+  ts.params[pack::kTilingOrientation] = pack::kTilingOblique;
+  std::vector<uint8_t> tile = {0, 1, 2, 4};
+  ASSERT_TRUE(w.add(pack::kKindTiling, 0, ts, test::bytes_of(tile)).ok());
+  auto b = w.finish_memory();
+  {
+    auto r = PackReader::open_memory(b);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(header_of(b).required_features & pack::kFeatureObliqueTiling);
+    auto t = read_tiling(*r);
+    ASSERT_TRUE(t.ok()) << t.error().message;
+    EXPECT_TRUE(t->oblique);
+  }
+  auto h = header_of(b);
+  h.required_features &= ~uint64_t(pack::kFeatureObliqueTiling);
+  set_header(b, h);
+  reseal(b);
+  const Error err = open_error(b);
+  EXPECT_EQ(err.code, Errc::corrupt);
+  EXPECT_TRUE(contains(err.message, "oblique-tiling feature")) << err.message;
+  ts.params[pack::kTilingOrientation] = 2;
+  PackWriter other;
+  const auto added = other.add(pack::kKindTiling, 0, ts, test::bytes_of(tile));
+  ASSERT_FALSE(added.ok());
+  EXPECT_TRUE(contains(added.error().message, "orientation (params[4])")) << added.error().message;
 }
 
 TEST(Version, NewerMinorWithUnknownKindOpens) {

@@ -169,9 +169,14 @@ TEST_F(BakeTest, TwoObjectPackMatchesTheRecipe) {
   const pack::SectionEntry* v = p->find(pack::kKindVolume);
   EXPECT_EQ(v->element_type, pack::kElemU8);
   EXPECT_FLOAT_EQ(v->spacing[2], 2.f);
+  // The tiling is oblique (SPEC.md "Texture lookup"): T_i = ceil(sum_j |R_ij| X_j / r_min) + 1 for
+  // X = (32, 20, 20), r_min = 2: rows 2672/79, 2780/79 and 3260/79 voxels, so 18, 19 and 22 cells.
   const pack::SectionEntry* t = p->find(pack::kKindTiling);
-  EXPECT_EQ(t->dims[0], 16u);
-  EXPECT_EQ(t->dims[1], 10u);
+  EXPECT_EQ(t->params[pack::kTilingOrientation], uint32_t(pack::kTilingOblique));
+  EXPECT_TRUE(p->header().required_features & pack::kFeatureObliqueTiling);
+  EXPECT_EQ(t->dims[0], 18u);
+  EXPECT_EQ(t->dims[1], 19u);
+  EXPECT_EQ(t->dims[2], 22u);
   const pack::SectionEntry* a = p->find(pack::kKindAtlas);
   EXPECT_EQ(a->params[pack::kAtlasSlotSize], 6u);  // 4^3 cubes with a 1-texel gutter
   EXPECT_EQ(a->params[pack::kAtlasGutter], 1u);

@@ -141,6 +141,8 @@ Fixture make_fixture(const FixtureOptions& o) {
   tile.rank = 3;
   tile.dims[0] = tile.dims[1] = tile.dims[2] = 8;
   tile.params[pack::kTilingColours] = 2;
+  tile.params[pack::kTilingOrientation] = o.oblique_tiling ? pack::kTilingOblique : pack::kTilingAxisAligned;
+  f.oblique_tiling = o.oblique_tiling;
   std::vector<uint8_t> t8(f.tiling.begin(), f.tiling.end());
   must(w.add(pack::kKindTiling, 0, tile, bytes_of(t8)));
   SectionShape atlas;

@@ -27,6 +27,7 @@ struct FixtureOptions {
   uint32_t object_record_size = sizeof(pack::ObjectParams);
   uint32_t object_count = 2;        // > 2: hidden objects without cubes added (labels 100, 101, ...)
   uint16_t version_minor = pack::kVersionMinor;  // the header's minor version (resealed)
+  bool oblique_tiling = false;      // TILE params[4] = 1: the lattice turned (SPEC.md "Texture lookup")
 };
 
 struct Fixture {
@@ -36,6 +37,7 @@ struct Fixture {
   std::vector<uint16_t> tiling;
   std::vector<uint8_t> atlas;   // RGBA8 16 x 16 x 8
   uint32_t slot = 4, sets = 2;
+  bool oblique_tiling = false;
   std::vector<pack::ObjectParams> objects;
   std::vector<std::byte> pack;  // the complete pack
 };

@@ -58,14 +58,21 @@ bool reference(const Fixture& f, V3 p, double out[3]) {
   if (label == 0) return false;
   const auto& o = f.objects[label - 1];
   const double r = o.render_scale, C = o.cube_size;
+  double q[3];
+  for (int a = 0; a < 3; ++a) {
+    q[a] = coords[a] / r;
+    if (f.oblique_tiling) {  // R (p - X/2) / r + T/2, X = 32 voxels, T = 8 cells
+      q[a] = 4;
+      for (int j = 0; j < 3; ++j) q[a] += pack::kObliqueTiling[a][j] / 79.0 * (coords[j] - 16) / r;
+    }
+  }
   int cell[3];
   double local[3];
   for (int a = 0; a < 3; ++a) {
-    const double q = coords[a] / r;
-    const double fl = std::floor(q);
-    if (q - fl < 1e-3 || q - fl > 1 - 1e-3) return false;
+    const double fl = std::floor(q[a]);
+    if (q[a] - fl < 1e-3 || q[a] - fl > 1 - 1e-3) return false;
     cell[a] = std::clamp(int(fl), 0, 7);
-    local[a] = std::clamp((q - fl) * C, 0.5, C - 0.5);
+    local[a] = std::clamp(std::clamp(q[a] - cell[a], 0.0, 1.0) * C, 0.5, C - 0.5);
   }
   const uint16_t cube = f.tiling[(size_t(cell[2]) * 8 + cell[1]) * 8 + cell[0]];
   const auto slot = pack::atlas_slot(o.atlas_set, cube, f.slot, 1);
@@ -73,8 +80,9 @@ bool reference(const Fixture& f, V3 p, double out[3]) {
   return true;
 }
 
-void compare_plane(V3 normal, V3 point, int width, int height) {
+void compare_plane(V3 normal, V3 point, int width, int height, bool oblique_tiling = false) {
   FixtureOptions options;
+  options.oblique_tiling = oblique_tiling;
   options.ambient = 1;  // lighting off: the image is the lookup alone
   options.diffuse = 0;
   const Fixture f = make_fixture(options);
@@ -118,6 +126,10 @@ void compare_plane(V3 normal, V3 point, int width, int height) {
 TEST(SliceReference, AxialPlaneMatchesCpuLookup) { compare_plane({0, 0, 1}, {16, 16, 16.3}, 96, 64); }
 TEST(SliceReference, CoronalPlaneMatchesCpuLookup) { compare_plane({0, 1, 0}, {16, 15.6, 16}, 64, 64); }
 TEST(SliceReference, ObliquePlaneMatchesCpuLookup) { compare_plane({1, 1, 2}, {16, 16, 16}, 80, 80); }
+TEST(SliceReference, ObliqueTilingMatchesCpuLookup) {
+  compare_plane({0, 0, 1}, {16, 16, 16.3}, 96, 64, true);
+  compare_plane({1, 1, 2}, {16, 16, 16}, 80, 80, true);
+}
 
 TEST(SliceReference, ReliefLightingFollowsTheGradient) {
   const Fixture f = make_fixture();  // default lighting: ambient 0.35, diffuse 0.65

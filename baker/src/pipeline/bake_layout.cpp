@@ -19,8 +19,16 @@ Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, 
     t.cell_voxels = std::min(t.cell_voxels, effective_render_scale(recipe.objects[i], in.volume.grid));
     t.slot = std::max(t.slot, work[i].cubes.cube_size + 2 * kAtlasGutter);
   }
-  // The finest object's cells cover the volume; coarser objects scale their lookups (SPEC.md TILE).
-  for (size_t a = 0; a < 3; ++a) t.dims[a] = uint32_t(std::ceil(double(in.volume.grid.dims[a]) / double(t.cell_voxels)));
+  // The finest object's cells cover the volume, turned (SPEC.md "Texture lookup"): cell axis i
+  // spans sum_j |R_ij| X_j voxels of it, and one cell more keeps the clamp at the border unused.
+  // Coarser objects scale their lookups about the same centre.
+  t.oblique = true;
+  for (size_t a = 0; a < 3; ++a) {
+    double span = 0;
+    for (size_t j = 0; j < 3; ++j)
+      span += std::abs(pack::kObliqueTiling[a][j]) * double(in.volume.grid.dims[j]) / pack::kObliqueTilingDenominator;
+    t.dims[a] = uint32_t(std::ceil(span / double(t.cell_voxels))) + 1;
+  }
   t.seed = derive_seed(recipe.settings.seed, 0x7111);
   auto tiling = make_tiling(t.dims, uint32_t(t.colours), t.seed);
   if (!tiling.ok()) return tiling.error();

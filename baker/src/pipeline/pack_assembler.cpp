@@ -138,6 +138,7 @@ Status PackAssembler::add_tiling() {
   for (size_t a = 0; a < 3; ++a) s.dims[a] = t.dims[a], s.spacing[a] = parts_.in.volume.grid.spacing[a] * t.cell_voxels;
   s.params[pack::kTilingColours] = uint32_t(t.colours);
   s.params[pack::kTilingSeed] = uint32_t(t.seed);
+  s.params[pack::kTilingOrientation] = t.oblique ? pack::kTilingOblique : pack::kTilingAxisAligned;
   return add(pack::kKindTiling, s, std::as_bytes(std::span(t.cells)), parts_.recipe.settings.compression);
 }
 
@@ -247,7 +248,7 @@ Status PackAssembler::add_meta() {
                     {"affine", in.volume.grid.affine},
                     {"stored_type", voxel_type_name(in.volume.stored_type)}};
   const SharedTiling& t = parts_.tiling;
-  meta["tiling"] = {{"dims", t.dims}, {"colours", t.colours}, {"seed", t.seed}, {"cell_voxels", t.cell_voxels}};
+  meta["tiling"] = {{"dims", t.dims}, {"colours", t.colours}, {"seed", t.seed}, {"cell_voxels", t.cell_voxels}, {"oblique", t.oblique}};
   json objs = json::array();
   for (size_t i = 0; i < parts_.work.size(); ++i) objs.push_back(object_meta(recipe.objects[i], parts_.work[i], i));
   meta["objects"] = objs;

@@ -132,6 +132,7 @@ inline constexpr int kAtlasGutter = 1;
 
 struct SharedTiling {
   std::array<uint32_t, 3> dims{};  // cells covering the volume at the finest object's scale
+  bool oblique = false;            // the lattice is turned (TILE params[4], SPEC.md "Texture lookup")
   float cell_voxels = 1;           // that scale: volume voxels per cell edge
   uint64_t seed = 0;
   int colours = 2;                 // the recipe's settings.colours, shared by every cube set

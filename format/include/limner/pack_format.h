@@ -49,8 +49,10 @@ enum Feature : uint64_t {
   kFeatureZstd = 1ull << 0,         // some section uses codec zstd
   kFeatureAtlasGutter = 1ull << 1,  // (1.1) ATLS slots hold each cube with a gutter of its tiling neighbours' texels
   kFeatureObjectMasks = 1ull << 2,  // (1.2) MASK holds one FloatGrid level set per object, not an Int32Grid
+  kFeatureObliqueTiling = 1ull << 3,  // (1.2) the tiling's lattice is turned by kObliqueTiling (TILE params[4] = 1)
 };
-inline constexpr uint64_t kKnownFeatures = kFeatureZstd | kFeatureAtlasGutter | kFeatureObjectMasks;
+inline constexpr uint64_t kKnownFeatures =
+    kFeatureZstd | kFeatureAtlasGutter | kFeatureObjectMasks | kFeatureObliqueTiling;
 
 constexpr uint32_t fourcc(char a, char b, char c, char d) {
   return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
@@ -177,7 +179,18 @@ static_assert(offsetof(SectionEntry, reserved) == 112);
 enum AtlasParam { kAtlasSlotSize = 0, kAtlasSetCount = 1, kAtlasColours = 2, kAtlasLayersPerSet = 3, kAtlasGutter = 4 };
 // Gutter texels on each side of a cube in its slot (ATLS params[4]): 0 (1.0 layout) or 1 (1.1).
 inline constexpr uint32_t kMaxAtlasGutter = 1;
-enum TilingParam { kTilingColours = 2, kTilingSeed = 3 };
+enum TilingParam { kTilingColours = 2, kTilingSeed = 3, kTilingOrientation = 4 };
+// TILE params[4]: how the lattice of tiling cells lies in the volume (SPEC.md "Texture lookup").
+enum TilingOrientation : uint32_t {
+  kTilingAxisAligned = 0,  // cell faces on planes of constant x, y or z (1.0 to 1.2 packs)
+  kTilingOblique = 1,      // turned by kObliqueTiling about the volume's centre (feature bit 3)
+};
+// The oblique lattice's rotation, exactly: rows / 79 (the quaternion (2, -5, -5, -5) / sqrt 79). Its
+// cell faces lie at least 26 degrees from every plane whose normal is an axis, a face diagonal or a
+// body diagonal of the volume, so no slice a viewer picks by axis runs along a plane of cube faces,
+// where every cube of one face colour would show the same shared face volume.
+inline constexpr int kObliqueTilingDenominator = 79;
+inline constexpr int kObliqueTiling[3][3] = {{-21, 70, 30}, {30, -21, 70}, {70, 30, -21}};
 
 // ---- Per-object render parameters (OBJS section records) ----
 enum ObjectFlags : uint32_t {

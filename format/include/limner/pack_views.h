@@ -85,6 +85,7 @@ Status check_atlas_unused_texels(const AtlasView& atlas, const ObjectTable& obje
 struct TilingView {
   std::array<uint32_t, 3> dims{};
   uint32_t colours = 0, seed = 0;
+  bool oblique = false;  // params[4] = kTilingOblique: the lattice is turned (SPEC.md "Texture lookup")
   uint8_t element_type = pack::kElemU8;
   SectionData data;
   pack::SectionEntry entry{};  // the table entry it was read from (for messages)

@@ -31,7 +31,13 @@ export const OBJECT_RECORD_SIZE = 160;
 export const FEATURE_ZSTD = 1n << 0n;
 export const FEATURE_ATLAS_GUTTER = 1n << 1n;
 export const FEATURE_OBJECT_MASKS = 1n << 2n;
-export const KNOWN_FEATURES = FEATURE_ZSTD | FEATURE_ATLAS_GUTTER | FEATURE_OBJECT_MASKS;
+export const FEATURE_OBLIQUE_TILING = 1n << 3n;
+export const KNOWN_FEATURES = FEATURE_ZSTD | FEATURE_ATLAS_GUTTER | FEATURE_OBJECT_MASKS | FEATURE_OBLIQUE_TILING;
+// TILE params[4] = TILING_OBLIQUE: the lattice is turned by OBLIQUE_TILING / OBLIQUE_TILING_DENOMINATOR
+// (rows) about the volume's centre (SPEC.md "Texture lookup").
+export const TILING_OBLIQUE = 1;
+export const OBLIQUE_TILING_DENOMINATOR = 79;
+export const OBLIQUE_TILING = [[-21, 70, 30], [30, -21, 70], [70, 30, -21]] as const;
 
 export const CODEC_NONE = 0;
 export const CODEC_ZSTD = 1;

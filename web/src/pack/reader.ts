@@ -4,8 +4,8 @@
 // follow format/src/pack_reader.cpp so that both readers name a fault the same way.
 import { PackError, corrupt } from './errors';
 import {
-  CODEC_NONE, CODEC_ZSTD, FEATURE_ATLAS_GUTTER, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
-  MAX_HEADER_OR_ENTRY_SIZE, READER_MAJOR, READER_VERSION, SECTION_ALIGNMENT,
+  CODEC_NONE, CODEC_ZSTD, FEATURE_ATLAS_GUTTER, FEATURE_OBLIQUE_TILING, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
+  MAX_HEADER_OR_ENTRY_SIZE, READER_MAJOR, READER_VERSION, SECTION_ALIGNMENT, TILING_OBLIQUE,
 } from './format';
 import { checkEntryShape, readRawEntry, type RawEntry } from './shape';
 import { fourccCode, hex0x, initHasher, xxh64 } from './util';
@@ -171,6 +171,8 @@ export class Pack {
         throw corrupt(`${where}: uses zstd but the header does not require the zstd feature`);
       if (e.kind === 'ATLS' && e.params[4]! > 0 && !(requiredFeatures & FEATURE_ATLAS_GUTTER))
         throw corrupt(`${where}: has a gutter but the header does not require the atlas-gutter feature`);
+      if (e.kind === 'TILE' && e.params[4] === TILING_OBLIQUE && !(requiredFeatures & FEATURE_OBLIQUE_TILING))
+        throw corrupt(`${where}: is oblique but the header does not require the oblique-tiling feature`);
       if (e.offset % SECTION_ALIGNMENT) throw corrupt(`${where}: offset is not a multiple of 64`);
       if (e.offset < BigInt(headerSize)) throw corrupt(`${where}: overlaps the header`);
       if (e.offset > fileSize || e.storedSize > fileSize - e.offset)

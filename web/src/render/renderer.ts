@@ -2,7 +2,7 @@
 // skip grid up to date, and draws a slice or volume frame with one full-screen triangle. The
 // uniforms are the runtime's, computed the same way, so both players draw the same pixels.
 import { mat4, vec3 } from 'gl-matrix';
-import { ObjectFlags } from '../pack';
+import { OBLIQUE_TILING, OBLIQUE_TILING_DENOMINATOR, ObjectFlags } from '../pack';
 import { buildValueLut, extent, kValueLutSize, withoutVoxels, type Scene } from '../scene';
 import { kUnits, programDefines, programFor, type Program } from './program';
 import { computeSkipDistances, type ObjectActivity } from './skip';
@@ -216,6 +216,22 @@ export class Renderer {
     return { volume, gradient, labels, tiling, atlas, tf: tfTex, valueLut, skip, boundary };
   }
 
+  // SPEC.md "Texture lookup": q = R (p - X/2) / r + T/2 for an oblique tiling, else p / r.
+  private bindTilingPlacement(p: Program, s: Scene): void {
+    const gl = this.gl, t = s.tiling;
+    const turn = new Float32Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
+    let pivot = [0, 0, 0], centre = [0, 0, 0];
+    if (t && t.oblique) {
+      for (let row = 0; row < 3; ++row)
+        for (let col = 0; col < 3; ++col) turn[col * 3 + row] = OBLIQUE_TILING[row]![col]! / OBLIQUE_TILING_DENOMINATOR; // column-major
+      pivot = s.dims.map((d) => 0.5 * d);
+      centre = t.dims.map((d) => 0.5 * d);
+    }
+    gl.uniformMatrix3fv(p.u('u_tiling_turn'), false, turn);
+    gl.uniform3f(p.u('u_tiling_pivot'), pivot[0]!, pivot[1]!, pivot[2]!);
+    gl.uniform3f(p.u('u_tiling_centre'), centre[0]!, centre[1]!, centre[2]!);
+  }
+
   private program(stage: 'slice.frag' | 'volume.frag'): Program {
     return programFor(this.gl, stage, this.defines).ready();  // built on first use: a slice never waits for the volume shader
   }
@@ -306,6 +322,7 @@ export class Renderer {
     gl.uniform1i(p.u('u_has_value_objects'), s.hasValueObjects ? 1 : 0);
     const t = s.tiling, a = s.atlas;
     gl.uniform3i(p.u('u_tiling_dims'), t ? t.dims[0] : 1, t ? t.dims[1] : 1, t ? t.dims[2] : 1);
+    this.bindTilingPlacement(p, s);
     if (a) gl.uniform3f(p.u('u_inv_atlas_dims'), 1 / a.dims[0], 1 / a.dims[1], 1 / a.dims[2]);
     else gl.uniform3f(p.u('u_inv_atlas_dims'), 1, 1, 1);
     gl.uniform1f(p.u('u_slot_size'), a ? a.slotSize : 0);
