@@ -1,6 +1,7 @@
 // The 3D sample synthesized from the example (docs/solid.md): the example at the working scale
 // where its features are a few pixels wide, the solid, and the guides of guided synthesis.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "limner/color_transfer.h"
@@ -104,6 +105,49 @@ std::vector<float> solid_guide(const Volume& rgb) {
   return out;
 }
 
+// Catmull-Rom weights of the four samples around fraction t: sharper than trilinear, which would
+// average away a fifth of the texel-scale contrast that the synthesis made.
+std::array<double, 4> catmull_rom(double t) {
+  const double t2 = t * t, t3 = t2 * t;
+  return {0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2)};
+}
+
+// The periodic solid resampled (Catmull-Rom, wrapping) so that its cubes, drawn on the pack's
+// oblique lattice (q = R p, SPEC.md "Texture lookup"), put the solid back in the volume's axes:
+// out(x) = solid(R^T x). Slices along x, y and z then look like the example as the synthesis
+// made them, in its orientation, while the lattice's faces stay off those planes.
+Volume turn_for_oblique_tiling(const Volume& solid) {
+  const auto d = solid.grid.dims;
+  const int ch = solid.channels;
+  Volume out = solid;
+  const double c[3] = {0.5 * double(d[0]), 0.5 * double(d[1]), 0.5 * double(d[2])};
+  for (int64_t z = 0; z < d[2]; ++z)
+    for (int64_t y = 0; y < d[1]; ++y)
+      for (int64_t x = 0; x < d[0]; ++x) {
+        const double p[3] = {double(x) + 0.5 - c[0], double(y) + 0.5 - c[1], double(z) + 0.5 - c[2]};
+        int64_t i0[3];
+        std::array<std::array<double, 4>, 3> w;
+        for (int a = 0; a < 3; ++a) {
+          double s = c[a] - 0.5;
+          for (int j = 0; j < 3; ++j) s += double(pack::kObliqueTiling[j][a]) * p[j] / pack::kObliqueTilingDenominator;
+          i0[a] = int64_t(std::floor(s));
+          w[size_t(a)] = catmull_rom(s - double(i0[a]));
+        }
+        float* o = out.data.data() + size_t(solid.grid.index(x, y, z)) * size_t(ch);
+        double acc[3] = {0, 0, 0};
+        for (int k = 0; k < 4; ++k)
+          for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 4; ++i) {
+              auto at = [&](int a, int t) { return ((i0[a] + t - 1) % d[size_t(a)] + d[size_t(a)]) % d[size_t(a)]; };
+              const double wt = w[0][size_t(i)] * w[1][size_t(j)] * w[2][size_t(k)];
+              const float* v = solid.data.data() + size_t(solid.grid.index(at(0, i), at(1, j), at(2, k))) * size_t(ch);
+              for (int m = 0; m < ch && m < 3; ++m) acc[m] += wt * v[m];
+            }
+        for (int m = 0; m < ch && m < 3; ++m) o[m] = float(ch == 3 ? std::clamp(acc[m], 0.0, 1.0) : acc[m]);
+      }
+  return out;
+}
+
 }  // namespace
 
 float mean_spacing(const VolumeGrid& g) { return (g.spacing[0] + g.spacing[1] + g.spacing[2]) / 3.0f; }
@@ -203,7 +247,7 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
     solid = example_solid(working, solid_side(o.cube_size), seed, nullptr, report);
   }
   if (!solid.ok()) return make_error(solid.error().code, "solid texture: " + solid.error().message);
-  sample = std::move(*solid);
+  sample = turn_for_oblique_tiling(*solid);
   w.report.solid_seconds = report.seconds;
   w.report.example_factor = working.factor;
   w.report.example_pixel_mm =
