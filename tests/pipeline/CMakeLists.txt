@@ -11,13 +11,13 @@ target_link_libraries(test_bake_cli PRIVATE limner_baker limner_warnings GTest::
 target_compile_definitions(test_bake_cli PRIVATE LIMNER_BAKE="$<TARGET_FILE:limner-bake>")
 add_dependencies(test_bake_cli limner-bake)
 gtest_discover_tests(test_bake_cli)
-# samples/abdomen: its generated examples are deterministic and its recipe is valid.
-add_executable(test_abdomen_sample test_abdomen_sample.cpp)
-target_link_libraries(test_abdomen_sample PRIVATE limner_warnings GTest::gtest_main)
-target_compile_definitions(test_abdomen_sample PRIVATE LIMNER_BAKE="$<TARGET_FILE:limner-bake>"
-                                                       LIMNER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_abdomen_sample limner-bake)
-gtest_discover_tests(test_abdomen_sample)
+# samples/abdomen and samples/brain: their examples are what their scripts make, their recipes valid.
+add_executable(test_samples test_samples.cpp)
+target_link_libraries(test_samples PRIVATE limner_warnings GTest::gtest_main)
+target_compile_definitions(test_samples PRIVATE LIMNER_BAKE="$<TARGET_FILE:limner-bake>"
+                                                LIMNER_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_samples limner-bake)
+gtest_discover_tests(test_samples)
 # limner-bake upgrade: byte identity of the kept sections, and its refusals as a user sees them.
 add_executable(test_upgrade test_upgrade.cpp)
 target_link_libraries(test_upgrade PRIVATE limner_baker limner_format limner_warnings GTest::gtest_main)
