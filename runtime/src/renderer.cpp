@@ -61,7 +61,7 @@ void set_tiling_placement(Program& p, const Scene& s) {
   if (s.tiling_oblique) {
     for (int row = 0; row < 3; ++row)
       for (int col = 0; col < 3; ++col)  // GL matrices are column-major
-        turn[col * 3 + row] = float(pack::kObliqueTiling[row][col]) / float(pack::kObliqueTilingDenominator);
+        turn[col * 3 + row] = float(pack::oblique_tiling(row, col));
     for (int a = 0; a < 3; ++a) pivot[a] = 0.5f * float(s.dims[size_t(a)]), centre[a] = 0.5f * float(s.tiling_dims[size_t(a)]);
   }
   glUniformMatrix3fv(p.uniform("u_tiling_turn"), 1, GL_FALSE, turn);

@@ -22,11 +22,10 @@ Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, 
   // The finest object's cells cover the volume, turned (SPEC.md "Texture lookup"): cell axis i
   // spans sum_j |R_ij| X_j voxels of it, and one cell more keeps the clamp at the border unused.
   // Coarser objects scale their lookups about the same centre.
-  t.oblique = true;
+  t.oblique = kBakeObliqueTiling;
   for (size_t a = 0; a < 3; ++a) {
     double span = 0;
-    for (size_t j = 0; j < 3; ++j)
-      span += std::abs(pack::kObliqueTiling[a][j]) * double(in.volume.grid.dims[j]) / pack::kObliqueTilingDenominator;
+    for (size_t j = 0; j < 3; ++j) span += std::abs(pack::oblique_tiling(int(a), int(j))) * double(in.volume.grid.dims[j]);
     t.dims[a] = uint32_t(std::ceil(span / double(t.cell_voxels))) + 1;
   }
   t.seed = derive_seed(recipe.settings.seed, 0x7111);

@@ -129,6 +129,9 @@ ObjectBand object_band(std::array<int64_t, 3> dims, std::span<const uint16_t> ob
 // ---- after the cubes: the shared tiling and the object table (bake_layout.cpp) ----
 // Every atlas slot keeps a 1-texel gutter of the tiling neighbours' texels (SPEC.md ATLS).
 inline constexpr int kAtlasGutter = 1;
+// Baked packs turn the tiling's lattice (SPEC.md "Texture lookup"); solids are turned back to
+// match before their cubes are made (solid_sample.cpp), so both read this one switch.
+inline constexpr bool kBakeObliqueTiling = true;
 
 struct SharedTiling {
   std::array<uint32_t, 3> dims{};  // cells covering the volume at the finest object's scale

@@ -115,35 +115,34 @@ std::array<double, 4> catmull_rom(double t) {
 // The periodic solid resampled (Catmull-Rom, wrapping) so that its cubes, drawn on the pack's
 // oblique lattice (q = R p, SPEC.md "Texture lookup"), put the solid back in the volume's axes:
 // out(x) = solid(R^T x). Slices along x, y and z then look like the example as the synthesis
-// made them, in its orientation, while the lattice's faces stay off those planes.
+// made them, in its orientation, while the lattice's faces stay off those planes. RGB solids.
 Volume turn_for_oblique_tiling(const Volume& solid) {
   const auto d = solid.grid.dims;
-  const int ch = solid.channels;
   Volume out = solid;
   const double c[3] = {0.5 * double(d[0]), 0.5 * double(d[1]), 0.5 * double(d[2])};
   for (int64_t z = 0; z < d[2]; ++z)
     for (int64_t y = 0; y < d[1]; ++y)
       for (int64_t x = 0; x < d[0]; ++x) {
         const double p[3] = {double(x) + 0.5 - c[0], double(y) + 0.5 - c[1], double(z) + 0.5 - c[2]};
-        int64_t i0[3];
+        std::array<std::array<int64_t, 4>, 3> tap;  // the four wrapped indices per axis
         std::array<std::array<double, 4>, 3> w;
         for (int a = 0; a < 3; ++a) {
           double s = c[a] - 0.5;
-          for (int j = 0; j < 3; ++j) s += double(pack::kObliqueTiling[j][a]) * p[j] / pack::kObliqueTilingDenominator;
-          i0[a] = int64_t(std::floor(s));
-          w[size_t(a)] = catmull_rom(s - double(i0[a]));
+          for (int j = 0; j < 3; ++j) s += pack::oblique_tiling(j, a) * p[j];
+          const int64_t i0 = int64_t(std::floor(s)), n = d[size_t(a)];
+          w[size_t(a)] = catmull_rom(s - double(i0));
+          for (int t = 0; t < 4; ++t) tap[size_t(a)][size_t(t)] = ((i0 + t - 1) % n + n) % n;
         }
-        float* o = out.data.data() + size_t(solid.grid.index(x, y, z)) * size_t(ch);
         double acc[3] = {0, 0, 0};
-        for (int k = 0; k < 4; ++k)
-          for (int j = 0; j < 4; ++j)
-            for (int i = 0; i < 4; ++i) {
-              auto at = [&](int a, int t) { return ((i0[a] + t - 1) % d[size_t(a)] + d[size_t(a)]) % d[size_t(a)]; };
-              const double wt = w[0][size_t(i)] * w[1][size_t(j)] * w[2][size_t(k)];
-              const float* v = solid.data.data() + size_t(solid.grid.index(at(0, i), at(1, j), at(2, k))) * size_t(ch);
-              for (int m = 0; m < ch && m < 3; ++m) acc[m] += wt * v[m];
+        for (size_t k = 0; k < 4; ++k)
+          for (size_t j = 0; j < 4; ++j)
+            for (size_t i = 0; i < 4; ++i) {
+              const double wt = w[0][i] * w[1][j] * w[2][k];
+              const float* v = solid.data.data() + size_t(solid.grid.index(tap[0][i], tap[1][j], tap[2][k])) * 3;
+              for (int m = 0; m < 3; ++m) acc[m] += wt * v[m];
             }
-        for (int m = 0; m < ch && m < 3; ++m) o[m] = float(ch == 3 ? std::clamp(acc[m], 0.0, 1.0) : acc[m]);
+        float* o = out.data.data() + size_t(solid.grid.index(x, y, z)) * 3;
+        for (int m = 0; m < 3; ++m) o[m] = float(std::clamp(acc[m], 0.0, 1.0));
       }
   return out;
 }
@@ -247,7 +246,7 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
     solid = example_solid(working, solid_side(o.cube_size), seed, nullptr, report);
   }
   if (!solid.ok()) return make_error(solid.error().code, "solid texture: " + solid.error().message);
-  sample = turn_for_oblique_tiling(*solid);
+  sample = kBakeObliqueTiling ? turn_for_oblique_tiling(*solid) : std::move(*solid);
   w.report.solid_seconds = report.seconds;
   w.report.example_factor = working.factor;
   w.report.example_pixel_mm =

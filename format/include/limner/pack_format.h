@@ -191,6 +191,9 @@ enum TilingOrientation : uint32_t {
 // where every cube of one face colour would show the same shared face volume.
 inline constexpr int kObliqueTilingDenominator = 79;
 inline constexpr int kObliqueTiling[3][3] = {{-21, 70, 30}, {30, -21, 70}, {70, 30, -21}};
+inline constexpr double oblique_tiling(int row, int col) {
+  return double(kObliqueTiling[row][col]) / kObliqueTilingDenominator;
+}
 
 // ---- Per-object render parameters (OBJS section records) ----
 enum ObjectFlags : uint32_t {
