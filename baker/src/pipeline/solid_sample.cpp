@@ -106,7 +106,7 @@ std::vector<float> solid_guide(const Volume& rgb) {
 }
 
 // Catmull-Rom weights of the four samples around fraction t: sharper than trilinear, which would
-// average away a fifth of the texel-scale contrast that the synthesis made.
+// average away part of the texel-scale contrast that the synthesis made.
 std::array<double, 4> catmull_rom(double t) {
   const double t2 = t * t, t3 = t2 * t;
   return {0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2)};
