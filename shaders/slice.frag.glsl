@@ -10,7 +10,7 @@ uniform vec3 u_spacing;
 uniform vec4 u_background;
 uniform int u_object_ids;     // measurement: the object index + 1 as red / 255
 
-const float kSliceRelief = 0.25;  // the emboss amplitude at a slope facing the light, times diffuse
+const float kSliceRelief = 0.12;  // the emboss amplitude at a slope facing the light, times diffuse
 
 void main() {
   vec3 world = u_plane_center + v_ndc.x * u_plane_u + v_ndc.y * u_plane_v;

@@ -287,6 +287,35 @@ TEST_F(BakeTest, RebakeReusesUnchangedObjects) {
   EXPECT_EQ(again->objects[1].source, "reused");
 }
 
+// Without a recipe render_scale, a solid's texel is a quarter voxel and a scan sample's half a
+// voxel; a rebake that reuses the solid's cubes keeps its scale.
+TEST_F(BakeTest, DefaultRenderScaleFollowsTheTextureSource) {
+  const std::string text = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"seed": 5, "colours": 2},
+      "objects": [
+        {"name": "solid", "label": 1, "cube_size": 8, "sample": "example",
+         "example": {"image": ")" + example() + R"(", "crop": [0, 0, 120, 120]}},
+        {"name": "scan", "label": 2, "cube_size": 8}]})";
+  auto rep = run(recipe(text), "scales.limner");
+  ASSERT_TRUE(rep.ok()) << rep.error().message;
+  EXPECT_EQ(rep->objects[0].texture_source, "example");
+  EXPECT_EQ(rep->objects[1].texture_source, "scan");
+  auto p = PackReader::open(path("scales.limner"));
+  ASSERT_TRUE(p.ok());
+  EXPECT_FLOAT_EQ(objects_of(*p)[0].render_scale, 2.f);
+  EXPECT_FLOAT_EQ(objects_of(*p)[1].render_scale, 4.f);
+  // One working example pixel per texel: 2 voxels (mean spacing 4/3 mm) over 8 texels.
+  const json meta = meta_of(*p);
+  EXPECT_NEAR(meta["objects"][0]["example_pixel_mm"].get<double>() * meta["objects"][0]["example_working_factor"].get<double>(),
+              1.0 / 3.0, 1e-6);
+
+  auto again = run(recipe(text), "scales.limner", true);
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->objects[0].source, "reused");
+  auto q = PackReader::open(path("scales.limner"));
+  EXPECT_FLOAT_EQ(objects_of(*q)[0].render_scale, 2.f);
+  EXPECT_FLOAT_EQ(objects_of(*q)[1].render_scale, 4.f);
+}
+
 TEST_F(BakeTest, CubesFromCarriesExactlyThoseCubes) {
   ASSERT_TRUE(run(recipe(recipe_text()), "library.limner").ok());
   auto lib = PackReader::open(path("library.limner"));

@@ -143,9 +143,11 @@ TEST(SliceReference, ReliefLightingFollowsTheGradient) {
   const Image from_left = lit_from(-1), from_right = lit_from(1);
   // The red ball's left rim (x ~ 3.5 mm -> column 7) faces -x: brighter when lit from the left.
   // Column 7 mirrors column 56 (64 - 1 - 7) on the green ball's right rim.
+  // The emboss at full weight lightens by 1 + 0.12 * 0.65 * dot(n, L) and darkens by as much: at
+  // most 1.17 times brighter facing the light than facing away; the rim faces it at an angle.
   auto brightness = [](const Image& img, int x, int y) { const uint8_t* p = img.at(x, y); return p[0] + p[1] + p[2]; };
-  EXPECT_GT(brightness(from_left, 7, 32), brightness(from_right, 7, 32) + 30);
-  EXPECT_GT(brightness(from_right, 56, 32), brightness(from_left, 56, 32) + 30);
+  EXPECT_GT(brightness(from_left, 7, 32), 1.08 * brightness(from_right, 7, 32));
+  EXPECT_GT(brightness(from_right, 56, 32), 1.08 * brightness(from_left, 56, 32));
 }
 
 }  // namespace

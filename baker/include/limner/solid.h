@@ -30,10 +30,10 @@ struct SolidOptions {
   std::vector<int> iterations{4, 3, 2};     // per level, coarsest first (the last entry repeats)
   float robust_power = 0.8f;                // r of Kopf et al.: weights |distance|^(r-2)
   float histogram_weight = 1.0f;            // strength of the histogram re-weighting (0 = off)
-  // Each voxel takes the example colour, among those its matches predict, nearest to their
-  // weighted mean (as discrete solvers do) rather than the mean itself, which blurs where
-  // matches disagree.
-  bool discrete = true;
+  // true: each voxel takes the example colour, among those its matches predict, nearest to
+  // their weighted mean (as discrete solvers do). false: the mean itself, which with the
+  // histogram matching below measured closer to the example (docs/solid.md).
+  bool discrete = false;
   // After each optimisation, every channel's distribution is made the example's (quantiles).
   bool match_histograms = true;
   float search_eps = 0.5f;                  // nanoflann's approximate search: within (1 + eps) of the nearest

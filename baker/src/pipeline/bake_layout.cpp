@@ -13,10 +13,10 @@ namespace limner::detail {
 Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, std::span<const ObjectWork> work) {
   SharedTiling t;
   t.colours = recipe.settings.colours;
-  t.cell_voxels = effective_render_scale(recipe.objects[0], in.volume.grid);
+  t.cell_voxels = effective_render_scale(recipe.objects[0], in.volume.grid, work[0].default_render_scale);
   t.slot = 1;
   for (size_t i = 0; i < work.size(); ++i) {
-    t.cell_voxels = std::min(t.cell_voxels, effective_render_scale(recipe.objects[i], in.volume.grid));
+    t.cell_voxels = std::min(t.cell_voxels, effective_render_scale(recipe.objects[i], in.volume.grid, work[i].default_render_scale));
     t.slot = std::max(t.slot, work[i].cubes.cube_size + 2 * kAtlasGutter);
   }
   // The finest object's cells cover the volume, turned (SPEC.md "Texture lookup"): cell axis i
@@ -95,7 +95,7 @@ ObjectTables make_object_tables(const Recipe& recipe, const Inputs& in, std::spa
     const auto tf = opacity_ramp(o, region_values[i], in.vmin, in.vmax, t.entries, lo, hi);
     std::copy(tf.begin(), tf.end(), t.opacity.begin() + ptrdiff_t(size_t(t.entries) * i));
     p.value_min = lo, p.value_max = hi;
-    p.render_scale = effective_render_scale(o, in.volume.grid);
+    p.render_scale = effective_render_scale(o, in.volume.grid, work[i].default_render_scale);
     work[i].report.render_scale = p.render_scale;
     p.ambient = o.ambient, p.diffuse = o.diffuse, p.opacity = o.opacity;
     for (int c = 0; c < 3; ++c) p.silhouette_rgb[c] = o.silhouette_rgb[size_t(c)];

@@ -56,6 +56,9 @@ struct ObjectWork {
   CubeBlock cubes;
   int transfer_clusters = 0;  // example clusters (0 = no colour transfer)
   std::string sample_volume;
+  // The render scale where the recipe sets none: 0 = the scan sample's (a texel is half a voxel);
+  // solids choose their own, reused objects keep what they were baked with.
+  float default_render_scale = 0;
 };
 
 std::string object_tag(const Recipe& r, size_t i);
@@ -106,7 +109,9 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
                          Volume& sample, ObjectWork& w);
 // Volume voxels per cube edge: the recipe's render_scale, else from example.pixel_mm (a working
 // pixel per texel), else half a voxel per texel.
-float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid);
+float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid, float default_scale = 0);
+// The default render scale of cubes made from a solid (docs/solid.md, "Scale").
+float solid_render_scale(int cube_size);
 
 // ---- MASK level sets (mask_distance.cpp) ----
 struct VoxelBox {  // inclusive voxel bounds; empty while hi < lo

@@ -155,13 +155,18 @@ int pixel_mm_factor(const ExampleSpec& e, const VolumeGrid& grid) {
   return std::max(1, int(std::lround(0.5 * mean_spacing(grid) / e.pixel_mm)));
 }
 
-float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid) {
+float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid, float default_scale) {
   if (o.render_scale > 0) return o.render_scale;
   if (o.example && o.example->pixel_mm > 0)  // one working pixel (factor x pixel_mm) per texel
     return std::clamp(float(o.cube_size) * float(pixel_mm_factor(*o.example, grid)) * o.example->pixel_mm /
                           mean_spacing(grid), 0.25f, 64.0f);
+  if (default_scale > 0) return default_scale;
   return float(o.cube_size) / 2;  // a texel is half a voxel
 }
+
+// A texel a quarter of a voxel: at the half voxel of scan samples, a solid's texels showed 4 px
+// wide at 8 px per voxel, twice the example's features, and blurred by magnification.
+float solid_render_scale(int cube_size) { return std::max(0.25f, float(cube_size) / 4); }
 
 Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spec, const VolumeGrid& grid) {
   WorkingExample w;
@@ -249,8 +254,9 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
   sample = kBakeObliqueTiling ? turn_for_oblique_tiling(*solid) : std::move(*solid);
   w.report.solid_seconds = report.seconds;
   w.report.example_factor = working.factor;
-  w.report.example_pixel_mm =
-      effective_render_scale(o, pack_grid) * mean_spacing(pack_grid) / (double(o.cube_size) * working.factor);
+  w.default_render_scale = solid_render_scale(o.cube_size);
+  w.report.example_pixel_mm = effective_render_scale(o, pack_grid, w.default_render_scale) * mean_spacing(pack_grid) /
+                              (double(o.cube_size) * working.factor);
   return {};
 }
 
