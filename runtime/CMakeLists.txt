@@ -22,6 +22,11 @@ add_custom_command(
 set(LIMNER_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/include)
 configure_file(include/limner/version.h.in ${LIMNER_GENERATED_INCLUDE}/limner/version.h @ONLY)
 
+# The renderer's measurement and comparison switches (renderer_flags.h): for benches and tests,
+# not installed.
+add_library(limner_renderer_flags INTERFACE)
+target_include_directories(limner_renderer_flags INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/measure)
+
 file(GLOB LIMNER_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(limner_runtime_core OBJECT ${LIMNER_RUNTIME_SOURCES} ${LIMNER_SHADER_HEADER})
 set_target_properties(limner_runtime_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -30,7 +35,7 @@ target_include_directories(limner_runtime_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(limner_runtime_core PUBLIC limner_format_read OpenGL::OpenGL OpenGL::EGL PNG::PNG glm::glm
                                                  Threads::Threads
-                                          PRIVATE limner_warnings)
+                                          PRIVATE limner_warnings limner_renderer_flags)
 # SONAME: before 1.0 a minor release may change the ABI, so the SONAME carries MAJOR.MINOR
 # (liblimner_runtime.so.0.1); from 1.0 on only MAJOR (liblimner_runtime.so.1).
 if(PROJECT_VERSION_MAJOR EQUAL 0)

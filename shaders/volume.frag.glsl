@@ -36,9 +36,6 @@ uniform float u_max_step;      // adaptive step: the longest step through sample
 #ifndef LIMNER_REFINE_ENTRY
 #define LIMNER_REFINE_ENTRY LIMNER_JITTER  // the first surface found again at a quarter step (below)
 #endif
-#ifndef LIMNER_FILL_AT_TERMINATION
-#define LIMNER_FILL_AT_TERMINATION 1  // a terminated ray's rest takes the colour of its last sample
-#endif
 
 void main() {
   vec4 near_h = u_inv_view_proj * vec4(v_ndc, -1.0, 1.0);
@@ -187,12 +184,10 @@ void main() {
         acc.rgb += (1.0 - acc.a) * alpha * clamp(colour, 0.0, 1.0);
         acc.a += (1.0 - acc.a) * alpha;
         if (acc.a > u_termination) {
-#if LIMNER_FILL_AT_TERMINATION
           // What lies behind is almost always more of the same material: fill the remaining
           // transparency with this sample's colour rather than dropping it.
           acc.rgb += (1.0 - acc.a) * clamp(colour, 0.0, 1.0);
           acc.a = 1.0;
-#endif
           break;
         }
       }

@@ -17,6 +17,7 @@
 
 #include "limner/limner.h"
 #include "limner/pack.h"
+#include "renderer_flags.h"
 
 namespace {
 

@@ -5,5 +5,5 @@ if(NOT TARGET limner_runtime OR NOT TARGET limner_baker)
   return()
 endif()
 add_executable(looks_like_bench looks_like_bench.cpp planes.cpp measure.cpp)
-target_link_libraries(looks_like_bench PRIVATE limner_runtime limner_format limner_baker limner_warnings
+target_link_libraries(looks_like_bench PRIVATE limner_runtime limner_renderer_flags limner_format limner_baker limner_warnings
                                                TBB::tbb nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@
 #include "limner/pack.h"
 #include "limner/pack_gpu.h"
 #include "looks_like.h"
+#include "renderer_flags.h"
 
 namespace looks_like {
 namespace {

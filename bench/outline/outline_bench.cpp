@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "limner/limner.h"
+#include "renderer_flags.h"
 
 namespace {
 

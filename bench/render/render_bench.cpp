@@ -7,8 +7,8 @@
 //   render_bench [--brain PACK] [--engine NII] [--cubes CUBEPACK] [--frames N] [--peer-frames N]
 //                [--sizes 512,1024] [--no-peers] [--gpu] [--save-engine-pack PATH] [--volume-only]
 //                [--flags N] [--speedup-sizes 512,...] [--rounds N]
-// --speedup-sizes: the speed-up rows (issue 13, one technique per row) at these sizes (default
-// 512; 0: none). --flags: LIMNER_RENDERER_* for every renderer. --volume-only: no slice rows.
+// --speedup-sizes: the speed-up rows (one technique per row) at these sizes (default
+// 512; 0: none). --flags: renderer_flags.h bits for every renderer. --volume-only: no slice rows.
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -24,6 +24,7 @@
 #include "rebrick.h"
 #include "gl.h"
 #include "limner/limner.h"
+#include "renderer_flags.h"
 
 namespace {
 
@@ -167,7 +168,7 @@ bool bench_pack(const std::string& name, const std::vector<std::byte>* memory, c
   return true;
 }
 
-// Issue 13's speed-ups one at a time, each row adding one to the row above, on the same pack:
+// The ray march's speed-ups one at a time, each row adding one to the row above, on the same pack:
 // the ratios to the row above and to the first row. Every renderer renders in turn for `rounds`
 // rounds (the same turning camera) and each keeps its fastest round, so a load change on these
 // shared cores hits all rows alike.
@@ -178,13 +179,12 @@ struct Step {
 };
 
 void bench_speedups(const std::string& name, std::span<const std::byte> pack_bytes, const Args& a, limner_headless* h) {
-  const uint32_t all = LIMNER_RENDERER_NO_SPEEDUPS;
+  const uint32_t all = LIMNER_RENDERER_FIXED_STEP | LIMNER_RENDERER_NO_JITTER | LIMNER_RENDERER_NO_LOOKUP_CACHE;
   const Step steps[] = {
-      {"before issue 13 (8-voxel bricks)", 8, all},
+      {"none (8-voxel bricks, fixed step, no jitter, cube index per sample)", 8, all},
       {"+ 4-voxel bricks", 4, all},
       {"+ cube index once per tiling cell", 4, all & ~LIMNER_RENDERER_NO_LOOKUP_CACHE},
-      {"+ adaptive step", 4, all & ~(LIMNER_RENDERER_NO_LOOKUP_CACHE | LIMNER_RENDERER_FIXED_STEP)},
-      {"+ termination 0.95, rest filled", 4, LIMNER_RENDERER_NO_JITTER},
+      {"+ adaptive step", 4, LIMNER_RENDERER_NO_JITTER},
       {"+ jittered start (all, as shipped)", 4, 0},
   };
   const int n = int(std::size(steps));
@@ -391,10 +391,10 @@ int main(int argc, char** argv) {
                 size.c_str(), size.c_str(), s.wall, 1.0 / s.wall, s.cpu);
   }
   if (a.gpu)
-    std::printf("\ntargets (GPU, issue 13): volume >= 120 fps at 1024x1024, slice >= 500 fps%s\n",
+    std::printf("\ntargets (GPU): volume >= 120 fps at 1024x1024, slice >= 500 fps%s\n",
                 device.find("llvmpipe") != std::string::npos ? "; NOT MET HERE: --gpu found no GPU, this ran on llvmpipe" : "");
   else
-    std::printf("\ntargets (llvmpipe, issue 13): engine volume / VTK fixed-point <= 0.6 at 512 and 1024; brain volume "
+    std::printf("\ntargets (llvmpipe): engine volume / VTK fixed-point <= 0.6 at 512 and 1024; brain volume "
                 "<= 0.6 x the speed-up rows' first row; slice >= 60 fps at 1024x1024\n");
   return 0;
 }

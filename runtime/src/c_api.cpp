@@ -54,7 +54,7 @@ limner_status guarded(const char* what, F&& f) {
 }
 
 // Every section's checksum at open, also of sections the player does not read (MASK, META): a
-// damaged pack is refused as a whole. xxHash64 costs about 3 ms per 30 MB here.
+// damaged pack is refused as a whole; xxHash64 is cheap beside the upload (docs/runtime.md).
 constexpr limner::ReaderOptions kOpenOptions{.verify_checksums = true};
 
 limner_status finish_open(limner::Result<limner::PackReader> reader, limner_pack** out) {

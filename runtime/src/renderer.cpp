@@ -2,6 +2,8 @@
 // to date, and draws slice or volume frames with one full-screen triangle.
 #include "renderer.h"
 
+#include "renderer_flags.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -255,15 +257,13 @@ Status Renderer::upload(const limner_renderer_options& options) {
   if (auto st = gl_status("texture upload"); !st) return st;
 
   // The boundary-field lookup is compiled in only for packs that use it: on llvmpipe its mere
-  // presence behind a uniform branch made every frame of a pack without BNDY 1.3 to 1.6 times
-  // slower (bench/render, engine CT, same run).
+  // presence behind a uniform branch slowed every frame of a pack without BNDY (bench/render).
   std::string defines = std::string(tf_2d() ? "#define LIMNER_TF_2D 1\n" : "#define LIMNER_TF_2D 0\n") +
                               (has_boundary_ ? "#define LIMNER_BOUNDARY 1\n" : "#define LIMNER_BOUNDARY 0\n");
   auto define = [&](const char* name, bool on) { defines += std::string("#define ") + name + (on ? " 1\n" : " 0\n"); };
   define("LIMNER_ADAPTIVE_STEP", !(flags_ & LIMNER_RENDERER_FIXED_STEP));
   define("LIMNER_JITTER", !(flags_ & LIMNER_RENDERER_NO_JITTER));
   define("LIMNER_CUBE_CACHE", !(flags_ & LIMNER_RENDERER_NO_LOOKUP_CACHE));
-  define("LIMNER_FILL_AT_TERMINATION", !(flags_ & LIMNER_RENDERER_OLD_TERMINATION));
   define("LIMNER_REFINE_ENTRY", !(flags_ & (LIMNER_RENDERER_NO_ENTRY_REFINEMENT | LIMNER_RENDERER_NO_JITTER)));
   defines_ = defines;  // the programs are built on first use: a slice never waits for the volume shader
   return gl_status("texture setup");
@@ -484,8 +484,7 @@ Status Renderer::render(int width, int height) {
     glUniform1f(volume_.uniform("u_brick"), float(bricks_.brick));
     glUniform1f(volume_.uniform("u_inv_brick"), 1.0f / float(bricks_.brick));
     glUniform1i(volume_.uniform("u_skipping"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0 : 1);
-    const float termination = (flags_ & LIMNER_RENDERER_OLD_TERMINATION) ? 0.98f : 0.95f;
-    glUniform1f(volume_.uniform("u_termination"), (flags_ & LIMNER_RENDERER_NO_EARLY_TERMINATION) ? 2.0f : termination);
+    glUniform1f(volume_.uniform("u_termination"), (flags_ & LIMNER_RENDERER_NO_EARLY_TERMINATION) ? 2.0f : 0.95f);
     glUniform1f(volume_.uniform("u_min_value"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0.0f : min_value_);
     float planes[LIMNER_MAX_CLIP_PLANES * 4] = {};
     int count = 0;

@@ -51,7 +51,7 @@ int run(const RenderArgs& a) {
   }
   limner_renderer* renderer = nullptr;
   int code = 0;
-  const limner_renderer_options options = renderer_options(a.scene);
+  const limner_renderer_options options{};
   if (limner_status st = limner_renderer_create(pack, &options, &renderer); st != LIMNER_OK) {
     code = fail_with(st, "cannot load pack");
   } else {

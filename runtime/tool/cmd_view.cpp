@@ -559,7 +559,7 @@ int run(const ViewArgs& args) {
   glfwMakeContextCurrent(window);
   glfwSwapInterval(args.benchmark > 0 ? 0 : 1);
   int code = 0;
-  const limner_renderer_options options = renderer_options(args.scene);  // as `render` makes it
+  const limner_renderer_options options{};  // as `render` makes it
   if (limner_status st = limner_renderer_create(a.pack, &options, &a.r); st != LIMNER_OK) {
     std::fprintf(stderr, "limner-play: view: cannot load pack: %s\n", limner_last_error());
     code = exit_code(Errc(int(st)));

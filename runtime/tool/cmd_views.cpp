@@ -63,7 +63,6 @@ int add(const ViewsArgs& a) {
   auto pack = open_savable(a.pack);  // the fingerprint comes first: a change from here on is refused
   if (!pack) return fail(pack.error());
   if (std::string why = views::check_new_name(pack->views, a.name); !why.empty()) return fail(why, Errc::invalid_argument);
-  if (a.scene.nearest_objects) return fail("--nearest-objects is a renderer option, not part of a view", Errc::invalid_argument);
   auto view = view_from_options(a);
   if (!view) return fail(view.error());
   views::ViewSet set = pack->views;

@@ -29,13 +29,7 @@ struct SceneOptions {
   std::string background;             // "R,G,B[,A]" 0..1
   std::string light;                  // "X,Y,Z" view relative
   std::string slice_view;             // "PAN_X,PAN_Y,ZOOM" (mm, mm, x)
-  bool nearest_objects = false;       // ignore the BNDY boundary field (staircase outlines, for comparison)
-  bool no_jitter = false;             // comparisons: rays start on the volume's face
-  bool no_speedups = false;           // comparisons: the ray march before issue 13
-  uint32_t renderer_flags = 0;        // comparisons: any LIMNER_RENDERER_* bits
 };
-// Renderer creation options from the scene options (flags).
-limner_renderer_options renderer_options(const SceneOptions& o);
 void add_scene_options(CLI::App& cmd, SceneOptions& o);
 
 // Applies --view NAME (read from the pack at `pack_path`), then every other option given; false

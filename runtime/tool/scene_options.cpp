@@ -41,21 +41,6 @@ void add_scene_options(CLI::App& cmd, SceneOptions& o) {
   cmd.add_option("--background", o.background, "R,G,B[,A] in 0..1 (default 0,0,0,1)");
   cmd.add_option("--light", o.light, "direction towards the light X,Y,Z in camera space (default -0.4,0.6,1)");
   cmd.add_option("--slice-view", o.slice_view, "slice mode: PAN_X,PAN_Y,ZOOM (pan in mm along the image axes; zoom 1 frames the volume)");
-  cmd.add_flag("--nearest-objects", o.nearest_objects,
-               "objects by the nearest voxel's label, ignoring the pack's boundary field (the old staircase outlines)");
-  cmd.add_option("--renderer-flags", o.renderer_flags, "LIMNER_RENDERER_* bits (limner.h), added to the above (for comparisons)");
-  cmd.add_flag("--no-jitter", o.no_jitter, "every ray starts on the volume's face (regular ray-march banding; for comparisons)");
-  cmd.add_flag("--no-speedups", o.no_speedups,
-               "the volume ray march as before issue 13: fixed step, no jitter, termination at 0.98 (for comparisons)");
-}
-
-limner_renderer_options renderer_options(const SceneOptions& o) {
-  limner_renderer_options options{};
-  if (o.nearest_objects) options.flags |= LIMNER_RENDERER_NEAREST_OBJECTS;
-  if (o.no_jitter) options.flags |= LIMNER_RENDERER_NO_JITTER;
-  if (o.no_speedups) options.flags |= LIMNER_RENDERER_NO_SPEEDUPS;
-  options.flags |= o.renderer_flags;
-  return options;
 }
 
 namespace {

@@ -71,6 +71,6 @@ add_test(NAME pipeline_cli_missing_recipe
 # Bake a tiny recipe, render the pack through the runtime's C API (headless EGL on llvmpipe).
 if(LIMNER_BUILD_RUNTIME)
   add_executable(test_bake_render test_bake_render.cpp)
-  target_link_libraries(test_bake_render PRIVATE limner_baker limner_runtime limner_warnings GTest::gtest_main)
+  target_link_libraries(test_bake_render PRIVATE limner_baker limner_runtime limner_renderer_flags limner_warnings GTest::gtest_main)
   gtest_discover_tests(test_bake_render PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1" DISCOVERY_TIMEOUT 60)
 endif()

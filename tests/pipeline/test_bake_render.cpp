@@ -16,6 +16,7 @@
 #include "limner/pipeline.h"
 #include "limner/recipe.h"
 #include "limner/volume.h"
+#include "renderer_flags.h"
 
 namespace limner {
 namespace {

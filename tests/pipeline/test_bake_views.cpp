@@ -1,4 +1,4 @@
-// Views survive a rebake (issue 12): the bake carries the previous pack's VIEW section (byte for
+// Views survive a rebake: the bake carries the previous pack's VIEW section (byte for
 // byte when nothing changes), adds the recipe's `views`, and when the rebake removes an object a
 // view names, warns and keeps the view without it.
 #include <gtest/gtest.h>

@@ -10,7 +10,7 @@ target_link_libraries(make_runtime_fixture PRIVATE limner_runtime_fixture limner
 add_executable(limner_runtime_tests runtime_test.cpp slice_reference_test.cpp std140_test.cpp outline_test.cpp seamless_test.cpp
                                     object_table_test.cpp program_cache_test.cpp
                                     bricks_test.cpp)
-target_link_libraries(limner_runtime_tests PRIVATE limner_runtime_core limner_runtime_fixture limner_baker limner_warnings
+target_link_libraries(limner_runtime_tests PRIVATE limner_runtime_core limner_renderer_flags limner_runtime_fixture limner_baker limner_warnings
                                                    GTest::gtest_main OpenGL::OpenGL OpenGL::EGL)
 target_include_directories(limner_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src
                                                         ${PROJECT_BINARY_DIR}/runtime/generated)
@@ -22,7 +22,7 @@ add_test(NAME runtime_cli_render_errors
                  -DBAKE=$<TARGET_FILE:limner-bake> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work -DGOLDEN=${PROJECT_SOURCE_DIR}/tests/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_render_test.cmake)
 set_tests_properties(runtime_cli_render_errors PROPERTIES ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
 
-# Named views (issue 12): view = options byte for byte, safe saves, refusals; a save killed mid-write.
+# Named views: view = options byte for byte, safe saves, refusals; a save killed mid-write.
 find_program(SETPRIV setpriv)
 add_test(NAME runtime_cli_views
          COMMAND ${CMAKE_COMMAND} -DPLAY=$<TARGET_FILE:limner-play> -DFIXTURE=$<TARGET_FILE:make_runtime_fixture>

@@ -36,7 +36,7 @@ if(NOT settled STREQUAL rendered)
   message(FATAL_ERROR "the settled view frame differs from render's")
 endif()
 
-# The windowed save path (issue 12): a --script tunes the look, saves a view and the look; the
+# The windowed save path: a --script tunes the look, saves a view and the look; the
 # saved view renders headless exactly as the same options do, and the look is in OBJS.
 execute_process(COMMAND ${PLAY} info ${WORK}/fixture.limner --json OUTPUT_VARIABLE before_json)
 file(WRITE ${WORK}/tune.script "hide green\nopacity red 0.4\norbit 120 30 1.1\nsave-view tuned\nsave-look\n")

@@ -1,4 +1,4 @@
-# limner-play views and render --view (issue 12). Run by CTest:
+# limner-play views and render --view. Run by CTest:
 #   cmake -DPLAY=... -DFIXTURE=... -DWORK=... [-DSETPRIV=...] -P cli_views_test.cmake
 # A view added with render options renders byte-identical to those options; every save leaves a
 # pack that validates, with every section it did not change at the same checksum; every refused

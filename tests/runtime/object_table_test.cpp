@@ -1,4 +1,4 @@
-// Issue 10, part 1 (format owns the contract), runtime side: the C API and the renderer read OBJS
+// The format owns the contract, runtime side: the C API and the renderer read OBJS
 // through the format's ObjectTable. A 1.1 pack whose OBJS records are longer than 160 bytes
 // (SPEC.md OBJS: readers read the first 160) opens with the right objects and renders; a pack
 // with more than pack::kMaxObjects objects is refused with a message naming both numbers.

@@ -9,6 +9,7 @@
 #include "limner/boundary_field.h"
 #include "limner/pack.h"
 #include "limner/pack_gpu.h"
+#include "renderer_flags.h"
 
 namespace limner::test {
 namespace {

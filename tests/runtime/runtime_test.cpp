@@ -9,6 +9,7 @@
 
 #include "gl_env.h"
 #include "shader_program.h"
+#include "renderer_flags.h"
 
 namespace limner::test {
 namespace {
@@ -345,7 +346,7 @@ TEST(Shaders, CompileAsGlslEs300) {
   ASSERT_TRUE(eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, es));
   // The shipped variant (every speed-up on, the shader's defaults) and the comparison one (all off).
   const std::string speedups_off = "#define LIMNER_ADAPTIVE_STEP 0\n#define LIMNER_JITTER 0\n#define LIMNER_CUBE_CACHE 0\n"
-                                   "#define LIMNER_FILL_AT_TERMINATION 0\n";
+                                   "#define LIMNER_REFINE_ENTRY 0\n";
   for (const std::string& defines : {std::string(), speedups_off})
     for (const char* stage : {"slice.frag", "volume.frag"}) {
       auto program = rt::Program::build(rt::shader_source(rt::GlslDialect::es300, "fullscreen.vert"),

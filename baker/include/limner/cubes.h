@@ -27,7 +27,7 @@ Result<EdgeMode> parse_edge_mode(std::string_view name);  // "volumes" | "factor
 
 // Bumped whenever a change to the synthesis, the atlas or the colour transfer changes the cubes a
 // recipe bakes to: part of every object's input hash, so a rebake does not reuse older cubes.
-// 2: thin forced regions, distinct blocks, seam fusion, gutters, subsampled examples (issue 9).
+// 2: thin forced regions, distinct blocks, seam fusion, gutters, subsampled examples.
 inline constexpr int kCubeAlgorithmsVersion = 3;
 
 struct CubeSynthesisOptions {

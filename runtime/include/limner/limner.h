@@ -96,37 +96,10 @@ LIMNER_API int32_t limner_pack_find_object(const limner_pack* pack, const char* 
 /* ---- Renderer ---- */
 typedef struct limner_renderer limner_renderer;
 
-enum {
-  LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING = 1u << 0, /* for comparisons: march every sample */
-  LIMNER_RENDERER_NO_EARLY_TERMINATION = 1u << 1,
-  /* for comparisons: objects by the nearest voxel's label even where the pack has a BNDY
-   * boundary field (smooth outlines); renders exactly as a pack without the field */
-  LIMNER_RENDERER_NEAREST_OBJECTS = 1u << 2,
-  /* for measurements: slice mode writes the object at each pixel (index + 1, 0 none) into red
-   * as value / 255, green and blue 0 */
-  LIMNER_RENDERER_OBJECT_IDS = 1u << 3,
-  /* for comparisons: the 1.0 cube lookup, half a texel inside each cube, even where the atlas
-   * has gutters (which let filtering cross cube faces as the tiling does) */
-  LIMNER_RENDERER_CLAMP_CUBES = 1u << 4,
-  /* for comparisons, one per speed-up of the volume ray march (bench/render times each):
-   * every step u_step long, even through samples below any shown object's opacity */
-  LIMNER_RENDERER_FIXED_STEP = 1u << 5,
-  /* every ray starts on the volume's face (no per-pixel start offset): regular ray-march banding */
-  LIMNER_RENDERER_NO_JITTER = 1u << 6,
-  /* the tiling's cube index fetched at every sample, not once per tiling cell */
-  LIMNER_RENDERER_NO_LOOKUP_CACHE = 1u << 7,
-  /* stop at accumulated opacity 0.98 and drop the rest, not at 0.95 with the rest filled in */
-  LIMNER_RENDERER_OLD_TERMINATION = 1u << 8,
-  /* the first surface a ray finds taken where the jittered sample grid hits it, not found again
-     at a quarter step (a fine crosshatch on close-ups and cut faces; for comparisons) */
-  LIMNER_RENDERER_NO_ENTRY_REFINEMENT = 1u << 9,
-  LIMNER_RENDERER_NO_SPEEDUPS = (1u << 5) | (1u << 6) | (1u << 7) | (1u << 8) /* today's ray march before issue 13 */
-};
-
 typedef struct limner_renderer_options {
   float sample_distance; /* ray step in voxels; 0 = 0.5 */
   uint32_t brick_size;   /* edge of the empty-space bricks in voxels: 0 = the pack's (BRCK), else a multiple of it */
-  uint32_t flags;        /* LIMNER_RENDERER_* */
+  uint32_t flags;        /* 0; other values are reserved for the project's measurements */
 } limner_renderer_options;
 
 /* Uploads the pack to GL on the current context (verifying section checksums). The pack may be

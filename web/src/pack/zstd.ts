@@ -1,7 +1,7 @@
 // Decoding one zstd frame (SPEC.md section 6): the frame header's content size and the block
 // headers are read here first, so that a section is refused before anything is allocated when
 // the frame cannot hold raw_size; then the decoded size is checked. Large sections decode with
-// zstd itself compiled to WebAssembly (zstddec, 3 to 5 times faster on the brain's ATLS and BNDY);
+// zstd itself compiled to WebAssembly (zstddec, several times faster on the brain's ATLS and BNDY);
 // small ones, and every one before zstddec is ready, with fzstd (pure JS, exact error messages).
 import { Decompress } from 'fzstd';
 import { ZSTDDecoder } from 'zstddec';

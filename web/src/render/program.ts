@@ -53,10 +53,10 @@ export class Program {
 }
 
 // The #defines of a pack's programs (renderer.cpp upload): 2D opacity tables, the boundary field,
-// and issue 13's speed-ups, all on.
+// and the ray march's speed-ups, all on.
 export function programDefines(tf2d: boolean, boundary: boolean): string {
   return `#define LIMNER_TF_2D ${tf2d ? 1 : 0}\n#define LIMNER_BOUNDARY ${boundary ? 1 : 0}\n` +
-    '#define LIMNER_ADAPTIVE_STEP 1\n#define LIMNER_JITTER 1\n#define LIMNER_CUBE_CACHE 1\n#define LIMNER_FILL_AT_TERMINATION 1\n' +
+    '#define LIMNER_ADAPTIVE_STEP 1\n#define LIMNER_JITTER 1\n#define LIMNER_CUBE_CACHE 1\n' +
     '#define LIMNER_REFINE_ENTRY 1\n';
 }
 
