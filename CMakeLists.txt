@@ -46,9 +46,9 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)                  # gzip'd NIfTI in the baker and the benches
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)         # CLI11::CLI11
-find_package(TBB REQUIRED)
-find_package(OpenVDB REQUIRED)                # OpenVDB::openvdb (baker mask writer, runtime mask reader)
 if(LIMNER_BUILD_BAKER)
+  find_package(TBB REQUIRED)                  # the baker's parallel stages
+  find_package(OpenVDB REQUIRED)              # OpenVDB::openvdb: MASK sections and .vdb masks
   # Debian's OpenImageIOConfig.cmake demands OpenCV headers and OIIO's tools; link the library directly.
   find_path(OIIO_INCLUDE_DIR OpenImageIO/imageio.h REQUIRED)
   find_library(OIIO_LIBRARY OpenImageIO REQUIRED)
