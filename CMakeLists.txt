@@ -88,6 +88,7 @@ if(LIMNER_BUILD_BENCH)
   find_package(benchmark QUIET)
 endif()
 
+add_subdirectory(common)
 add_subdirectory(format)
 add_subdirectory(view_section)
 if(LIMNER_FUZZ)

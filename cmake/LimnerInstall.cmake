@@ -1,6 +1,7 @@
 # Install rules, the exported CMake package, limner.pc and the player's Debian package.
 #   component player: bin/limner-play and the runtime's liblimner_runtime.so.<SOVERSION> (the .deb)
-#   component dev:    headers, the liblimner_runtime.so link, liblimner_format.a and liblimner_format_read.a, the CMake package, limner.pc
+#   component dev:    headers, the liblimner_runtime.so link, liblimner_format.a, liblimner_format_read.a and
+#                     liblimner_common.a, the CMake package, limner.pc
 #   component baker:  bin/limner-bake
 # `cmake --install build --prefix P` installs all three.
 include(CMakePackageConfigHelpers)
@@ -25,9 +26,11 @@ endif()
 add_library(Limner::format ALIAS limner_format)
 set_target_properties(limner_format PROPERTIES EXPORT_NAME format)
 set_target_properties(limner_format_read PROPERTIES EXPORT_NAME format_read)
-install(TARGETS limner_format limner_format_read EXPORT LimnerTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/format/include/limner DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
-        FILES_MATCHING PATTERN "*.h")
+set_target_properties(limner_common PROPERTIES EXPORT_NAME common)
+install(TARGETS limner_format limner_format_read limner_common EXPORT LimnerTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/format/include/limner ${PROJECT_SOURCE_DIR}/common/include/limner
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev FILES_MATCHING PATTERN "*.h")
 
 install(EXPORT LimnerTargets NAMESPACE Limner:: DESTINATION ${LIMNER_CMAKE_DIR} COMPONENT dev)
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/LimnerConfig.cmake.in ${PROJECT_BINARY_DIR}/LimnerConfig.cmake

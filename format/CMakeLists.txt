@@ -1,8 +1,8 @@
-# The pack format. Depends on zstd and xxHash only.
+# The pack format. Depends on zstd and xxHash only (and common/).
 #   limner_format_read: reading, the section views and validation (what a player links);
-#   limner_format:      the writers (PackWriter, PackStreamWriter, TempFile), on top of it.
+#   limner_format:      the writers (PackWriter, PackStreamWriter), on top of it.
 set(LIMNER_FORMAT_WRITE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_writer.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_write_common.cpp
-                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/temp_file.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_gpu_write.cpp
+                                 ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_gpu_write.cpp
                                  ${CMAKE_CURRENT_SOURCE_DIR}/src/pack_rewrite.cpp)
 file(GLOB LIMNER_FORMAT_READ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM LIMNER_FORMAT_READ_SOURCES ${LIMNER_FORMAT_WRITE_SOURCES})
@@ -11,7 +11,8 @@ list(REMOVE_ITEM LIMNER_FORMAT_READ_SOURCES ${LIMNER_FORMAT_WRITE_SOURCES})
 add_library(limner_format_read STATIC ${LIMNER_FORMAT_READ_SOURCES})
 target_include_directories(limner_format_read PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(limner_format_read PRIVATE $<BUILD_INTERFACE:limner_warnings> zstd::libzstd_shared PkgConfig::XXHASH
+target_link_libraries(limner_format_read PUBLIC limner_common
+                                         PRIVATE $<BUILD_INTERFACE:limner_warnings> zstd::libzstd_shared PkgConfig::XXHASH
                                                  Threads::Threads)
 
 add_library(limner_format STATIC ${LIMNER_FORMAT_WRITE_SOURCES})

@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "pack_internal.h"
+#include "limner/temp_file.h"
 
 namespace limner::detail {
 

@@ -10,7 +10,7 @@
 
 #include "limner/result.h"
 
-// Declared in detail, where format/src/temp_file.cpp defines it; spelled limner::TempFile outside.
+// Declared in detail, where common/src/temp_file.cpp defines it; spelled limner::TempFile outside.
 namespace limner::detail {
 
 class TempFile {
