@@ -1,5 +1,5 @@
 // C++ mirror of the std140 "Objects" uniform block in shaders/common.glsl. The test
-// tests/runtime/std140_test.cpp compares these offsets with what the GL compiler reports.
+// tests/runtime/test_std140.cpp compares these offsets with what the GL compiler reports.
 #pragma once
 
 #include <cstddef>

@@ -4,9 +4,9 @@ set(LIMNER_GOLDEN_DIR "${CMAKE_SOURCE_DIR}/tests/golden")
 add_executable(make_golden EXCLUDE_FROM_ALL make_golden.cpp)
 target_link_libraries(make_golden PRIVATE limner_format limner_warnings OpenVDB::openvdb)
 
-add_executable(limner_format_tests pack_roundtrip_test.cpp pack_corruption_test.cpp pack_version_test.cpp
-                                   pack_golden_test.cpp pack_write_test.cpp pack_boundary_test.cpp pack_views_test.cpp
-                                   pack_gpu_test.cpp)
+add_executable(limner_format_tests test_pack_roundtrip.cpp test_pack_corruption.cpp test_pack_version.cpp
+                                   test_pack_golden.cpp test_pack_write.cpp test_pack_boundary.cpp test_pack_views.cpp
+                                   test_pack_gpu.cpp)
 target_link_libraries(limner_format_tests PRIVATE limner_format limner_warnings GTest::gtest_main)
 target_compile_definitions(limner_format_tests PRIVATE LIMNER_GOLDEN_DIR="${LIMNER_GOLDEN_DIR}")
 gtest_discover_tests(limner_format_tests DISCOVERY_TIMEOUT 60)

@@ -7,9 +7,9 @@ target_link_libraries(limner_runtime_fixture PUBLIC limner_format PRIVATE limner
 add_executable(make_runtime_fixture make_fixture_main.cpp)
 target_link_libraries(make_runtime_fixture PRIVATE limner_runtime_fixture limner_warnings)
 
-add_executable(limner_runtime_tests runtime_test.cpp slice_reference_test.cpp std140_test.cpp outline_test.cpp seamless_test.cpp
-                                    object_table_test.cpp program_cache_test.cpp
-                                    bricks_test.cpp)
+add_executable(limner_runtime_tests test_runtime.cpp test_slice_reference.cpp test_std140.cpp test_outline.cpp test_seamless.cpp
+                                    test_object_table.cpp test_program_cache.cpp
+                                    test_bricks.cpp)
 target_link_libraries(limner_runtime_tests PRIVATE limner_runtime_core limner_renderer_flags limner_runtime_fixture limner_baker limner_warnings
                                                    GTest::gtest_main OpenGL::OpenGL OpenGL::EGL)
 target_include_directories(limner_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src

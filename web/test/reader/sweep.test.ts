@@ -1,4 +1,4 @@
-// Damaged packs, as tests/format/pack_corruption_test.cpp damages them: every truncation, every
+// Damaged packs, as tests/format/test_pack_corruption.cpp damages them: every truncation, every
 // value of every header and table byte, every payload byte, and resealed changes compared with
 // the C++ reader (limner-play info --json) code for code and message for message.
 import { join } from 'node:path';
