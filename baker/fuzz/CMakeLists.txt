@@ -10,9 +10,9 @@ set(BAKER ${CMAKE_SOURCE_DIR}/baker)
 
 # The sources under test are built again with the sanitizers and coverage; the format library too
 # (the recipe names pack codecs; the decoder's results are Result values).
-file(GLOB LIMNER_FUZZ_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/format/src/*.cpp)
+file(GLOB LIMNER_FUZZ_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/format/src/*.cpp ${CMAKE_SOURCE_DIR}/common/src/*.cpp)
 add_library(limner_fuzz_format STATIC ${LIMNER_FUZZ_FORMAT_SOURCES})
-target_include_directories(limner_fuzz_format PUBLIC ${CMAKE_SOURCE_DIR}/format/include)
+target_include_directories(limner_fuzz_format PUBLIC ${CMAKE_SOURCE_DIR}/common/include ${CMAKE_SOURCE_DIR}/format/include)
 target_compile_options(limner_fuzz_format PRIVATE ${LIMNER_FUZZ_FLAGS})
 target_link_libraries(limner_fuzz_format PRIVATE zstd::libzstd_shared PkgConfig::XXHASH Threads::Threads)
 

@@ -5,13 +5,14 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 set(LIMNER_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
-# The reader's sources are built again with the sanitizers and coverage instrumentation.
-file(GLOB LIMNER_FUZZ_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/format/src/*.cpp)
+# The reader's sources (and common/'s) are built again with the sanitizers and coverage instrumentation.
+file(GLOB LIMNER_FUZZ_FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/format/src/*.cpp ${CMAKE_SOURCE_DIR}/common/src/*.cpp)
 
 # One libFuzzer target over the reader's sources, with reseal.h.
 function(limner_format_fuzz_target name)
   add_executable(${name} ${name}.cpp ${LIMNER_FUZZ_FORMAT_SOURCES})
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/format/include ${CMAKE_SOURCE_DIR}/format/src
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/common/include ${CMAKE_SOURCE_DIR}/format/include
+                                             ${CMAKE_SOURCE_DIR}/format/src
                                              ${CMAKE_SOURCE_DIR}/tests/format)  # reseal.h
   target_compile_options(${name} PRIVATE ${LIMNER_FUZZ_FLAGS})
   target_link_options(${name} PRIVATE ${LIMNER_FUZZ_FLAGS})
