@@ -57,7 +57,7 @@ struct ObjectWork {
   int transfer_clusters = 0;  // example clusters (0 = no colour transfer)
   std::string sample_volume;
   // The render scale where the recipe sets none: 0 = the scan sample's (a texel is half a voxel);
-  // solids choose their own, reused objects keep what they were baked with.
+  // solids set solid_render_scale, and a reused object baked at that scale keeps it.
   float default_render_scale = 0;
 };
 

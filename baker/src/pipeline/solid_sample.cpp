@@ -164,8 +164,8 @@ float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid, float 
   return float(o.cube_size) / 2;  // a texel is half a voxel
 }
 
-// A texel a quarter of a voxel: at the half voxel of scan samples, a solid's texels showed 4 px
-// wide at 8 px per voxel, twice the example's features, and blurred by magnification.
+// A texel a quarter of a voxel: at the scan samples' half voxel, a solid's features showed twice
+// their size in the example, blurred by magnification (docs/solid.md, "Scale").
 float solid_render_scale(int cube_size) { return std::max(0.25f, float(cube_size) / 4); }
 
 Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spec, const VolumeGrid& grid) {
