@@ -90,7 +90,6 @@ endif()
 
 add_subdirectory(common)
 add_subdirectory(format)
-add_subdirectory(view_section)
 if(LIMNER_FUZZ)
   add_subdirectory(format/fuzz)
 endif()

@@ -5,7 +5,7 @@ add_library(limner_baker STATIC ${LIMNER_BAKER_SOURCES})
 target_include_directories(limner_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(limner_baker
-  PUBLIC limner_format limner_view_section
+  PUBLIC limner_format limner_format_view limner_format_mask
   PRIVATE limner_warnings limner_oiio OpenVDB::openvdb TBB::tbb Boost::headers Eigen3::Eigen nanoflann::nanoflann limner_nifti
           limner_teem ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(limner_baker PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")

@@ -18,3 +18,9 @@ target_link_libraries(limner_format_read PUBLIC limner_common
 add_library(limner_format STATIC ${LIMNER_FORMAT_WRITE_SOURCES})
 target_link_libraries(limner_format PUBLIC limner_format_read
                                     PRIVATE $<BUILD_INTERFACE:limner_warnings> zstd::libzstd_shared PkgConfig::XXHASH)
+
+# Sub-targets, each with its one heavy dependency.
+add_subdirectory(view)      # VIEW: nlohmann-json
+if(LIMNER_BUILD_BAKER)      # OpenVDB is found only for the baker
+  add_subdirectory(mask)    # MASK: OpenVDB
+endif()

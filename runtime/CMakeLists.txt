@@ -65,7 +65,7 @@ file(GLOB LIMNER_PLAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tool
 add_executable(limner-play ${LIMNER_PLAY_SOURCES})
 target_link_libraries(limner-play PRIVATE limner_runtime limner_format limner_warnings CLI11::CLI11
                                           nlohmann_json::nlohmann_json glfw OpenGL::OpenGL
-                                          limner_view_section)
+                                          limner_format_view)
 if(TARGET PkgConfig::IMGUI)
   target_link_libraries(limner-play PRIVATE PkgConfig::IMGUI)
   target_compile_definitions(limner-play PRIVATE LIMNER_HAVE_IMGUI=1)

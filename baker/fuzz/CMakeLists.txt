@@ -19,21 +19,22 @@ target_link_libraries(limner_fuzz_format PRIVATE zstd::libzstd_shared PkgConfig:
 function(limner_baker_fuzzer name)
   cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp ${F_SOURCES})
-  target_include_directories(${name} PRIVATE ${BAKER}/include ${BAKER}/src ${CMAKE_SOURCE_DIR}/view_section/include)
+  target_include_directories(${name} PRIVATE ${BAKER}/include ${BAKER}/src ${CMAKE_SOURCE_DIR}/format/view/include
+                             ${CMAKE_SOURCE_DIR}/format/mask/include ${CMAKE_SOURCE_DIR}/format/mask/src)
   target_compile_options(${name} PRIVATE ${LIMNER_FUZZ_FLAGS})
   target_link_options(${name} PRIVATE ${LIMNER_FUZZ_FLAGS})
   target_compile_definitions(${name} PRIVATE LIMNER_VERSION_STRING="${PROJECT_VERSION}")
   target_link_libraries(${name} PRIVATE limner_fuzz_format limner_warnings ${F_LIBS})
 endfunction()
 
-limner_baker_fuzzer(fuzz_recipe SOURCES ${BAKER}/src/pipeline/recipe.cpp ${CMAKE_SOURCE_DIR}/view_section/src/view_section.cpp
+limner_baker_fuzzer(fuzz_recipe SOURCES ${BAKER}/src/pipeline/recipe.cpp ${CMAKE_SOURCE_DIR}/format/view/src/view_section.cpp
                     LIBS nlohmann_json::nlohmann_json)
 file(GLOB LIMNER_FUZZ_IO_SOURCES CONFIGURE_DEPENDS ${BAKER}/src/io/*.cpp)
 limner_baker_fuzzer(fuzz_volume_readers SOURCES ${LIMNER_FUZZ_IO_SOURCES}
                     LIBS limner_nifti limner_teem limner_oiio OpenVDB::openvdb ZLIB::ZLIB nlohmann_json::nlohmann_json)
-# The VIEW schema (view_section/): parse, write, parse again.
-limner_baker_fuzzer(fuzz_view_section SOURCES ${CMAKE_SOURCE_DIR}/view_section/src/view_section.cpp
+# The VIEW schema (format/view/): parse, write, parse again.
+limner_baker_fuzzer(fuzz_view_section SOURCES ${CMAKE_SOURCE_DIR}/format/view/src/view_section.cpp
                     LIBS nlohmann_json::nlohmann_json)
 # The MASK codec (encode_object_masks / decode_object_masks), structure-aware: see the target.
-limner_baker_fuzzer(fuzz_mask_decoder SOURCES ${BAKER}/src/pipeline/mask_vdb.cpp ${BAKER}/src/pipeline/mask_distance.cpp
+limner_baker_fuzzer(fuzz_mask_decoder SOURCES ${CMAKE_SOURCE_DIR}/format/mask/src/mask_vdb.cpp ${CMAKE_SOURCE_DIR}/format/mask/src/mask_distance.cpp
                     LIBS OpenVDB::openvdb TBB::tbb)

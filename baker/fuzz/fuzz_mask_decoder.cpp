@@ -1,5 +1,5 @@
 // libFuzzer target: the baker's MASK codec (encode_object_masks / decode_object_masks,
-// baker/include/limner/pipeline.h), structure-aware. The input describes an object volume: 3
+// format/mask/include/limner/mask_codec.h), structure-aware. The input describes an object volume: 3
 // bytes of dims (1..24 each), 1 byte of object count (1..6), 3 bytes of spacing, then one byte
 // per voxel (object = byte % (count + 1)). Invariants: the stream decodes to exactly those
 // objects; decoding it against a different object list (a label changed, an object dropped)
@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "limner/pipeline.h"
+#include "limner/mask_codec.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 7) return 0;

@@ -1,4 +1,4 @@
-// libFuzzer target: the VIEW section's schema (view_section/, SPEC.md "VIEW") on any bytes. A
+// libFuzzer target: the VIEW section's schema (format/view/, SPEC.md "VIEW") on any bytes. A
 // parse returns views or an error value; a set that parses writes JSON that parses again to the
 // same JSON (the writer and the parser agree on every value the parser accepts).
 #include <cstddef>

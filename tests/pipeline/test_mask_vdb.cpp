@@ -9,7 +9,7 @@
 #include <random>
 #include <sstream>
 
-#include "limner/pipeline.h"
+#include "limner/mask_codec.h"
 
 namespace limner {
 namespace {

@@ -1,8 +1,8 @@
-# Runtime tests: EGL + llvmpipe, no GPU. Synthetic packs come from fixture.cpp (the baker's MASK
-# encoder in fixture_mask.cpp).
+# Runtime tests: EGL + llvmpipe, no GPU. Synthetic packs come from fixture.cpp (the MASK
+# encoder, format/mask, in fixture_mask.cpp).
 add_library(limner_runtime_fixture STATIC fixture.cpp fixture_mask.cpp)
 target_include_directories(limner_runtime_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(limner_runtime_fixture PUBLIC limner_format PRIVATE limner_warnings limner_baker)
+target_link_libraries(limner_runtime_fixture PUBLIC limner_format PRIVATE limner_warnings limner_format_mask)
 
 add_executable(make_runtime_fixture make_fixture_main.cpp)
 target_link_libraries(make_runtime_fixture PRIVATE limner_runtime_fixture limner_warnings)

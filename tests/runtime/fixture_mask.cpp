@@ -1,6 +1,6 @@
 // The fixtures' MASK section: the baker's 1.2 per-object level sets of a dense object volume.
 #include "fixture.h"
-#include "limner/pipeline.h"
+#include "limner/mask_codec.h"
 
 #include <stdexcept>
 

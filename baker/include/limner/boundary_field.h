@@ -1,5 +1,6 @@
 // The BNDY boundary field (format/SPEC.md "BNDY"): per voxel the object and a margin from
 // Gaussian-smoothed object indicators, so the renderer can draw smooth outlines, not staircases.
+// The baker's object-mask stage (baker/src/mask/): what it derives from the labels for the GPU.
 #pragma once
 
 #include <array>

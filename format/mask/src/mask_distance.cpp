@@ -8,9 +8,9 @@
 #include <cmath>
 #include <limits>
 
-#include "pipeline_internal.h"
+#include "mask_internal.h"
 
-namespace limner::detail {
+namespace limner::mask {
 namespace {
 
 constexpr float kFar = std::numeric_limits<float>::infinity();
@@ -144,4 +144,4 @@ ObjectBand object_band(std::array<int64_t, 3> dims, std::span<const uint16_t> ob
   return band;
 }
 
-}  // namespace limner::detail
+}  // namespace limner::mask

@@ -8,7 +8,7 @@
 #include <bit>
 #include <cmath>
 
-#include "limner/pipeline.h"
+#include "limner/sample_select.h"
 
 namespace limner {
 namespace {

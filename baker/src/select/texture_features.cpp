@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "limner/pipeline.h"
+#include "limner/sample_select.h"
 
 namespace limner {
 namespace {

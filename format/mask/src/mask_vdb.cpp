@@ -1,4 +1,4 @@
-// The baker's only OpenVDB adapter: object labels <-> the MASK grid stream (SPEC.md "MASK").
+// format/'s only OpenVDB adapter: object labels <-> the MASK grid stream (SPEC.md "MASK").
 // 1.2: one FloatGrid level set per object (values from mask_distance.cpp). 1.0/1.1 (legacy): one
 // Int32Grid "labels". Index space = voxel (i,j,k) of SVOL; voxel size = spacing.
 #include <openvdb/io/Stream.h>
@@ -11,8 +11,8 @@
 #include <set>
 #include <sstream>
 
-#include "limner/pipeline.h"
-#include "pipeline_internal.h"
+#include "limner/mask_codec.h"
+#include "mask_internal.h"
 
 namespace limner {
 namespace {
@@ -51,7 +51,7 @@ std::string unique_name(const std::string& name, std::set<std::string>& taken) {
   return n;
 }
 
-openvdb::FloatGrid::Ptr level_set(const detail::ObjectBand& band, std::array<int64_t, 3> dims, float half_width) {
+openvdb::FloatGrid::Ptr level_set(const mask::ObjectBand& band, std::array<int64_t, 3> dims, float half_width) {
   auto grid = openvdb::FloatGrid::create(half_width);
   auto acc = grid->getAccessor();
   size_t i = 0;
@@ -89,13 +89,13 @@ Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims, 
   const float half_width = kBandVoxels * std::max({spacing[0], spacing[1], spacing[2]});
   try {
     init_openvdb();
-    const std::vector<detail::VoxelBox> boxes = detail::object_boxes(dims, object_of_voxel, objects.size());
+    const std::vector<mask::VoxelBox> boxes = mask::object_boxes(dims, object_of_voxel, objects.size());
     openvdb::GridPtrVec grids;
     std::set<std::string> names;
     for (size_t o = 0; o < objects.size(); ++o) {
       if (boxes[o].empty()) continue;
-      const detail::ObjectBand band =
-          detail::object_band(dims, object_of_voxel, uint16_t(o + 1), boxes[o], spacing, half_width);
+      const mask::ObjectBand band =
+          mask::object_band(dims, object_of_voxel, uint16_t(o + 1), boxes[o], spacing, half_width);
       openvdb::FloatGrid::Ptr grid = level_set(band, dims, half_width);
       grid->setName(unique_name(objects[o].name, names));
       grid->setGridClass(openvdb::GRID_LEVEL_SET);

@@ -4,7 +4,7 @@
 // seen at its bottom row with its lowest bar), so the side minima are a plain filter.
 #include <algorithm>
 
-#include "limner/pipeline.h"
+#include "limner/sample_select.h"
 
 namespace limner {
 namespace {
