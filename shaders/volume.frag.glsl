@@ -37,89 +37,171 @@ uniform float u_max_step;      // adaptive step: the longest step through sample
 #define LIMNER_REFINE_ENTRY LIMNER_JITTER  // the first surface found again at a quarter step (below)
 #endif
 
-void main() {
+// The ray in voxel space, clipped to the volume box and to each clip plane's kept half-space.
+struct Ray {
+  vec3 origin, direction, inv_direction;
+  vec3 to_viewer;    // world space, towards the eye
+  float t_enter;     // where the ray enters the box and the kept half-spaces
+  float t_exit;
+};
+
+Ray setup_ray() {
   vec4 near_h = u_inv_view_proj * vec4(v_ndc, -1.0, 1.0);
   vec4 far_h = u_inv_view_proj * vec4(v_ndc, 1.0, 1.0);
   vec3 near_w = near_h.xyz / near_h.w;
   vec3 ray_w = normalize(far_h.xyz / far_h.w - near_w);
-  vec3 ro = near_w / u_spacing;
-  vec3 rd = normalize(ray_w / u_spacing);
-  vec3 safe_rd = mix(rd, vec3(1e-7), lessThan(abs(rd), vec3(1e-7)));
-  vec3 inv_rd = 1.0 / safe_rd;
-
-  // Ray against the volume box, then against each clip plane's kept half-space.
-  vec3 t0 = (vec3(0.0) - ro) * inv_rd;
-  vec3 t1 = (u_dims - ro) * inv_rd;
+  Ray r;
+  r.origin = near_w / u_spacing;
+  r.direction = normalize(ray_w / u_spacing);
+  vec3 safe_rd = mix(r.direction, vec3(1e-7), lessThan(abs(r.direction), vec3(1e-7)));
+  r.inv_direction = 1.0 / safe_rd;
+  r.to_viewer = -ray_w;
+  vec3 t0 = (vec3(0.0) - r.origin) * r.inv_direction;
+  vec3 t1 = (u_dims - r.origin) * r.inv_direction;
   vec3 tmin = min(t0, t1);
   vec3 tmax = max(t0, t1);
-  float t_near = max(max(max(tmin.x, tmin.y), tmin.z), 0.0);
-  float t_far = min(min(tmax.x, tmax.y), tmax.z);
+  r.t_enter = max(max(max(tmin.x, tmin.y), tmin.z), 0.0);
+  r.t_exit = min(min(tmax.x, tmax.y), tmax.z);
   for (int i = 0; i < 4; ++i) {
     if (i >= u_clip_count) break;
-    float denom = dot(u_clip[i].xyz, rd);
-    float num = dot(u_clip[i].xyz, ro) + u_clip[i].w;
+    float denom = dot(u_clip[i].xyz, r.direction);
+    float num = dot(u_clip[i].xyz, r.origin) + u_clip[i].w;
     if (abs(denom) < 1e-9) {
-      if (num > 0.0) t_far = -1.0;
+      if (num > 0.0) r.t_exit = -1.0;
     } else {
       float t = -num / denom;
-      if (denom > 0.0) t_far = min(t_far, t);
-      else t_near = max(t_near, t);
+      if (denom > 0.0) r.t_exit = min(r.t_exit, t);
+      else r.t_enter = max(r.t_enter, t);
     }
   }
+  return r;
+}
 
-  float t_start = t_near;  // where the ray enters the box and the kept half-spaces
+// Where this pixel's regular sample grid starts.
+float first_sample(Ray r) {
 #if LIMNER_JITTER
   // Interleaved gradient noise: a fixed offset in [0, 1) step per pixel, so a still view renders
   // the same every time and every ray keeps its own regular sample grid.
-  t_near += u_step * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+  return r.t_enter + u_step * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+#else
+  return r.t_enter;
 #endif
-  vec3 view_w = -ray_w;
+}
+
+// Empty-space skipping: true when p lies in an empty brick, with t moved past the empty bricks
+// around it (on this ray's sample grid, so skipping never changes which samples are taken).
+bool skip_empty(Ray r, vec3 p, float t_grid, inout float t, inout float dt, inout ivec3 active_brick) {
+  ivec3 b = clamp(ivec3(p * u_inv_brick), ivec3(0), u_brick_dims - 1);
+  if (u_skipping == 0 || b == active_brick) return false;
+  int d = int(texelFetch(u_skip, b, 0).r);
+  if (d == 0) {
+    active_brick = b;
+    return false;
+  }
+  vec3 lo = vec3(b - ivec3(d - 1)) * u_brick;
+  vec3 hi = vec3(b + ivec3(d)) * u_brick;
+  vec3 exits = (mix(lo, hi, step(0.0, r.direction)) - r.origin) * r.inv_direction;
+  float t_out = min(min(exits.x, exits.y), exits.z);
+  t = max(t + u_step, t_grid + ceil((t_out - t_grid) / u_step) * u_step);
+  dt = u_step;
+  return true;
+}
+
+// Adaptive step: true when a long step landed on a sample that may contribute, with t moved back
+// to the first fine-grid sample after the last empty one (every such sample is taken at u_step).
+bool adapt_step(float value, inout float t, inout float dt) {
+#if LIMNER_ADAPTIVE_STEP
+  if (value >= u_min_value && dt > u_step) {
+    t -= dt - u_step;
+    dt = u_step;
+    return true;
+  }
+  dt = value < u_min_value ? min(dt * 2.0, u_max_step) : u_step;
+#endif
+  return false;
+}
+
+// Entry refinement: at the ray's first sample that shows anything, true with t moved back to
+// march the step before it again at a quarter step (from the entry face itself when that lies
+// within it), so the depth where a surface is first seen no longer follows the per-pixel jitter,
+// which drew a fine crosshatch on surfaces seen close up, at grazing angles and on cut faces.
+// `state`: 0 not yet, 1 refining, 2 done.
+bool refine_entry(float t_enter, inout float t, inout float dt, inout int state) {
+#if LIMNER_REFINE_ENTRY
+  if (state == 0) {
+    state = 1;
+    float t_lo = t - u_step;
+    t = t_lo <= t_enter ? t_enter : t_lo + 0.25 * u_step;
+    return true;
+  }
+  if (state == 1) {
+    state = 2;
+    dt = u_step;
+  }
+#endif
+  return false;
+}
+
+// The object's texture colour at p: the tiling lookup only when the cell changes.
+vec3 texture_colour(vec3 p, ObjectGpu ob, inout ivec3 cube_cell, inout int cube) {
+#if LIMNER_CUBE_CACHE
+  vec3 q = tiling_point(p, ob);
+  ivec3 cell = tiling_cell(q);
+  if (cell != cube_cell) {
+    cube_cell = cell;
+    cube = cube_at(cell);
+  }
+  return cube_texel(q, cell, cube, ob);
+#else
+  return cube_colour(p, ob);
+#endif
+}
+
+// Lighting and silhouette of a sample: its colour, and its opacity raised where it is an edge.
+vec3 shade(ObjectGpu ob, vec3 colour, vec4 g, vec3 to_viewer, inout float alpha) {
+  vec3 n = g.rgb * 2.0 - 1.0;
+  float w = gradient_weight(g.a);
+  float lit = ob.shading.x + ob.shading.y * mix(1.0, abs(dot(n, u_light)), w);
+  colour *= lit;
+  float edge = 1.0 - abs(dot(n, to_viewer));
+  float s = ob.silhouette.w * w * edge * edge;
+  alpha = mix(alpha, min(1.0, alpha * 4.0), s);
+  return mix(colour, ob.silhouette.rgb, s);
+}
+
+// Front-to-back compositing; true once the ray is opaque enough to stop.
+bool composite(inout vec4 acc, vec3 colour, float alpha) {
+  alpha = 1.0 - pow(max(1.0 - alpha, 0.0), u_step);  // opacity per voxel -> per step
+  acc.rgb += (1.0 - acc.a) * alpha * clamp(colour, 0.0, 1.0);
+  acc.a += (1.0 - acc.a) * alpha;
+  if (acc.a <= u_termination) return false;
+  // What lies behind is almost always more of the same material: fill the remaining
+  // transparency with this sample's colour rather than dropping it.
+  acc.rgb += (1.0 - acc.a) * clamp(colour, 0.0, 1.0);
+  acc.a = 1.0;
+  return true;
+}
+
+void main() {
+  Ray r = setup_ray();
+  float t_grid = first_sample(r);
   vec4 acc = vec4(0.0);
-  float t = t_near;
+  float t = t_grid;
   float dt = u_step;  // u_step, or (adaptive) a multiple of it up to u_max_step
   ivec3 active_brick = ivec3(-1);  // the brick last found active: no refetch while inside it
   int cached = -1;                 // the object whose parameters `ob` holds (rays rarely change object)
   ObjectGpu ob = objects[0];
   ivec3 cube_cell = ivec3(-1);     // the tiling cell whose cube index `cube` holds
   int cube = 0;
-#if LIMNER_REFINE_ENTRY
-  bool refined = false;   // the first contributing sample has been looked for again
-  bool refining = false;  // marching the step before it at a quarter step
-#endif
+  int entry = 0;                   // refine_entry's state
   for (int steps = 0; steps < 16384; ++steps) {
-    if (t >= t_far) break;
-    vec3 p = ro + rd * t;
-    ivec3 b = clamp(ivec3(p * u_inv_brick), ivec3(0), u_brick_dims - 1);
-    if (u_skipping != 0 && b != active_brick) {
-      int d = int(texelFetch(u_skip, b, 0).r);
-      if (d == 0) {
-        active_brick = b;
-      } else {
-        vec3 lo = vec3(b - ivec3(d - 1)) * u_brick;
-        vec3 hi = vec3(b + ivec3(d)) * u_brick;
-        vec3 exits = (mix(lo, hi, step(0.0, rd)) - ro) * inv_rd;
-        float t_exit = min(min(exits.x, exits.y), exits.z);
-        // Stay on the sample grid of this ray so skipping never changes which samples are taken.
-        t = max(t + u_step, t_near + ceil((t_exit - t_near) / u_step) * u_step);
-        dt = u_step;
-        continue;
-      }
-    }
+    if (t >= r.t_exit) break;
+    vec3 p = r.origin + r.direction * t;
+    if (skip_empty(r, p, t_grid, t, dt, active_brick)) continue;
     vec3 uvw = p * u_inv_dims;
     float value = texture(u_volume, uvw).r * u_value_scale_bias.x + u_value_scale_bias.y;
-#if LIMNER_ADAPTIVE_STEP
-    // A long step that lands on a sample that may contribute goes back to the first fine-grid
-    // sample after the last empty one: every sample that may contribute is taken at u_step.
-    if (value >= u_min_value && dt > u_step) {
-      t -= dt - u_step;
-      dt = u_step;
-      continue;
-    }
-    dt = value < u_min_value ? min(dt * 2.0, u_max_step) : u_step;
-#endif
-#if LIMNER_REFINE_ENTRY
-    if (refining) dt = 0.25 * u_step;
-#endif
+    if (adapt_step(value, t, dt)) continue;
+    if (entry == 1) dt = 0.25 * u_step;
     int o = value >= u_min_value ? object_at(p, value) : 0;
     if (o > 0 && o - 1 != cached) {
       cached = o - 1;
@@ -138,58 +220,13 @@ void main() {
         alpha *= smoothstep(1.0, 1.0 + u_ellipsoid_falloff, e);
       }
       if (alpha > 0.002) {
-#if LIMNER_REFINE_ENTRY
-        // The ray's first sample that shows anything: march the step before it again at a quarter
-        // of the step (from the entry face itself when that lies within it), so the depth where a
-        // surface is first seen no longer follows the per-pixel jitter, which drew a fine
-        // crosshatch on surfaces seen close up, at grazing angles and on cut faces.
-        if (!refined) {
-          refined = true;
-          refining = true;
-          float t_lo = t - u_step;
-          t = t_lo <= t_start ? t_start : t_lo + 0.25 * u_step;
-          continue;
-        }
-        if (refining) {
-          refining = false;
-          dt = u_step;
-        }
-#endif
+        if (refine_entry(r.t_enter, t, dt, entry)) continue;
 #if !LIMNER_TF_2D
         g = texture(u_gradient, uvw);
 #endif
-        vec3 n = g.rgb * 2.0 - 1.0;
-        float w = gradient_weight(g.a);
-        vec3 colour = vec3(value);
-        if ((ob.info.x & 2) != 0) {
-#if LIMNER_CUBE_CACHE
-          vec3 q = tiling_point(p, ob);
-          ivec3 cell = tiling_cell(q);
-          if (cell != cube_cell) {
-            cube_cell = cell;
-            cube = cube_at(cell);
-          }
-          colour = cube_texel(q, cell, cube, ob);
-#else
-          colour = cube_colour(p, ob);
-#endif
-        }
-        float lit = ob.shading.x + ob.shading.y * mix(1.0, abs(dot(n, u_light)), w);
-        colour *= lit;
-        float edge = 1.0 - abs(dot(n, view_w));
-        float s = ob.silhouette.w * w * edge * edge;
-        colour = mix(colour, ob.silhouette.rgb, s);
-        alpha = mix(alpha, min(1.0, alpha * 4.0), s);
-        alpha = 1.0 - pow(max(1.0 - alpha, 0.0), u_step);  // opacity per voxel -> per step
-        acc.rgb += (1.0 - acc.a) * alpha * clamp(colour, 0.0, 1.0);
-        acc.a += (1.0 - acc.a) * alpha;
-        if (acc.a > u_termination) {
-          // What lies behind is almost always more of the same material: fill the remaining
-          // transparency with this sample's colour rather than dropping it.
-          acc.rgb += (1.0 - acc.a) * clamp(colour, 0.0, 1.0);
-          acc.a = 1.0;
-          break;
-        }
+        vec3 colour = (ob.info.x & 2) != 0 ? texture_colour(p, ob, cube_cell, cube) : vec3(value);
+        colour = shade(ob, colour, g, r.to_viewer, alpha);
+        if (composite(acc, colour, alpha)) break;
       }
     }
     t += dt;
