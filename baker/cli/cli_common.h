@@ -13,8 +13,8 @@ namespace limner::cli {
 using ExitCode = int;
 
 // Exit codes of limner-bake: the table both tools share (limner/exit_codes.h, README.md).
-using limner::kExitOk;
 using limner::kExitFailure;
+using limner::kExitOk;
 using limner::kExitUsage;
 
 const char* version_string();

@@ -49,11 +49,11 @@ int run_bake(const BakeArgs& a) {
   for (const auto& o : report->objects) {
     baked += o.source == "baked", reused += o.source == "reused", borrowed += o.source == "cubes_from";
     if (!a.quiet)
-      std::fprintf(stderr,
-                   "bake:   %-16s %-10s %-8s %6.2f s (example %.2f, sample %.2f, transfer %.2f, solid %.2f, cubes %.2f)\n",
-                   o.name.c_str(), o.source.c_str(), o.texture_source.empty() ? "-" : o.texture_source.c_str(),
-                   o.seconds, o.example_seconds, o.select_seconds, o.transfer_seconds, o.solid_seconds,
-                   o.cubes_seconds);
+      std::fprintf(
+          stderr,
+          "bake:   %-16s %-10s %-8s %6.2f s (example %.2f, sample %.2f, transfer %.2f, solid %.2f, cubes %.2f)\n",
+          o.name.c_str(), o.source.c_str(), o.texture_source.empty() ? "-" : o.texture_source.c_str(), o.seconds,
+          o.example_seconds, o.select_seconds, o.transfer_seconds, o.solid_seconds, o.cubes_seconds);
   }
   std::printf("%s: %zu objects (%d baked, %d reused, %d from texture packs), %.1f MiB, %.1f s\n", a.out.c_str(),
               report->objects.size(), baked, reused, borrowed, double(report->pack_bytes) / (1024.0 * 1024.0),

@@ -10,8 +10,8 @@
 
 #include "cli_common.h"
 #include "limner/cubes.h"
-#include "limner/tiling.h"
 #include "limner/temp_file.h"
+#include "limner/tiling.h"
 #include "limner/volume.h"
 #include "small_helpers.h"
 
@@ -35,8 +35,8 @@ Result<std::vector<int64_t>> parse_ints(const std::string& text, size_t n, const
     }
   }
   if (v.size() != n)
-    return make_error(Errc::invalid_argument, option + " needs " + std::to_string(n) + " comma-separated integers, got '" +
-                                                  text + "'");
+    return make_error(Errc::invalid_argument,
+                      option + " needs " + std::to_string(n) + " comma-separated integers, got '" + text + "'");
   return v;
 }
 
@@ -64,7 +64,8 @@ int run_cubes(const CubesArgs& a) {
   const auto t0 = SteadyClock::now();
   auto edges = parse_edge_mode(a.edges);
   if (!edges) return fail(edges.error());
-  if (a.cube < 4) return fail(make_error(Errc::invalid_argument, "--cube must be at least 4, got " + std::to_string(a.cube)));
+  if (a.cube < 4)
+    return fail(make_error(Errc::invalid_argument, "--cube must be at least 4, got " + std::to_string(a.cube)));
   if (a.sharpen < 0) return fail(make_error(Errc::invalid_argument, "--sharpen must not be negative"));
   auto tiling_dims = parse_dims(a.tiling, "--tiling");
   if (!tiling_dims) return fail(tiling_dims.error());
@@ -133,34 +134,40 @@ int run_cubes(const CubesArgs& a) {
                     {"dims", {vol.grid.dims[0], vol.grid.dims[1], vol.grid.dims[2]}},
                     {"channels", vol.channels}};
   if (!box_values.empty()) meta["sample"]["box"] = box_values;
-  meta["settings"] = {{"cube", a.cube},         {"seed", a.seed},         {"edges", a.edges},
-                      {"sharpen", a.sharpen},   {"colours", a.colours},   {"iterations", a.iterations},
-                      {"candidates", a.candidates}, {"threshold", a.threshold}, {"gradient_cost", a.gradient_cost},
-                      {"band", a.band},         {"reach_penalty", a.reach_penalty},
+  meta["settings"] = {{"cube", a.cube},
+                      {"seed", a.seed},
+                      {"edges", a.edges},
+                      {"sharpen", a.sharpen},
+                      {"colours", a.colours},
+                      {"iterations", a.iterations},
+                      {"candidates", a.candidates},
+                      {"threshold", a.threshold},
+                      {"gradient_cost", a.gradient_cost},
+                      {"band", a.band},
+                      {"reach_penalty", a.reach_penalty},
                       {"fusion", !a.no_fusion}};
-  meta["timings_s"] = {{"total_synthesis", rep.seconds_total}, {"face_volumes", rep.seconds_face_volumes},
+  meta["timings_s"] = {{"total_synthesis", rep.seconds_total},     {"face_volumes", rep.seconds_face_volumes},
                        {"edge_volumes", rep.seconds_edge_volumes}, {"cubes", rep.seconds_cubes},
-                       {"sharpen", rep.seconds_sharpen},          {"seam_check", seconds_seams}};
-  meta["errors"] = {{"cut_error", rep.cut_error},       {"edge_error", rep.edge_error},
+                       {"sharpen", rep.seconds_sharpen},           {"seam_check", seconds_seams}};
+  meta["errors"] = {{"cut_error", rep.cut_error},           {"edge_error", rep.edge_error},
                     {"weighted_error", rep.weighted_error}, {"cube_cut_error", rep.cube_cut_error},
-                    {"graph_cuts", rep.graph_cuts},     {"attempts", rep.attempts}};
-  meta["seams"] = {{"face_ratio", seams.face},         {"edge_ratio", seams.edge},
-                   {"inside_mean", seams.inside_mean}, {"face_mean", seams.face_mean},
-                   {"edge_mean", seams.edge_mean},     {"check_cubes", {8, 8, 8}}};
-  meta["probe"] = {{"face_by_offset", probe.face},
-                   {"edge_by_offset", probe.edge},
-                   {"worst_face", probe.worst_face},
-                   {"worst_edge", probe.worst_edge},
-                   {"autocorrelation", {probe.autocorrelation_c, probe.autocorrelation_2c}},
-                   {"sample_autocorrelation", {sample_ac[0], sample_ac[1]}},
-                   {"autocorrelation_excess",
-                    {probe.autocorrelation_c - sample_ac[0], probe.autocorrelation_2c - sample_ac[1]}},
-                   {"interior_correlation", interior},
-                   {"roughness", roughness},
-                   {"base_overlap_max", rep.base_overlap_max},
-                   {"rounds", rep.rounds},
-                   {"cubes_over_threshold", rep.cubes_over_threshold},
-                   {"error_threshold", rep.error_threshold}};
+                    {"graph_cuts", rep.graph_cuts},         {"attempts", rep.attempts}};
+  meta["seams"] = {{"face_ratio", seams.face},     {"edge_ratio", seams.edge},     {"inside_mean", seams.inside_mean},
+                   {"face_mean", seams.face_mean}, {"edge_mean", seams.edge_mean}, {"check_cubes", {8, 8, 8}}};
+  meta["probe"] = {
+      {"face_by_offset", probe.face},
+      {"edge_by_offset", probe.edge},
+      {"worst_face", probe.worst_face},
+      {"worst_edge", probe.worst_edge},
+      {"autocorrelation", {probe.autocorrelation_c, probe.autocorrelation_2c}},
+      {"sample_autocorrelation", {sample_ac[0], sample_ac[1]}},
+      {"autocorrelation_excess", {probe.autocorrelation_c - sample_ac[0], probe.autocorrelation_2c - sample_ac[1]}},
+      {"interior_correlation", interior},
+      {"roughness", roughness},
+      {"base_overlap_max", rep.base_overlap_max},
+      {"rounds", rep.rounds},
+      {"cubes_over_threshold", rep.cubes_over_threshold},
+      {"error_threshold", rep.error_threshold}};
   nlohmann::json origins = nlohmann::json::array();
   for (const auto& org : rep.face_volume_origins) origins.push_back({org[0], org[1], org[2]});
   meta["face_volume_origins"] = origins;
@@ -184,10 +191,11 @@ int run_cubes(const CubesArgs& a) {
   const double total = seconds_since(t0);
   std::printf("cubes: %d cubes of %d^3 (%s edges) in %.3f s -> %s (%.2f s)\n", set->cube_count(), a.cube,
               a.edges.c_str(), rep.seconds_total, a.out.c_str(), total);
-  std::printf("  seams at every offset: worst face %.2f, worst edge %.2f; autocorrelation excess at C %+.2f, 2C %+.2f; "
-              "interior correlation %.3f; roughness %.2f\n",
-              probe.worst_face, probe.worst_edge, probe.autocorrelation_c - sample_ac[0],
-              probe.autocorrelation_2c - sample_ac[1], interior, roughness);
+  std::printf(
+      "  seams at every offset: worst face %.2f, worst edge %.2f; autocorrelation excess at C %+.2f, 2C %+.2f; "
+      "interior correlation %.3f; roughness %.2f\n",
+      probe.worst_face, probe.worst_edge, probe.autocorrelation_c - sample_ac[0],
+      probe.autocorrelation_2c - sample_ac[1], interior, roughness);
   return kExitOk;
 }
 
@@ -204,7 +212,7 @@ int run_compose(const ComposeArgs& a) {
   if (!size) return fail(size.error());
   auto cubes = read_cube_pack(a.pack);
   if (!cubes) return fail(cubes.error());
-  const float scale = a.scale > 0 ? a.scale
+  const float scale = a.scale > 0                      ? a.scale
                       : cubes->object.render_scale > 0 ? cubes->object.render_scale
                                                        : float(cubes->set.cube_size);
   if (a.scale < 0) return fail(make_error(Errc::invalid_argument, "--scale must be positive"));
@@ -237,7 +245,8 @@ int run_tile(const TileArgs& a) {
   if (!v) return fail(v.error());
   for (int64_t d : *v)
     if (d <= 0 || d > 4096)
-      return fail(make_error(Errc::invalid_argument, "--dims must lie in [1, 4096] on every axis, got '" + a.dims + "'"));
+      return fail(
+          make_error(Errc::invalid_argument, "--dims must lie in [1, 4096] on every axis, got '" + a.dims + "'"));
   auto tiling = make_tiling({uint32_t((*v)[0]), uint32_t((*v)[1]), uint32_t((*v)[2])}, uint32_t(a.colours), a.seed);
   if (!tiling) return fail(tiling.error());
   LabelVolume labels;

@@ -75,7 +75,8 @@ int run_transfer(const TransferArgs& args) {
   } else if (!args.labels.empty()) {
     auto labels = read_labels(args.labels);
     if (!labels) return fail(labels.error());
-    if (Status s = check_same_grid(region.grid, args.source, labels->grid, args.labels); !s.ok()) return fail(s.error());
+    if (Status s = check_same_grid(region.grid, args.source, labels->grid, args.labels); !s.ok())
+      return fail(s.error());
     Box box{{INT64_MAX, INT64_MAX, INT64_MAX}, {0, 0, 0}};
     std::array<int64_t, 3> hi{-1, -1, -1};
     const auto& g = labels->grid;
@@ -87,8 +88,8 @@ int run_transfer(const TransferArgs& args) {
             for (int a = 0; a < 3; ++a) box.origin[a] = std::min(box.origin[a], p[a]), hi[a] = std::max(hi[a], p[a]);
           }
     if (hi[0] < 0)
-      return fail(make_error(Errc::not_found, base_name(args.labels) + ": label " + std::to_string(args.label) +
-                                                  " does not occur"));
+      return fail(make_error(Errc::not_found,
+                             base_name(args.labels) + ": label " + std::to_string(args.label) + " does not occur"));
     for (int a = 0; a < 3; ++a) box.size[a] = hi[a] - box.origin[a] + 1;
     region = crop(region, box);
     mask.resize(static_cast<size_t>(box.voxel_count()));
@@ -105,7 +106,8 @@ int run_transfer(const TransferArgs& args) {
   if (!args.example_mask.empty()) {
     auto m = read_mask_image(args.example_mask, example->width, example->height);
     if (!m) return fail(m.error());
-    if (example->mask.empty()) example->mask = std::move(*m);
+    if (example->mask.empty())
+      example->mask = std::move(*m);
     else
       for (size_t i = 0; i < example->mask.size(); ++i) example->mask[i] = example->mask[i] && (*m)[i];
   }
@@ -121,8 +123,10 @@ int run_transfer(const TransferArgs& args) {
   if (!result) {
     Error e = std::move(result).error();
     // Name the file the problem is in.
-    if (e.message.rfind("source", 0) == 0) e.message = base_name(args.source) + ": " + e.message;
-    else if (e.message.rfind("example", 0) == 0) e.message = base_name(args.example) + ": " + e.message;
+    if (e.message.rfind("source", 0) == 0)
+      e.message = base_name(args.source) + ": " + e.message;
+    else if (e.message.rfind("example", 0) == 0)
+      e.message = base_name(args.example) + ": " + e.message;
     return fail(e);
   }
   // Report and plot are staged first and committed after the volume: a failure leaves none of them.
@@ -143,12 +147,12 @@ int run_transfer(const TransferArgs& args) {
       std::filesystem::remove(args.out, ec);  // the volume is not whole without what was asked with it
       return fail(s.error());
     }
-  std::printf("transfer: %s, %zu example / %zu source clusters (fit errors %.3f / %.3f), mapping error %.4f; "
-              "%lld voxels, fit %.2f s, transfer %.3f s -> %s\n",
-              args.method.c_str(), report.example.clusters.size(), report.source.clusters.size(),
-              report.example.fit_error, report.source.fit_error, report.mapping.error,
-              static_cast<long long>(report.region_voxels), report.fit_seconds, report.transfer_seconds,
-              args.out.c_str());
+  std::printf(
+      "transfer: %s, %zu example / %zu source clusters (fit errors %.3f / %.3f), mapping error %.4f; "
+      "%lld voxels, fit %.2f s, transfer %.3f s -> %s\n",
+      args.method.c_str(), report.example.clusters.size(), report.source.clusters.size(), report.example.fit_error,
+      report.source.fit_error, report.mapping.error, static_cast<long long>(report.region_voxels), report.fit_seconds,
+      report.transfer_seconds, args.out.c_str());
   return kExitOk;
 }
 
@@ -156,8 +160,10 @@ int run_transfer(const TransferArgs& args) {
 
 void register_transfer(CLI::App& app, ExitCode& exit_code) {
   auto args = std::make_shared<TransferArgs>();
-  auto* cmd = app.add_subcommand("transfer", "Recolour a volume region from a 2D example illustration (l-alpha-beta clusters)");
-  cmd->add_option("--source", args->source, "Source volume (.nii, .nii.gz, .nrrd, .nhdr, .raw + .json, .vdb)")->required();
+  auto* cmd =
+      app.add_subcommand("transfer", "Recolour a volume region from a 2D example illustration (l-alpha-beta clusters)");
+  cmd->add_option("--source", args->source, "Source volume (.nii, .nii.gz, .nrrd, .nhdr, .raw + .json, .vdb)")
+      ->required();
   cmd->add_option("--labels", args->labels, "Label volume on the source grid");
   cmd->add_option("--label", args->label, "Label value selecting the source region")->each([args](const std::string&) {
     args->label_given = true;

@@ -22,7 +22,8 @@ int run_upgrade(const UpgradeArgs& a) {
   std::string written;
   for (const auto& k : report->written) written += (written.empty() ? "" : ", ") + k;
   std::printf("%s: format 1.2 (%s written, every other section copied), %.1f -> %.1f MiB\n", a.out.c_str(),
-              written.c_str(), double(report->old_bytes) / (1024.0 * 1024.0), double(report->new_bytes) / (1024.0 * 1024.0));
+              written.c_str(), double(report->old_bytes) / (1024.0 * 1024.0),
+              double(report->new_bytes) / (1024.0 * 1024.0));
   return kExitOk;
 }
 

@@ -8,8 +8,7 @@
 namespace limner {
 
 Progress::Progress(std::string label, int64_t total, bool enabled)
-    : label_(std::move(label)), total_(std::max<int64_t>(total, 1)),
-      active_(enabled && isatty(STDERR_FILENO) == 1) {}
+    : label_(std::move(label)), total_(std::max<int64_t>(total, 1)), active_(enabled && isatty(STDERR_FILENO) == 1) {}
 
 Progress::~Progress() {
   if (active_ && !finished_ && last_permille_.load() >= 0) std::fputc('\n', stderr);

@@ -31,9 +31,9 @@ struct Source {
 
 struct Example {
   std::string name;
-  Image full;     // as read, with its region mask: the target distribution
-  Image shrunk;   // shrink_example, as the bake does
-  Image boxed;    // the old bake shrinking (box filter), for the old-method column
+  Image full;    // as read, with its region mask: the target distribution
+  Image shrunk;  // shrink_example, as the bake does
+  Image boxed;   // the old bake shrinking (box filter), for the old-method column
 };
 
 std::vector<float> region_rgb(const Volume& rgb, const std::vector<uint8_t>& region) {
@@ -167,7 +167,11 @@ double mask_share(const Image& image) {
 
 bool load_examples(const std::string& data, std::vector<Example>& examples) {
   const std::string itk = "/usr/share/doc/insighttoolkit5-examples/examples/Data/";
-  struct Spec { std::string name, path; bool alpha; int tissue; };  // tissue: 0 none, 1 slide, 2 blue gel
+  struct Spec {
+    std::string name, path;
+    bool alpha;
+    int tissue;
+  };  // tissue: 0 none, 1 slide, 2 blue gel
   const Spec specs[] = {
       {"H&E slide (tissue)", data + "/colour/cptac_brca_he_wsi_1680x1547.png", false, 1},
       {"Visible Woman head (tissue)", itk + "VisibleWomanHeadSlice.png", false, 2},
@@ -177,8 +181,9 @@ bool load_examples(const std::string& data, std::vector<Example>& examples) {
       {"embark 3", data + "/textures/embark_unsplash_3.jpg", false, 0},
       {"embark bricks (alpha)", data + "/textures/embark_unsplash_bricks.png", true, 0},
   };
-  std::printf("\n| example | size | region | shrunk to | sigma l / alpha / beta | subsampled / full | box filter / full |\n"
-              "|---|---|---:|---|---|---|---|\n");
+  std::printf(
+      "\n| example | size | region | shrunk to | sigma l / alpha / beta | subsampled / full | box filter / full |\n"
+      "|---|---|---:|---|---|---|---|\n");
   for (const Spec& s : specs) {
     auto image = read_image(s.path, s.alpha);
     if (!image) {
@@ -191,10 +196,12 @@ bool load_examples(const std::string& data, std::vector<Example>& examples) {
     if (s.tissue) mask_tissue(e.full, s.tissue == 2);
     e.shrunk = shrink_example(e.full, kExamplePixels);
     e.boxed = box_shrink(e.full, kExamplePixels);
-    const auto full = lab_sigma(example_rgb(e.full)), sub = lab_sigma(example_rgb(e.shrunk)), box = lab_sigma(example_rgb(e.boxed));
-    std::printf("| %s | %dx%d | %.1f%% | %dx%d | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f |\n", s.name.c_str(),
-                e.full.width, e.full.height, 100.0 * mask_share(e.full), e.shrunk.width, e.shrunk.height, full[0], full[1],
-                full[2], sub[0] / full[0], sub[1] / full[1], sub[2] / full[2], box[0] / full[0], box[1] / full[1], box[2] / full[2]);
+    const auto full = lab_sigma(example_rgb(e.full)), sub = lab_sigma(example_rgb(e.shrunk)),
+               box = lab_sigma(example_rgb(e.boxed));
+    std::printf("| %s | %dx%d | %.1f%% | %dx%d | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f | %.3f / %.3f / %.3f |\n",
+                s.name.c_str(), e.full.width, e.full.height, 100.0 * mask_share(e.full), e.shrunk.width,
+                e.shrunk.height, full[0], full[1], full[2], sub[0] / full[0], sub[1] / full[1], sub[2] / full[2],
+                box[0] / full[0], box[1] / full[1], box[2] / full[2]);
     examples.push_back(std::move(e));
   }
   return true;
@@ -236,7 +243,8 @@ Row measure(const Source& s, const Example& e) {
   }
   TransferOptions rein = options;
   rein.method = TransferOptions::Method::reinhard;
-  if (auto out = transfer_colors(s.volume, s.region, e.shrunk, rein)) row.reinhard = sliced_wasserstein_lab(target, region_rgb(*out, s.region));
+  if (auto out = transfer_colors(s.volume, s.region, e.shrunk, rein))
+    row.reinhard = sliced_wasserstein_lab(target, region_rgb(*out, s.region));
   return row;
 }
 
@@ -254,8 +262,8 @@ int main(int argc, char** argv) {
   const std::string seg = data + "/segmented/";
   if (!load_brain(data, sources[0]) ||
       !load_source(seg + "totalseg_abdomen_ct_122x101x30_i16.nii.gz", "", "TotalSeg abdomen CT, whole", sources[1]) ||
-      !load_source(seg + "totalseg_abdomen_mr_117x91x20_i16.nii.gz", seg + "totalseg_abdomen_mr_seg_117x91x20_u8.nii.gz",
-                   "TotalSeg abdomen MR, organs", sources[2]) ||
+      !load_source(seg + "totalseg_abdomen_mr_117x91x20_i16.nii.gz",
+                   seg + "totalseg_abdomen_mr_seg_117x91x20_u8.nii.gz", "TotalSeg abdomen MR, organs", sources[2]) ||
       !load_source(data + "/volumes/ct_head_pitch_175x248x58_u8.nii.gz", "", "head CT (pitch), head", sources[3])) {
     std::fprintf(stderr, "color_transfer: cannot read the source volumes under %s\n", data.c_str());
     return 1;
@@ -270,11 +278,14 @@ int main(int argc, char** argv) {
   std::vector<Example> examples;
   if (!load_examples(data, examples)) return 1;
 
-  std::printf("\nSW = raw sliced Wasserstein-1 in l-alpha-beta (64 directions) between the full example region and\n"
-              "the result's region; ratio = clusters / Reinhard (targets: <= 0.6 every pair, <= 0.5 half of them).\n"
-              "old = box-filter shrinking and the plain Eq. 3 blend. sigma = output sigma over the example's, l / alpha / beta.\n");
-  std::printf("\n| source | example | Ne | Ns | SW identity | SW Reinhard | SW clusters | ratio | old SW | old ratio "
-              "| sigma | old sigma | fit Mvox/s | transfer Mvox/s |\n");
+  std::printf(
+      "\nSW = raw sliced Wasserstein-1 in l-alpha-beta (64 directions) between the full example region and\n"
+      "the result's region; ratio = clusters / Reinhard (targets: <= 0.6 every pair, <= 0.5 half of them).\n"
+      "old = box-filter shrinking and the plain Eq. 3 blend. sigma = output sigma over the example's, l / alpha / "
+      "beta.\n");
+  std::printf(
+      "\n| source | example | Ne | Ns | SW identity | SW Reinhard | SW clusters | ratio | old SW | old ratio "
+      "| sigma | old sigma | fit Mvox/s | transfer Mvox/s |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   int pairs = 0, within_06 = 0, within_05 = 0, old_06 = 0, old_05 = 0;
   double worst = 0;
@@ -283,12 +294,19 @@ int main(int argc, char** argv) {
     for (const Example& e : examples) {
       const Row r = measure(s, e);
       const double ratio = r.clusters / r.reinhard, old_ratio = r.old_clusters / r.reinhard;
-      ++pairs, within_06 += ratio <= 0.6, within_05 += ratio <= 0.5, old_06 += old_ratio <= 0.6, old_05 += old_ratio <= 0.5;
+      ++pairs, within_06 += ratio <= 0.6, within_05 += ratio <= 0.5, old_06 += old_ratio <= 0.6,
+          old_05 += old_ratio <= 0.5;
       worst = std::max(worst, ratio);
-      std::printf("| %s | %s | %zu | %zu | %.4f | %.4f | %.4f | **%.2f**%s | %.4f | %.2f | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f "
-                  "| %.1f | %.0f |\n", s.name.c_str(), e.name.c_str(), r.ne, r.ns, r.identity, r.reinhard, r.clusters, ratio,
-                  ratio > 0.6 ? " (miss)" : ratio > 0.5 ? " (> 0.5)" : "", r.old_clusters, old_ratio, r.sigma[0], r.sigma[1],
-                  r.sigma[2], r.old_sigma[0], r.old_sigma[1], r.old_sigma[2], r.fit_rate / 1e6, r.transfer_rate / 1e6);
+      std::printf(
+          "| %s | %s | %zu | %zu | %.4f | %.4f | %.4f | **%.2f**%s | %.4f | %.2f | %.2f / %.2f / %.2f | %.2f / %.2f / "
+          "%.2f "
+          "| %.1f | %.0f |\n",
+          s.name.c_str(), e.name.c_str(), r.ne, r.ns, r.identity, r.reinhard, r.clusters, ratio,
+          ratio > 0.6   ? " (miss)"
+          : ratio > 0.5 ? " (> 0.5)"
+                        : "",
+          r.old_clusters, old_ratio, r.sigma[0], r.sigma[1], r.sigma[2], r.old_sigma[0], r.old_sigma[1], r.old_sigma[2],
+          r.fit_rate / 1e6, r.transfer_rate / 1e6);
       if (ratio > 0.5) misses.push_back(s.name + " / " + e.name);
       std::fflush(stdout);
     }
@@ -305,16 +323,19 @@ int main(int argc, char** argv) {
     TransferReport report;
     if (auto rgb = transfer_colors(s.volume, s.region, examples[0].shrunk, direct, &report)) {
       std::printf("\ndirect scalar path (%s, %lld voxels): %.1f Mvoxel/s\n", s.name.c_str(),
-                  static_cast<long long>(s.volume.grid.voxel_count()), s.volume.grid.voxel_count() / report.transfer_seconds / 1e6);
+                  static_cast<long long>(s.volume.grid.voxel_count()),
+                  s.volume.grid.voxel_count() / report.transfer_seconds / 1e6);
       const Source colour{"recoloured RGB", std::move(*rgb), s.region};
       TransferOptions plain;
       plain.match_marginals = false;
       TransferReport colour_report, plain_report;
       if (transfer_colors(colour.volume, colour.region, examples[5].shrunk, TransferOptions{}, &colour_report) &&
           transfer_colors(colour.volume, colour.region, examples[5].shrunk, plain, &plain_report))
-        std::printf("colour-source path (an RGB result recoloured, timing only): %.1f Mvoxel/s; plain Eq. 3 (no marginals): %.1f\n",
-                    colour.volume.grid.voxel_count() / colour_report.transfer_seconds / 1e6,
-                    colour.volume.grid.voxel_count() / plain_report.transfer_seconds / 1e6);
+        std::printf(
+            "colour-source path (an RGB result recoloured, timing only): %.1f Mvoxel/s; plain Eq. 3 (no marginals): "
+            "%.1f\n",
+            colour.volume.grid.voxel_count() / colour_report.transfer_seconds / 1e6,
+            colour.volume.grid.voxel_count() / plain_report.transfer_seconds / 1e6);
     }
   }
   return 0;

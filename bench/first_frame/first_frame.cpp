@@ -61,8 +61,12 @@ limner::Result<std::vector<std::byte>> derive_at_load(const std::string& path) {
   }
   auto volume = reader->read(*svol);
   if (!volume) return volume.error();
-  const StoredVolume v{dims, {svol->spacing[0], svol->spacing[1], svol->spacing[2]}, svol->element_type,
-                       svol->value_range[0], svol->value_range[1], volume->bytes()};
+  const StoredVolume v{dims,
+                       {svol->spacing[0], svol->spacing[1], svol->spacing[2]},
+                       svol->element_type,
+                       svol->value_range[0],
+                       svol->value_range[1],
+                       volume->bytes()};
   if (auto st = add_gpu_sections(writer, v, labels, pack::kCodecNone); !st) return st.error();
   return writer.finish_memory();
 }
@@ -84,7 +88,8 @@ int child(const std::string& mode, const std::string& path, bool before) {
     }
     memory = std::move(*bytes);
   }
-  const limner_status st = before ? limner_pack_open_memory(memory.data(), memory.size(), &pack) : limner_pack_open(path.c_str(), &pack);
+  const limner_status st =
+      before ? limner_pack_open_memory(memory.data(), memory.size(), &pack) : limner_pack_open(path.c_str(), &pack);
   limner_renderer* r = nullptr;
   if (st != LIMNER_OK || limner_renderer_create(pack, nullptr, &r) != LIMNER_OK) {
     std::fprintf(stderr, "first_frame: %s: %s\n", path.c_str(), limner_last_error());
@@ -108,7 +113,8 @@ double run_child(const char* self, const std::string& mode, const std::string& p
   const char* env = caches == Caches::cold          ? "MESA_SHADER_CACHE_DISABLE=true LIMNER_PROGRAM_CACHE=off "
                     : caches == Caches::limner_only ? "MESA_SHADER_CACHE_DISABLE=true "
                                                     : "";
-  const std::string cmd = std::string(env) + "'" + self + "' --child " + mode + " '" + path + "' " + (before ? "before" : "after");
+  const std::string cmd =
+      std::string(env) + "'" + self + "' --child " + mode + " '" + path + "' " + (before ? "before" : "after");
   FILE* p = popen(cmd.c_str(), "r");
   double seconds = -1, context = 0;
   if (p) {
@@ -118,7 +124,8 @@ double run_child(const char* self, const std::string& mode, const std::string& p
   return seconds;
 }
 
-double median_of(const char* self, const std::string& mode, const std::string& path, bool before, Caches caches, int runs) {
+double median_of(const char* self, const std::string& mode, const std::string& path, bool before, Caches caches,
+                 int runs) {
   if (caches != Caches::cold) run_child(self, mode, path, before, caches);  // prime the caches
   std::vector<double> v;
   for (int r = 0; r < runs; ++r) v.push_back(run_child(self, mode, path, before, caches));
@@ -135,16 +142,24 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
     if (a == "--child" && i + 3 < argc) return child(argv[i + 1], argv[i + 2], std::string(argv[i + 3]) == "before");
-    if (a == "--brain") brain = next();
-    else if (a == "--engine") engine = next();
-    else if (a == "--runs") runs = std::max(1, std::atoi(next().c_str()));
+    if (a == "--brain")
+      brain = next();
+    else if (a == "--engine")
+      engine = next();
+    else if (a == "--runs")
+      runs = std::max(1, std::atoi(next().c_str()));
     else {
       std::fprintf(stderr, "usage: first_frame [--brain PACK] [--engine PACK] [--runs N]\n");
       return 2;
     }
   }
-  std::printf("open to first frame, 512x512, fresh process each, median of %d (seconds; targets: slice <= 0.15, volume <= 0.3)\n\n", runs);
-  std::printf("| pack | mode | before (1.1 path), cold | before, warm | after (1.2), cold | after, Limner's program cache only | after, warm | warm ratio after/before |\n");
+  std::printf(
+      "open to first frame, 512x512, fresh process each, median of %d (seconds; targets: slice <= 0.15, volume <= "
+      "0.3)\n\n",
+      runs);
+  std::printf(
+      "| pack | mode | before (1.1 path), cold | before, warm | after (1.2), cold | after, Limner's program cache only "
+      "| after, warm | warm ratio after/before |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& [name, path] : {std::pair<std::string, std::string>{"brain", brain}, {"engine", engine}}) {
     if (path.empty() || access(path.c_str(), R_OK) != 0) {
@@ -164,7 +179,8 @@ int main(int argc, char** argv) {
   }
   if (FILE* f = std::fopen("/proc/loadavg", "r")) {
     double load = 0;
-    if (std::fscanf(f, "%lf", &load) == 1) std::printf("\nload average %.2f (other processes share these cores)\n", load);
+    if (std::fscanf(f, "%lf", &load) == 1)
+      std::printf("\nload average %.2f (other processes share these cores)\n", load);
     std::fclose(f);
   }
   return 0;

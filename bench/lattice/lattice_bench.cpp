@@ -46,7 +46,8 @@ bool render(limner_pack* pack, limner_headless* headless, uint32_t flags, uint32
     limner_renderer_options options{};
     options.flags = flags | (pass ? uint32_t(LIMNER_RENDERER_OBJECT_IDS) : 0u);
     limner_renderer* r = nullptr;
-    if (!ok(limner_headless_resize(headless, s.w, s.h), "resize") || !ok(limner_renderer_create(pack, &options, &r), "renderer"))
+    if (!ok(limner_headless_resize(headless, s.w, s.h), "resize") ||
+        !ok(limner_renderer_create(pack, &options, &r), "renderer"))
       return false;
     bool good = ok(limner_set_mode(r, LIMNER_MODE_SLICE), "mode") &&
                 ok(limner_set_plane_axis(r, 2, (float(k) + 0.5f) / float(vi.dims[2])), "plane") &&
@@ -62,7 +63,8 @@ bool render(limner_pack* pack, limner_headless* headless, uint32_t flags, uint32
 
 // Energy per phase of period P along x (axis 0) or y (axis 1), accumulated over slices.
 // Only pairs inside object `only` (index + 1) when it is not 0.
-void accumulate(const Slice& s, int axis, int period, std::vector<double>& sum, std::vector<double>& count, int only = 0) {
+void accumulate(const Slice& s, int axis, int period, std::vector<double>& sum, std::vector<double>& count,
+                int only = 0) {
   sum.resize(size_t(period), 0.0);
   count.resize(size_t(period), 0.0);
   for (int y = 0; y + (axis == 1) < s.h; ++y)
@@ -71,7 +73,9 @@ void accumulate(const Slice& s, int axis, int period, std::vector<double>& sum, 
       const size_t b = axis == 0 ? a + 4 : a + size_t(s.w) * 4;
       if (s.ids[a] == 0 || s.ids[a] != s.ids[b] || (only && s.ids[a] != only)) continue;
       double e = 0;
-      for (int c = 0; c < 3; ++c) e += (double(s.rgba[a + size_t(c)]) - s.rgba[b + size_t(c)]) * (double(s.rgba[a + size_t(c)]) - s.rgba[b + size_t(c)]);
+      for (int c = 0; c < 3; ++c)
+        e += (double(s.rgba[a + size_t(c)]) - s.rgba[b + size_t(c)]) *
+             (double(s.rgba[a + size_t(c)]) - s.rgba[b + size_t(c)]);
       const int phase = ((axis == 0 ? x : y) + 1) % period;
       sum[size_t(phase)] += e;
       count[size_t(phase)] += 1;
@@ -126,9 +130,11 @@ bool bench_pack(const std::string& path, limner_headless* headless) {
   }
   std::printf("%s (%u x %u x %u): axial slices z = 35%%, 50%%, 65%% at %d px per voxel, cube period %d px\n",
               path.c_str(), vi.dims[0], vi.dims[1], vi.dims[2], kPixelsPerVoxel, cube_period);
-  std::printf("| lookup | axis | cube period %d px | same, over the other voxel boundaries | voxel period %d px | unrelated %d px | %d px | %d px |\n"
-              "|---|---|---:|---:|---:|---:|---:|---:|\n",
-              periods[0], periods[1], periods[2], periods[3], periods[4]);
+  std::printf(
+      "| lookup | axis | cube period %d px | same, over the other voxel boundaries | voxel period %d px | unrelated %d "
+      "px | %d px | %d px |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|\n",
+      periods[0], periods[1], periods[2], periods[3], periods[4]);
   const uint32_t flags[2] = {0u, uint32_t(LIMNER_RENDERER_CLAMP_CUBES)};
   const char* names[2] = {"pack (gutter)", "1.0 (clamp inside cubes)"};
   bool good = true;
@@ -182,8 +188,9 @@ int main(int argc, char** argv) {
   limner_headless* headless = nullptr;
   if (!ok(limner_headless_create(64, 64, &headless), "headless context")) return 1;
   std::printf("lattice_bench on %s; target: cube period score <= 1.10\n", limner_headless_description(headless));
-  std::printf("(a period that is a multiple of the voxel also sees the voxel grid, whatever the cubes do: the second\n"
-              " column compares the cube boundaries with the other voxel boundaries only)\n");
+  std::printf(
+      "(a period that is a multiple of the voxel also sees the voxel grid, whatever the cubes do: the second\n"
+      " column compares the cube boundaries with the other voxel boundaries only)\n");
   int failed = 0;
   for (const auto& p : packs) failed += !bench_pack(p, headless);
   limner_headless_destroy(headless);

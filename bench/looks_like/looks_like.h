@@ -29,16 +29,16 @@ struct Region {
 };
 
 struct Figure {
-  bool measured = false;     // false: at no scale did all three octaves have enough patches
-  double looks_like = 0;     // mean of per_octave at the best scale
-  double scale = 0;          // example scale against the render: 0.25, 0.5, 1 or 2
+  bool measured = false;               // false: at no scale did all three octaves have enough patches
+  double looks_like = 0;               // mean of per_octave at the best scale
+  double scale = 0;                    // example scale against the render: 0.25, 0.5, 1 or 2
   std::array<double, 3> per_octave{};  // full, 1/2, 1/4: distance over the flat fill's
   std::array<double, 3> d{};           // the distances themselves (CIELab / 100)
 };
 
 struct PaletteFit {
-  double fit = 0;   // share of sampled object pixels within delta_e of an example colour
-  int pixels = 0;   // pixels sampled
+  double fit = 0;  // share of sampled object pixels within delta_e of an example colour
+  int pixels = 0;  // pixels sampled
 };
 
 inline constexpr int kPatch = 5;          // patch edge in pixels

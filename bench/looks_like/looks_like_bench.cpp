@@ -30,7 +30,8 @@ namespace fs = std::filesystem;
 using namespace looks_like;
 
 constexpr const char* kUsage =
-    "usage: looks_like_bench RECIPE.json PACK.limner [--object NAME]... [--json] [--png-dir DIR] [--region ids|diff] [--seed N]\n"
+    "usage: looks_like_bench RECIPE.json PACK.limner [--object NAME]... [--json] [--png-dir DIR] [--region ids|diff] "
+    "[--seed N]\n"
     "  --object NAME   only this object (repeatable); default: every object of the pack with an example\n"
     "  --json          print JSON instead of a table\n"
     "  --png-dir DIR   write OBJECT_PLANE.png (shown), OBJECT_PLANE_off.png (hidden), OBJECT_PLANE_region.png\n"
@@ -177,7 +178,8 @@ int main(int argc, char** argv) {
   if (!recipe) return fail(limner::exit_code(recipe.error().code), named(recipe_path, recipe.error().message));
   Renders renders;
   // limner_status values equal limner::Errc's
-  if (std::string e = renders.open(pack_path); !e.empty()) return fail(limner::exit_code(limner::Errc(renders.status())), e);
+  if (std::string e = renders.open(pack_path); !e.empty())
+    return fail(limner::exit_code(limner::Errc(renders.status())), e);
 
   // The objects: of the pack, with an example in the recipe (or those named, which must be).
   std::vector<std::pair<const limner::ObjectSpec*, uint32_t>> objects;
@@ -201,7 +203,8 @@ int main(int argc, char** argv) {
       limner_pack_object_info(renders.pack(), i, &info);
       if (const limner::ObjectSpec* spec = spec_of(info.name); spec && spec->example) objects.emplace_back(spec, i);
     }
-    if (objects.empty()) return fail(limner::kExitFailure, pack_path + ": no object has an example image in " + recipe_path);
+    if (objects.empty())
+      return fail(limner::kExitFailure, pack_path + ": no object has an example image in " + recipe_path);
   }
   if (!png_dir.empty()) {
     std::error_code ec;
@@ -210,8 +213,9 @@ int main(int argc, char** argv) {
   }
 
   std::vector<Row> rows;
-  std::string script = "#!/bin/sh\n# ../shared/tools/looks_like on exactly the renders looks_like_bench measured\n"
-                       "T=${LOOKS_LIKE:-../shared/tools/looks_like}\n";
+  std::string script =
+      "#!/bin/sh\n# ../shared/tools/looks_like on exactly the renders looks_like_bench measured\n"
+      "T=${LOOKS_LIKE:-../shared/tools/looks_like}\n";
   for (const auto& [spec, index] : objects) {
     const auto start = std::chrono::steady_clock::now();
     Row row;
@@ -224,14 +228,15 @@ int main(int argc, char** argv) {
     if (const auto& c = row.example.crop) {
       x0 = (*c)[0], y0 = (*c)[1], w = (*c)[2], h = (*c)[3];
       if (x0 < 0 || y0 < 0 || w <= 0 || h <= 0 || x0 + w > image->width || y0 + h > image->height)
-        return fail(limner::kExitFailure, recipe_path + ": object " + row.name + ": crop lies outside " + row.example.image);
+        return fail(limner::kExitFailure,
+                    recipe_path + ": object " + row.name + ": crop lies outside " + row.example.image);
     }
     Image8 example{w, h, std::vector<uint8_t>(size_t(w) * size_t(h) * 3)};
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
         for (int c = 0; c < 3; ++c)
-          example.rgb[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] = uint8_t(
-              std::lround(image->rgb[(size_t(y + y0) * size_t(image->width) + size_t(x + x0)) * 3 + size_t(c)] * 255.0));
+          example.rgb[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] = uint8_t(std::lround(
+              image->rgb[(size_t(y + y0) * size_t(image->width) + size_t(x + x0)) * 3 + size_t(c)] * 255.0));
     row.example_w = w, row.example_h = h;
 
     ObjectRenders planes;
@@ -249,7 +254,8 @@ int main(int argc, char** argv) {
     if (!png_dir.empty()) {
       std::string example_arg = row.example.image;  // IMAGE[@x,y,w,h] as the Python takes it
       if (row.example.crop)
-        example_arg += "@" + std::to_string(x0) + "," + std::to_string(y0) + "," + std::to_string(w) + "," + std::to_string(h);
+        example_arg +=
+            "@" + std::to_string(x0) + "," + std::to_string(y0) + "," + std::to_string(w) + "," + std::to_string(h);
       std::string line = "echo " + shell_quoted(row.name) + "; \"$T\" " + shell_quoted(example_arg);
       for (size_t i = 0; i < planes.planes.size(); ++i) {
         const PlaneRender& p = planes.planes[i];
@@ -284,31 +290,41 @@ int main(int argc, char** argv) {
 
   const std::string region = diff ? "diff" : "ids";
   if (json) {
-    nlohmann::ordered_json out{{"recipe", recipe_path}, {"pack", pack_path}, {"device", renders.device()},
-                       {"pixels_per_voxel", kPixelsPerVoxel}, {"seed", seed}, {"objects", nlohmann::ordered_json::array()}};
+    nlohmann::ordered_json out{{"recipe", recipe_path},
+                               {"pack", pack_path},
+                               {"device", renders.device()},
+                               {"pixels_per_voxel", kPixelsPerVoxel},
+                               {"seed", seed},
+                               {"objects", nlohmann::ordered_json::array()}};
     for (const Row& r : rows) out["objects"].push_back(row_json(r, region));
     std::printf("%s\n", out.dump(1).c_str());
     return 0;
   }
-  std::printf("looks_like_bench: %s on %s (%s); 4 planes through each object's centre at %d px per voxel, "
-              "object pixels from the %s\n",
-              recipe_path.c_str(), pack_path.c_str(), renders.device(), kPixelsPerVoxel,
-              diff ? "shown/hidden difference" : "object-id render");
-  std::printf("| object | looks like | best example scale | octave 1 | octave 1/2 | octave 1/4 | palette fit | example px | object px | planes |\n"
-              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "looks_like_bench: %s on %s (%s); 4 planes through each object's centre at %d px per voxel, "
+      "object pixels from the %s\n",
+      recipe_path.c_str(), pack_path.c_str(), renders.device(), kPixelsPerVoxel,
+      diff ? "shown/hidden difference" : "object-id render");
+  std::printf(
+      "| object | looks like | best example scale | octave 1 | octave 1/2 | octave 1/4 | palette fit | example px | "
+      "object px | planes |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   bool unmeasured = false;
   for (const Row& r : rows) {
     const Figure& f = r.figure;
     unmeasured = unmeasured || !f.measured;
     std::printf("| %s | %s | %s | %s | %s | %s | %.3f | %dx%d | %zu | %zu |\n", r.name.c_str(),
-                f.measured ? fixed(f.looks_like, 3).c_str() : "n/a", f.measured ? fixed(f.scale, f.scale < 1 ? 2 : 0).c_str() : "",
-                f.measured ? fixed(f.per_octave[0], 3).c_str() : "", f.measured ? fixed(f.per_octave[1], 3).c_str() : "",
+                f.measured ? fixed(f.looks_like, 3).c_str() : "n/a",
+                f.measured ? fixed(f.scale, f.scale < 1 ? 2 : 0).c_str() : "",
+                f.measured ? fixed(f.per_octave[0], 3).c_str() : "",
+                f.measured ? fixed(f.per_octave[1], 3).c_str() : "",
                 f.measured ? fixed(f.per_octave[2], 3).c_str() : "", r.palette.fit, r.example_w, r.example_h,
                 r.object_pixels, r.planes.size());
   }
   if (unmeasured)
-    std::printf("n/a: at no example scale did all three octaves have %d object patches and an example of at least %d px "
-                "a side (an example needs >= %d px a side: scale 2, octave 1/4)\n",
-                kMinObjectPatches, 6 * kPatch, 6 * kPatch * 2);
+    std::printf(
+        "n/a: at no example scale did all three octaves have %d object patches and an example of at least %d px "
+        "a side (an example needs >= %d px a side: scale 2, octave 1/4)\n",
+        kMinObjectPatches, 6 * kPatch, 6 * kPatch * 2);
   return 0;
 }

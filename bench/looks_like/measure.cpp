@@ -58,8 +58,9 @@ LabRegion to_lab(const Region& r) {
   std::vector<uint32_t> sat(size_t(W) * size_t(r.h + 1), 0);
   for (int y = 0; y < r.h; ++y)
     for (int x = 0; x < r.w; ++x)
-      sat[size_t(y + 1) * W + size_t(x + 1)] = (r.mask[size_t(y) * r.w + size_t(x)] ? 1u : 0u) + sat[size_t(y) * W + size_t(x + 1)] +
-                                               sat[size_t(y + 1) * W + size_t(x)] - sat[size_t(y) * W + size_t(x)];
+      sat[size_t(y + 1) * W + size_t(x + 1)] = (r.mask[size_t(y) * r.w + size_t(x)] ? 1u : 0u) +
+                                               sat[size_t(y) * W + size_t(x + 1)] + sat[size_t(y + 1) * W + size_t(x)] -
+                                               sat[size_t(y) * W + size_t(x)];
   for (int y = 0; y + kPatch <= r.h; ++y)
     for (int x = 0; x + kPatch <= r.w; ++x) {
       const uint32_t s = sat[size_t(y + kPatch) * W + size_t(x + kPatch)] - sat[size_t(y) * W + size_t(x + kPatch)] -
@@ -128,7 +129,8 @@ double bidirectional(const std::vector<float>& a, const std::vector<float>& b) {
   for (size_t j = 0; j < nb; ++j)
     for (int d = 0; d < kDim; ++d) bt[size_t(d) * nb + j] = b[j * kDim + size_t(d)];
   std::vector<float> row_min(na);
-  tbb::combinable<std::vector<float>> col_min([nb] { return std::vector<float>(nb, std::numeric_limits<float>::max()); });
+  tbb::combinable<std::vector<float>> col_min(
+      [nb] { return std::vector<float>(nb, std::numeric_limits<float>::max()); });
   constexpr size_t kBlock = 256;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, na, 8), [&](const tbb::blocked_range<size_t>& range) {
     std::vector<float>& cols = col_min.local();
@@ -180,8 +182,8 @@ constexpr int kPrecisionBits = 32 - 8 - 2;
 
 struct Coefficients {
   int ksize = 0;
-  std::vector<int> bounds;    // per output pixel: first input pixel, count
-  std::vector<int32_t> k;     // per output pixel: ksize fixed-point weights
+  std::vector<int> bounds;  // per output pixel: first input pixel, count
+  std::vector<int32_t> k;   // per output pixel: ksize fixed-point weights
 };
 
 Coefficients coefficients(int in_size, int out_size, bool box) {
@@ -230,7 +232,8 @@ Image8 pil_resize(const Image8& in, int w, int h, bool box) {
         const int32_t* k = &c.k[size_t(xx) * size_t(c.ksize)];
         for (int ch = 0; ch < 3; ++ch) {
           int32_t ss = 1 << (kPrecisionBits - 1);
-          for (int x = 0; x < xmax; ++x) ss += cur.rgb[(size_t(y) * size_t(cur.w) + size_t(x + xmin)) * 3 + size_t(ch)] * k[x];
+          for (int x = 0; x < xmax; ++x)
+            ss += cur.rgb[(size_t(y) * size_t(cur.w) + size_t(x + xmin)) * 3 + size_t(ch)] * k[x];
           out.rgb[(size_t(y) * size_t(w) + size_t(xx)) * 3 + size_t(ch)] = clip8(ss);
         }
       }
@@ -245,7 +248,8 @@ Image8 pil_resize(const Image8& in, int w, int h, bool box) {
       for (int x = 0; x < cur.w; ++x)
         for (int ch = 0; ch < 3; ++ch) {
           int32_t ss = 1 << (kPrecisionBits - 1);
-          for (int y = 0; y < ymax; ++y) ss += cur.rgb[(size_t(y + ymin) * size_t(cur.w) + size_t(x)) * 3 + size_t(ch)] * k[y];
+          for (int y = 0; y < ymax; ++y)
+            ss += cur.rgb[(size_t(y + ymin) * size_t(cur.w) + size_t(x)) * 3 + size_t(ch)] * k[y];
           out.rgb[(size_t(yy) * size_t(cur.w) + size_t(x)) * 3 + size_t(ch)] = clip8(ss);
         }
     }
@@ -273,7 +277,8 @@ Figure measure(const Image8& example, const std::vector<Region>& regions, uint64
       if (n_reg > size_t(kMaxPatches)) {  // reg[rng.choice(len(reg), n, replace=False)]
         std::vector<float> sub;
         sub.reserve(size_t(kMaxPatches) * kDim);
-        for (uint32_t i : choose(n_reg, kMaxPatches, rng)) sub.insert(sub.end(), reg.begin() + long(i) * kDim, reg.begin() + long(i + 1) * kDim);
+        for (uint32_t i : choose(n_reg, kMaxPatches, rng))
+          sub.insert(sub.end(), reg.begin() + long(i) * kDim, reg.begin() + long(i + 1) * kDim);
         reg = std::move(sub);
       }
       const LabRegion e = to_lab(full_region(pil_resize(example, w, h, s / f < 1)));
@@ -284,7 +289,8 @@ Figure measure(const Image8& example, const std::vector<Region>& regions, uint64
         for (int c = 0; c < 3; ++c) mean[c] += e.lab[i * 3 + size_t(c)];
       std::vector<float> flat(kDim);
       for (int c = 0; c < 3; ++c)
-        std::fill(flat.begin() + c * kPatch * kPatch, flat.begin() + (c + 1) * kPatch * kPatch, float(mean[c] / (double(w) * h)));
+        std::fill(flat.begin() + c * kPatch * kPatch, flat.begin() + (c + 1) * kPatch * kPatch,
+                  float(mean[c] / (double(w) * h)));
       const double d_flat = bidirectional(flat, ep), d = bidirectional(reg, ep);
       scores.push_back(d / d_flat);
       ds.push_back(d);
@@ -327,7 +333,8 @@ PaletteFit palette_fit(const Image8& example, const std::vector<Region>& regions
     const double l[3] = {lab[0] * 100.0, lab[1] * 100.0, lab[2] * 100.0};
     double best = std::numeric_limits<double>::max();
     for (const auto& e : ex)
-      best = std::min(best, (l[0] - e[0]) * (l[0] - e[0]) + (l[1] - e[1]) * (l[1] - e[1]) + (l[2] - e[2]) * (l[2] - e[2]));
+      best =
+          std::min(best, (l[0] - e[0]) * (l[0] - e[0]) + (l[1] - e[1]) * (l[1] - e[1]) + (l[2] - e[2]) * (l[2] - e[2]));
     near[i] = std::sqrt(best) <= kPaletteDeltaE ? 1 : 0;
   });
   out.pixels = int(pick.size());
@@ -345,7 +352,8 @@ Mask step(const Mask& m, int w, int h, bool erode) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t i = size_t(y) * size_t(w) + size_t(x);
-      const bool n[4] = {x > 0 && m[i - 1], x + 1 < w && m[i + 1], y > 0 && m[i - size_t(w)], y + 1 < h && m[i + size_t(w)]};
+      const bool n[4] = {x > 0 && m[i - 1], x + 1 < w && m[i + 1], y > 0 && m[i - size_t(w)],
+                         y + 1 < h && m[i + size_t(w)]};
       out[i] = erode ? (m[i] && n[0] && n[1] && n[2] && n[3]) : (m[i] || n[0] || n[1] || n[2] || n[3]);
     }
   return out;

@@ -45,7 +45,8 @@ Renders::~Renders() {
 
 std::string Renders::open(const std::string& pack_path) {
   path_ = pack_path;
-  if (limner_status st = limner_pack_open(pack_path.c_str(), &pack_); st != LIMNER_OK) return failed(st, "cannot open the pack");
+  if (limner_status st = limner_pack_open(pack_path.c_str(), &pack_); st != LIMNER_OK)
+    return failed(st, "cannot open the pack");
   if (limner_status st = limner_pack_volume_info(pack_, &info_); st != LIMNER_OK) return failed(st, "volume info");
   const uint32_t count = limner_pack_object_count(pack_);
   centroids_.assign(count, {0, 0, 0, 0});
@@ -70,11 +71,14 @@ std::string Renders::open(const std::string& pack_path) {
     status_ = limner_status(labels.error().code);
     return labels.error().message;
   }
-  if (limner_status st = limner_headless_create(64, 64, &headless_); st != LIMNER_OK) return failed(st, "headless context");
+  if (limner_status st = limner_headless_create(64, 64, &headless_); st != LIMNER_OK)
+    return failed(st, "headless context");
   limner_renderer_options options{};
-  if (limner_status st = limner_renderer_create(pack_, &options, &colour_); st != LIMNER_OK) return failed(st, "renderer");
+  if (limner_status st = limner_renderer_create(pack_, &options, &colour_); st != LIMNER_OK)
+    return failed(st, "renderer");
   options.flags = LIMNER_RENDERER_OBJECT_IDS;
-  if (limner_status st = limner_renderer_create(pack_, &options, &ids_); st != LIMNER_OK) return failed(st, "id renderer");
+  if (limner_status st = limner_renderer_create(pack_, &options, &ids_); st != LIMNER_OK)
+    return failed(st, "id renderer");
   for (limner_renderer* r : {colour_, ids_})
     if (limner_status st = limner_set_mode(r, LIMNER_MODE_SLICE); st != LIMNER_OK) return failed(st, "slice mode");
   return "";
@@ -84,7 +88,8 @@ std::string Renders::draw(limner_renderer* r, int w, int h, std::vector<uint8_t>
   rgba.resize(size_t(w) * size_t(h) * 4);
   if (limner_status st = limner_headless_resize(headless_, w, h); st != LIMNER_OK) return failed(st, "resize");
   if (limner_status st = limner_render(r, w, h); st != LIMNER_OK) return failed(st, "render");
-  if (limner_status st = limner_headless_read_rgba(headless_, rgba.data()); st != LIMNER_OK) return failed(st, "read pixels");
+  if (limner_status st = limner_headless_read_rgba(headless_, rgba.data()); st != LIMNER_OK)
+    return failed(st, "read pixels");
   return "";
 }
 
@@ -120,7 +125,8 @@ std::string Renders::render_plane(uint32_t index, const V3& point, const V3& nor
 
   // 1. Where the object lies on the plane: a coarse id render framing the volume's diagonal.
   std::vector<uint8_t> coarse;
-  if (limner_status st = limner_set_slice_view(ids_, 0, 0, float(largest / diagonal), 0); st != LIMNER_OK) return failed(st, "view");
+  if (limner_status st = limner_set_slice_view(ids_, 0, 0, float(largest / diagonal), 0); st != LIMNER_OK)
+    return failed(st, "view");
   if (std::string e = draw(ids_, kCoarse, kCoarse, coarse); !e.empty()) return e;
   const double half = 0.5 * diagonal, px = 2 * half / kCoarse;  // mm per coarse pixel
   double lo[2] = {1e30, 1e30}, hi[2] = {-1e30, -1e30}, sum[2] = {0, 0}, count = 0;
@@ -143,26 +149,31 @@ std::string Renders::render_plane(uint32_t index, const V3& point, const V3& nor
     lo[a] -= px, hi[a] += px;
     const double span = (hi[a] - lo[a]) / mm;
     size[a] = std::clamp(int(std::ceil(span)), 16, kMaxPlanePixels);
-    centre[a] = span <= kMaxPlanePixels ? 0.5 * (lo[a] + hi[a])
-                                        : std::clamp(sum[a] / count, lo[a] + 0.5 * size[a] * mm, hi[a] - 0.5 * size[a] * mm);
+    centre[a] = span <= kMaxPlanePixels
+                    ? 0.5 * (lo[a] + hi[a])
+                    : std::clamp(sum[a] / count, lo[a] + 0.5 * size[a] * mm, hi[a] - 0.5 * size[a] * mm);
   }
   out.w = size[0], out.h = size[1];
   // zoom 1 frames the largest extent in the shorter image side (renderer.cpp)
   const float zoom = float(0.5 * largest / (0.5 * std::min(out.w, out.h) * mm));
   for (limner_renderer* r : {colour_, ids_})
-    if (limner_status st = limner_set_slice_view(r, float(centre[0]), float(centre[1]), zoom, 0); st != LIMNER_OK) return failed(st, "view");
+    if (limner_status st = limner_set_slice_view(r, float(centre[0]), float(centre[1]), zoom, 0); st != LIMNER_OK)
+      return failed(st, "view");
 
   // 3. Shown, as ids, and hidden.
   limner_object_params params{};
-  if (limner_status st = limner_get_object_params(colour_, index, &params); st != LIMNER_OK) return failed(st, "object params");
+  if (limner_status st = limner_get_object_params(colour_, index, &params); st != LIMNER_OK)
+    return failed(st, "object params");
   limner_object_params shown = params, hidden = params;
   shown.visible = 1, hidden.visible = 0;
   std::string e;
-  if (limner_status st = limner_set_object_params(colour_, index, &shown); st != LIMNER_OK) return failed(st, "object params");
+  if (limner_status st = limner_set_object_params(colour_, index, &shown); st != LIMNER_OK)
+    return failed(st, "object params");
   e = draw(colour_, out.w, out.h, out.on);
   if (e.empty()) e = draw(ids_, out.w, out.h, out.ids);
   if (e.empty() && with_off) {
-    if (limner_status st = limner_set_object_params(colour_, index, &hidden); st != LIMNER_OK) return failed(st, "object params");
+    if (limner_status st = limner_set_object_params(colour_, index, &hidden); st != LIMNER_OK)
+      return failed(st, "object params");
     e = draw(colour_, out.w, out.h, out.off);
   }
   if (limner_status st = limner_set_object_params(colour_, index, &params); st != LIMNER_OK && e.empty())

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   using namespace limner;
   const std::string path = argc > 1 ? argv[1] : "samples/brain/brain.json";
   const int threads = std::getenv("LIMNER_THREADS") ? std::atoi(std::getenv("LIMNER_THREADS"))
-                                                     : int(std::thread::hardware_concurrency());
+                                                    : int(std::thread::hardware_concurrency());
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(std::max(1, threads)));
   auto recipe = load_recipe(path);
   detail::Inputs in;

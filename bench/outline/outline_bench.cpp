@@ -64,7 +64,8 @@ bool render_slice(limner_pack* pack, limner_headless* headless, uint32_t flags, 
   limner_renderer_options options{};
   options.flags = flags | LIMNER_RENDERER_OBJECT_IDS;
   limner_renderer* r = nullptr;
-  if (!ok(limner_headless_resize(headless, w, h), "resize") || !ok(limner_renderer_create(pack, &options, &r), "renderer"))
+  if (!ok(limner_headless_resize(headless, w, h), "resize") ||
+      !ok(limner_renderer_create(pack, &options, &r), "renderer"))
     return false;
   bool good = ok(limner_set_mode(r, LIMNER_MODE_SLICE), "mode") &&
               ok(limner_set_plane_axis(r, axis, (float(k) + 0.5f) / float(vi.dims[axis])), "plane") &&
@@ -79,8 +80,9 @@ bool render_slice(limner_pack* pack, limner_headless* headless, uint32_t flags, 
 bool bench_pack(const std::string& path, limner_headless* headless) {
   limner_pack* pack = nullptr;
   if (!ok(limner_pack_open(path.c_str(), &pack), path.c_str())) {
-    std::fprintf(stderr, "  bake it first: limner-bake bake samples/brain/brain.json --out out/brain.limner, "
-                         "limner-bake bake bench/outline/abdomen.json --out out/abdomen.limner\n");
+    std::fprintf(stderr,
+                 "  bake it first: limner-bake bake samples/brain/brain.json --out out/brain.limner, "
+                 "limner-bake bake bench/outline/abdomen.json --out out/abdomen.limner\n");
     return false;
   }
   limner_volume_info vi{};
@@ -105,7 +107,8 @@ bool bench_pack(const std::string& path, limner_headless* headless) {
     for (const auto& [o, px] : nearest.area) {
       char name[64] = "?";
       limner_object_info info{};
-      if (limner_pack_object_info(pack, uint32_t(o - 1), &info) == LIMNER_OK) std::snprintf(name, sizeof name, "%s", info.name);
+      if (limner_pack_object_info(pack, uint32_t(o - 1), &info) == LIMNER_OK)
+        std::snprintf(name, sizeof name, "%s", info.name);
       const uint64_t f = smooth.area.count(o) ? smooth.area.at(o) : 0;
       const double ratio = double(f) / double(px);
       if (std::abs(ratio - 1) > std::abs(worst - 1)) worst = ratio;

@@ -149,9 +149,10 @@ int main(int argc, char** argv) {
     });
     std::printf("  zstd -9 on %s (%ux%ux%u u8, %.1f MiB):\n", std::filesystem::path(volume).filename().c_str(), dims[0],
                 dims[1], dims[2], double(voxels.size()) / (1 << 20));
-    std::printf("    ratio %.2f (%llu -> %llu bytes), compress %.2f s, read() decode %.2f GB/s (%.1f ms, median of 9)\n",
-                double(e->raw_size) / double(e->stored_size), static_cast<unsigned long long>(e->raw_size),
-                static_cast<unsigned long long>(e->stored_size), compress_s, double(e->raw_size) / d / 1e9, d * 1e3);
+    std::printf(
+        "    ratio %.2f (%llu -> %llu bytes), compress %.2f s, read() decode %.2f GB/s (%.1f ms, median of 9)\n",
+        double(e->raw_size) / double(e->stored_size), static_cast<unsigned long long>(e->raw_size),
+        static_cast<unsigned long long>(e->stored_size), compress_s, double(e->raw_size) / d / 1e9, d * 1e3);
   }
   if (!std::getenv("PACK_OPEN_KEEP")) {
     std::filesystem::remove(big);

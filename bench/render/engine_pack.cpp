@@ -47,7 +47,8 @@ Result<Nifti> read_nifti_u8(const std::string& path) {
   }
   const size_t count = size_t(v.dims[0]) * v.dims[1] * v.dims[2];
   const size_t offset = size_t(std::max(vox_offset, 352.0f));
-  if (bytes.size() < offset || bytes.size() - offset < count) return make_error(Errc::truncated, path + ": voxel data truncated");
+  if (bytes.size() < offset || bytes.size() - offset < count)
+    return make_error(Errc::truncated, path + ": voxel data truncated");
   v.voxels.assign(bytes.begin() + std::ptrdiff_t(offset), bytes.begin() + std::ptrdiff_t(offset + count));
   return v;
 }
@@ -146,8 +147,12 @@ Result<std::vector<std::byte>> make_engine_pack(const EnginePackOptions& o) {
   s.value_range[0] = lo;
   s.value_range[1] = hi;
   if (auto st = w.add(pack::kKindVolume, 0, s, bytes_of(v.voxels)); !st) return st.error();
-  const StoredVolume stored{{s.dims[0], s.dims[1], s.dims[2]}, {s.spacing[0], s.spacing[1], s.spacing[2]}, pack::kElemU8,
-                            float(lo), float(hi), bytes_of(v.voxels)};
+  const StoredVolume stored{{s.dims[0], s.dims[1], s.dims[2]},
+                            {s.spacing[0], s.spacing[1], s.spacing[2]},
+                            pack::kElemU8,
+                            float(lo),
+                            float(hi),
+                            bytes_of(v.voxels)};
   if (auto st = add_gpu_sections(w, stored, {}, pack::kCodecZstd); !st) return st.error();
   SectionShape t;
   t.element_type = pack::kElemU8;

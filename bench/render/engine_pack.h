@@ -11,8 +11,8 @@
 namespace limner::bench {
 
 struct EnginePackOptions {
-  std::string volume_path;   // .nii or .nii.gz, datatype u8
-  std::string cube_pack;     // optional: take ATLS (and its k) from this pack
+  std::string volume_path;                             // .nii or .nii.gz, datatype u8
+  std::string cube_pack;                               // optional: take ATLS (and its k) from this pack
   float ramp_lo = 80, ramp_hi = 255, ramp_max = 0.5f;  // opacity ramp in raw values
 };
 

@@ -13,8 +13,12 @@ Result<std::vector<std::byte>> with_brick_size(std::span<const std::byte> pack_b
   auto volume = reader->read(*svol);
   if (!volume) return volume.error();
   const std::array<uint32_t, 3> dims{svol->dims[0], svol->dims[1], svol->dims[2]};
-  const StoredVolume v{dims, {svol->spacing[0], svol->spacing[1], svol->spacing[2]}, svol->element_type,
-                       svol->value_range[0], svol->value_range[1], volume->bytes()};
+  const StoredVolume v{dims,
+                       {svol->spacing[0], svol->spacing[1], svol->spacing[2]},
+                       svol->element_type,
+                       svol->value_range[0],
+                       svol->value_range[1],
+                       volume->bytes()};
   std::vector<uint8_t> labels;
   if (const auto* labl = reader->find(pack::kKindLabels)) {
     auto l = reader->read(*labl);

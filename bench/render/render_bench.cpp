@@ -10,10 +10,10 @@
 // --speedup-sizes: the speed-up rows (one technique per row) at these sizes (default
 // 512; 0: none). --flags: renderer_flags.h bits for every renderer. --volume-only: no slice rows.
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <span>
 #include <sstream>
@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "engine_pack.h"
-#include "rebrick.h"
 #include "gl.h"
 #include "limner/limner.h"
+#include "rebrick.h"
 #include "renderer_flags.h"
 
 namespace {
@@ -76,8 +76,10 @@ Timing time_frames(limner_renderer* r, limner_mode mode, int size, int frames) {
   const auto t0 = Clock::now();
   const double c0 = cpu_now();
   for (int f = 0; f < frames; ++f) {
-    if (mode == LIMNER_MODE_VOLUME) limner_set_orbit(r, 60.0f + 360.0f * float(f + 1) / float(frames + 1), 25.0f, 1.0f);
-    else limner_set_plane_axis(r, 2, 0.2f + 0.6f * float(f + 1) / float(frames + 1));
+    if (mode == LIMNER_MODE_VOLUME)
+      limner_set_orbit(r, 60.0f + 360.0f * float(f + 1) / float(frames + 1), 25.0f, 1.0f);
+    else
+      limner_set_plane_axis(r, 2, 0.2f + 0.6f * float(f + 1) / float(frames + 1));
     limner_render(r, size, size);
     glFinish();
   }
@@ -92,10 +94,11 @@ void print_memory(const std::string& name, const limner_memory_report& m) {
   std::printf("| %.2f | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n", mib(m.volume), mib(m.gradients),
               mib(m.labels), mib(m.tiling), mib(m.atlas), mib(m.objects), mib(m.opacity), mib(m.bricks), mib(m.total));
   if (m.full_textures > 0)
-    std::printf("cube textures: atlas %.3f MiB + tiling %.3f MiB vs %u full-resolution RGBA8 3D texture(s) %.1f MiB: "
-                "atlas = 1/%.0f, atlas + tiling = 1/%.0f\n",
-                mib(m.atlas), mib(m.tiling), m.textured_sets, mib(m.full_textures), double(m.full_textures) / double(m.atlas),
-                double(m.full_textures) / double(m.atlas + m.tiling));
+    std::printf(
+        "cube textures: atlas %.3f MiB + tiling %.3f MiB vs %u full-resolution RGBA8 3D texture(s) %.1f MiB: "
+        "atlas = 1/%.0f, atlas + tiling = 1/%.0f\n",
+        mib(m.atlas), mib(m.tiling), m.textured_sets, mib(m.full_textures), double(m.full_textures) / double(m.atlas),
+        double(m.full_textures) / double(m.atlas + m.tiling));
 }
 
 bool bench_pack(const std::string& name, const std::vector<std::byte>* memory, const std::string& path, const Args& a,
@@ -103,7 +106,8 @@ bool bench_pack(const std::string& name, const std::vector<std::byte>* memory, c
   limner_headless_resize(h, a.sizes.front(), a.sizes.front());
   const auto t0 = Clock::now();
   limner_pack* pack = nullptr;
-  if (!check(memory ? limner_pack_open_memory(memory->data(), memory->size(), &pack) : limner_pack_open(path.c_str(), &pack),
+  if (!check(memory ? limner_pack_open_memory(memory->data(), memory->size(), &pack)
+                    : limner_pack_open(path.c_str(), &pack),
              "open"))
     return false;
   limner_renderer* r = nullptr;
@@ -226,12 +230,14 @@ void bench_speedups(const std::string& name, std::span<const std::byte> pack_byt
     }
     std::printf("\nspeed-ups, %s, volume %dx%d (fastest of %d rounds of %d frames; load average %.2f):\n", name.c_str(),
                 size, size, a.rounds, a.frames, load);
-    std::printf("| step | s/frame | CPU s/frame | / row above, wall (CPU) | / first row, wall (CPU) |\n"
-                "|---|---:|---:|---:|---:|\n");
+    std::printf(
+        "| step | s/frame | CPU s/frame | / row above, wall (CPU) | / first row, wall (CPU) |\n"
+        "|---|---:|---:|---:|---:|\n");
     for (int i = 0; i < n; ++i) {
       const Timing& above = best[i > 0 ? i - 1 : 0];
       std::printf("| %s | %.4f | %.4f | %.2f (%.2f) | %.2f (%.2f) |\n", steps[i].what, best[i].wall, best[i].cpu,
-                  best[i].wall / above.wall, best[i].cpu / above.cpu, best[i].wall / best[0].wall, best[i].cpu / best[0].cpu);
+                  best[i].wall / above.wall, best[i].cpu / above.cpu, best[i].wall / best[0].wall,
+                  best[i].cpu / best[0].cpu);
     }
     std::fflush(stdout);
   }
@@ -253,8 +259,9 @@ std::map<std::string, PeerTiming> run_peers(const Args& a) {
     sizes.append(std::to_string(s));
   }
   const std::string cmd = "xvfb-run -a -s '-screen 0 1280x1280x24 -noreset' /usr/bin/python3 " LIMNER_BENCH_DIR
-                          "/vtk_peer.py --volume '" + a.engine + "' --sizes " + sizes + " --frames " +
-                          std::to_string(a.peer_frames) + " --sample-distance 0.5 --ramp 80,255,0.5 2>/dev/null";
+                          "/vtk_peer.py --volume '" +
+                          a.engine + "' --sizes " + sizes + " --frames " + std::to_string(a.peer_frames) +
+                          " --sample-distance 0.5 --ramp 80,255,0.5 2>/dev/null";
   std::printf("\npeers: %s\n", cmd.c_str());
   std::fflush(stdout);
   FILE* p = popen(cmd.c_str(), "r");
@@ -283,17 +290,28 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-    if (arg == "--brain") a.brain = next();
-    else if (arg == "--engine") a.engine = next();
-    else if (arg == "--cubes") a.cubes = next();
-    else if (arg == "--save-engine-pack") a.save_pack = next();
-    else if (arg == "--frames") a.frames = std::max(1, std::atoi(next().c_str()));
-    else if (arg == "--peer-frames") a.peer_frames = std::max(1, std::atoi(next().c_str()));
-    else if (arg == "--no-peers") a.peers = false;
-    else if (arg == "--volume-only") a.volume_only = true;
-    else if (arg == "--flags") a.flags = uint32_t(std::strtoul(next().c_str(), nullptr, 0));
-    else if (arg == "--brick") a.brick = uint32_t(std::max(0, std::atoi(next().c_str())));
-    else if (arg == "--gpu") a.gpu = true;
+    if (arg == "--brain")
+      a.brain = next();
+    else if (arg == "--engine")
+      a.engine = next();
+    else if (arg == "--cubes")
+      a.cubes = next();
+    else if (arg == "--save-engine-pack")
+      a.save_pack = next();
+    else if (arg == "--frames")
+      a.frames = std::max(1, std::atoi(next().c_str()));
+    else if (arg == "--peer-frames")
+      a.peer_frames = std::max(1, std::atoi(next().c_str()));
+    else if (arg == "--no-peers")
+      a.peers = false;
+    else if (arg == "--volume-only")
+      a.volume_only = true;
+    else if (arg == "--flags")
+      a.flags = uint32_t(std::strtoul(next().c_str(), nullptr, 0));
+    else if (arg == "--brick")
+      a.brick = uint32_t(std::max(0, std::atoi(next().c_str())));
+    else if (arg == "--gpu")
+      a.gpu = true;
     else if (arg == "--sizes") {
       a.sizes.clear();
       std::stringstream ss(next());
@@ -303,13 +321,15 @@ int main(int argc, char** argv) {
       a.ladder_sizes.clear();
       std::stringstream ss(next());
       std::string item;
-      while (std::getline(ss, item, ',')) if (std::atoi(item.c_str()) > 0) a.ladder_sizes.push_back(std::atoi(item.c_str()));
+      while (std::getline(ss, item, ','))
+        if (std::atoi(item.c_str()) > 0) a.ladder_sizes.push_back(std::atoi(item.c_str()));
     } else if (arg == "--rounds") {
       a.rounds = std::max(1, std::atoi(next().c_str()));
     } else {
-      std::fprintf(stderr, "usage: render_bench [--brain PACK] [--engine NII] [--cubes PACK] [--frames N] "
-                           "[--peer-frames N] [--sizes 512,1024] [--no-peers] [--gpu] [--save-engine-pack PATH]\n"
-                           "       [--volume-only] [--flags N] [--speedup-sizes 512,...] [--rounds N]\n");
+      std::fprintf(stderr,
+                   "usage: render_bench [--brain PACK] [--engine NII] [--cubes PACK] [--frames N] "
+                   "[--peer-frames N] [--sizes 512,1024] [--no-peers] [--gpu] [--save-engine-pack PATH]\n"
+                   "       [--volume-only] [--flags N] [--speedup-sizes 512,...] [--rounds N]\n");
       return 2;
     }
   }
@@ -336,8 +356,10 @@ int main(int argc, char** argv) {
     bench_pack("brain", nullptr, a.brain, a, h, rows);
     if (!a.ladder_sizes.empty()) bench_speedups("brain", bytes, a, h);
   } else {
-    std::printf("\n== brain: %s not found (make it with scripts/demo or limner-bake bake samples/brain/brain.json --out out/brain.limner; or --brain PACK)\n",
-                a.brain.c_str());
+    std::printf(
+        "\n== brain: %s not found (make it with scripts/demo or limner-bake bake samples/brain/brain.json --out "
+        "out/brain.limner; or --brain PACK)\n",
+        a.brain.c_str());
   }
   limner::bench::EnginePackOptions eo;
   eo.volume_path = a.engine;
@@ -345,10 +367,12 @@ int main(int argc, char** argv) {
   auto engine = limner::bench::make_engine_pack(eo);
   if (engine && !a.save_pack.empty()) {
     FILE* f = std::fopen(a.save_pack.c_str(), "wb");
-    if (!f || std::fwrite(engine->data(), 1, engine->size(), f) != engine->size()) std::printf("cannot write %s\n", a.save_pack.c_str());
+    if (!f || std::fwrite(engine->data(), 1, engine->size(), f) != engine->size())
+      std::printf("cannot write %s\n", a.save_pack.c_str());
     if (f) std::fclose(f);
   }
-  if (!engine) std::printf("\n== engine: %s\n", engine.error().message.c_str());
+  if (!engine)
+    std::printf("\n== engine: %s\n", engine.error().message.c_str());
   else {
     bench_pack("engine", &*engine, "", a, h, rows);
     if (!a.ladder_sizes.empty()) bench_speedups("engine", *engine, a, h);
@@ -364,8 +388,9 @@ int main(int argc, char** argv) {
     std::fclose(f);
   }
   std::printf("\nload average %.2f (other processes share these cores: wall times are upper bounds)\n", load[0]);
-  std::printf("\n| pack | mode | size | s/frame | fps | CPU s/frame | / VTK GPU | / VTK fixed-point |\n"
-              "|---|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "\n| pack | mode | size | s/frame | fps | CPU s/frame | / VTK GPU | / VTK fixed-point |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     std::string vs_gpu = "", vs_fixed = "";
     if (r.pack == "engine" && r.mode == "volume") {
@@ -376,10 +401,12 @@ int main(int argc, char** argv) {
       fixed_key.append(size);
       // Ratios of wall time (and of CPU time in brackets): below 1 means we are faster.
       if (peers.count(gpu_key))
-        std::snprintf(buf, sizeof buf, "%.2f (%.2f)", r.seconds / peers[gpu_key].wall, r.cpu_seconds / peers[gpu_key].cpu),
+        std::snprintf(buf, sizeof buf, "%.2f (%.2f)", r.seconds / peers[gpu_key].wall,
+                      r.cpu_seconds / peers[gpu_key].cpu),
             vs_gpu = buf;
       if (peers.count(fixed_key))
-        std::snprintf(buf, sizeof buf, "%.2f (%.2f)", r.seconds / peers[fixed_key].wall, r.cpu_seconds / peers[fixed_key].cpu),
+        std::snprintf(buf, sizeof buf, "%.2f (%.2f)", r.seconds / peers[fixed_key].wall,
+                      r.cpu_seconds / peers[fixed_key].cpu),
             vs_fixed = buf;
     }
     std::printf("| %s | %s | %dx%d | %.4f | %.1f | %.4f | %s | %s |\n", r.pack.c_str(), r.mode.c_str(), r.size, r.size,
@@ -387,14 +414,17 @@ int main(int argc, char** argv) {
   }
   for (const auto& [key, s] : peers) {
     const std::string mapper = key.substr(0, key.find(':')), size = key.substr(key.find(':') + 1);
-    std::printf("| engine | VTK %s volume | %sx%s | %.4f | %.1f | %.4f | | |\n", mapper == "gpu" ? "GPU ray cast" : "fixed-point CPU",
-                size.c_str(), size.c_str(), s.wall, 1.0 / s.wall, s.cpu);
+    std::printf("| engine | VTK %s volume | %sx%s | %.4f | %.1f | %.4f | | |\n",
+                mapper == "gpu" ? "GPU ray cast" : "fixed-point CPU", size.c_str(), size.c_str(), s.wall, 1.0 / s.wall,
+                s.cpu);
   }
   if (a.gpu)
-    std::printf("\ntargets (GPU): volume >= 120 fps at 1024x1024, slice >= 500 fps%s\n",
-                device.find("llvmpipe") != std::string::npos ? "; NOT MET HERE: --gpu found no GPU, this ran on llvmpipe" : "");
+    std::printf(
+        "\ntargets (GPU): volume >= 120 fps at 1024x1024, slice >= 500 fps%s\n",
+        device.find("llvmpipe") != std::string::npos ? "; NOT MET HERE: --gpu found no GPU, this ran on llvmpipe" : "");
   else
-    std::printf("\ntargets (llvmpipe): engine volume / VTK fixed-point <= 0.6 at 512 and 1024; brain volume "
-                "<= 0.6 x the speed-up rows' first row; slice >= 60 fps at 1024x1024\n");
+    std::printf(
+        "\ntargets (llvmpipe): engine volume / VTK fixed-point <= 0.6 at 512 and 1024; brain volume "
+        "<= 0.6 x the speed-up rows' first row; slice >= 60 fps at 1024x1024\n");
   return 0;
 }

@@ -31,9 +31,8 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 std::string box_text(const limner::Box& b) {
   if (b.voxel_count() == 0) return "refused";
   char s[64];
-  std::snprintf(s, sizeof(s), "%lldx%lldx%lld at (%lld,%lld,%lld)", (long long)b.size[0],
-                (long long)b.size[1], (long long)b.size[2], (long long)b.origin[0], (long long)b.origin[1],
-                (long long)b.origin[2]);
+  std::snprintf(s, sizeof(s), "%lldx%lldx%lld at (%lld,%lld,%lld)", (long long)b.size[0], (long long)b.size[1],
+                (long long)b.size[2], (long long)b.origin[0], (long long)b.origin[1], (long long)b.origin[2]);
   return s;
 }
 
@@ -140,16 +139,15 @@ std::string g_png_dir;
 
 int run(const std::string& path, int cube_override) {
   auto recipe = limner::load_recipe(path);
-  if (!recipe.ok())
-    return std::fprintf(stderr, "sample_select_bench: %s\n", recipe.error().message.c_str()), 1;
+  if (!recipe.ok()) return std::fprintf(stderr, "sample_select_bench: %s\n", recipe.error().message.c_str()), 1;
   if (cube_override > 0)
     for (auto& o : recipe->objects) o.cube_size = cube_override;
   limner::detail::Inputs in;
   if (auto s = limner::detail::load_inputs(*recipe, in); !s.ok())
     return std::fprintf(stderr, "sample_select_bench: %s\n", s.error().message.c_str()), 1;
   const auto& d = in.volume.grid.dims;
-  std::printf("\n%s: %lldx%lldx%lld, %zu objects\n", path.c_str(), (long long)d[0], (long long)d[1],
-              (long long)d[2], recipe->objects.size());
+  std::printf("\n%s: %lldx%lldx%lld, %zu objects\n", path.c_str(), (long long)d[0], (long long)d[1], (long long)d[2],
+              recipe->objects.size());
   double old_total = 0, new_total = 0;
   for (size_t i = 0; i < recipe->objects.size(); ++i) {
     const limner::ObjectSpec& o = recipe->objects[i];
@@ -168,16 +166,14 @@ int run(const std::string& path, int cube_override) {
     const limner::Box old = old_method(shared.cells.field, region, o.cube_size, ex ? &*ex : nullptr);
     const double t_old = since(t);
     old_total += t_old, new_total += t_new;
-    if (!g_png_dir.empty())
-      write_slice(g_png_dir + "/" + o.name + ".png", shared.cells.field, region, choice.box);
-    std::printf(
-        "  %-14s C=%-2d  new %-26s d=%.3f inside=%.2f pass %d  %6.3f s (%lld boxes)  |  old %-26s %6.3f s\n",
-        o.name.c_str(), o.cube_size, box_text(choice.box).c_str(), choice.distance, choice.inside,
-        choice.pass, t_new, (long long)choice.candidates, box_text(old).c_str(), t_old);
+    if (!g_png_dir.empty()) write_slice(g_png_dir + "/" + o.name + ".png", shared.cells.field, region, choice.box);
+    std::printf("  %-14s C=%-2d  new %-26s d=%.3f inside=%.2f pass %d  %6.3f s (%lld boxes)  |  old %-26s %6.3f s\n",
+                o.name.c_str(), o.cube_size, box_text(choice.box).c_str(), choice.distance, choice.inside, choice.pass,
+                t_new, (long long)choice.candidates, box_text(old).c_str(), t_old);
   }
   for (const auto& [file, cells] : in.sample_cells)
-    std::printf("  feature cells of %s: %lld-voxel cells, %.3f s (in the first object's time)\n",
-                file.c_str(), (long long)cells->cells.step, cells->seconds);
+    std::printf("  feature cells of %s: %lld-voxel cells, %.3f s (in the first object's time)\n", file.c_str(),
+                (long long)cells->cells.step, cells->seconds);
   std::printf("  selection summed over objects: new %.3f s, old %.3f s, ratio %.2f\n", new_total, old_total,
               old_total > 0 ? new_total / old_total : 0.0);
   return 0;

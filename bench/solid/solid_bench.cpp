@@ -14,10 +14,10 @@
 //              of cube faces (_faces.ppm: every cube there shows its face volume) and half a cube
 //              off it (_middle.ppm)
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cctype>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -155,9 +155,12 @@ int main(int argc, char** argv) {
   bool quick = false;
   std::string only;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-    else if (std::strcmp(argv[i], "--example") == 0 && i + 1 < argc) only = argv[++i];
-    else if (std::strcmp(argv[i], "--write") == 0 && i + 1 < argc) write_dir = argv[++i];
+    if (std::strcmp(argv[i], "--quick") == 0)
+      quick = true;
+    else if (std::strcmp(argv[i], "--example") == 0 && i + 1 < argc)
+      only = argv[++i];
+    else if (std::strcmp(argv[i], "--write") == 0 && i + 1 < argc)
+      write_dir = argv[++i];
     else {
       std::fprintf(stderr, "usage: solid_bench [--quick] [--example IMAGE] [--write DIR]\n");
       return 2;

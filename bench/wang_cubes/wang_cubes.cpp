@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -26,9 +26,7 @@ struct Sample {
 
 double cpu_s() { return double(std::clock()) / CLOCKS_PER_SEC; }
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // The box of edge `size` (origins on an 8-voxel grid) holding the most "inside" voxels, so the
 // sample is texture rather than background. inside(i) says whether voxel i counts.
@@ -116,7 +114,9 @@ int main(int argc, char** argv) {
       });
       samples.push_back({"head MRI, inside the brain (box " + box_text(box) + ")", crop(*mr, box)});
     } else {
-      std::printf("skip head MRI: %s\n", !mr ? mr.error().message.c_str() : !brain ? brain.error().message.c_str() : "grids differ");
+      std::printf("skip head MRI: %s\n", !mr      ? mr.error().message.c_str()
+                                         : !brain ? brain.error().message.c_str()
+                                                  : "grids differ");
     }
     // A colour sample: the head MRI box recoloured from the H&E slide by the colour transfer.
     if (samples.size() == 3) {
@@ -124,8 +124,10 @@ int main(int argc, char** argv) {
       if (example) {
         TransferOptions to;
         auto rgb = transfer_colors(samples[2].volume, {}, *example, to);
-        if (rgb) samples.push_back({"same MRI box recoloured from the H&E slide (RGB)", std::move(*rgb)});
-        else std::printf("skip colour sample: %s\n", rgb.error().message.c_str());
+        if (rgb)
+          samples.push_back({"same MRI box recoloured from the H&E slide (RGB)", std::move(*rgb)});
+        else
+          std::printf("skip colour sample: %s\n", rgb.error().message.c_str());
       } else {
         std::printf("skip colour sample: %s\n", example.error().message.c_str());
       }
@@ -142,14 +144,17 @@ int main(int argc, char** argv) {
     int size;
     bool fuse;
   };
-  const Row rows[] = {{"volumes", EdgeMode::volumes, 2, 16, true},           {"volumes, cuts only", EdgeMode::volumes, 2, 16, false},
-                      {"volumes", EdgeMode::volumes, 3, 16, true},           {"factor", EdgeMode::factor, 2, 16, true},
-                      {"none", EdgeMode::none, 2, 16, true},                 {"volumes", EdgeMode::volumes, 2, 32, true}};
-  std::printf("\nSeams at every offset 0..C-1 (worst), autocorrelation excess over the sample's at lags C and 2C (largest"
-              " axis), mean pairwise correlation of cube interiors, roughness (texture / sample neighbour difference).\n"
-              "Targets: seams <= 1.10, excess <= 0.25, interior <= 0.1, roughness 0.8 to 1.25.\n");
-  std::printf("\n| sample | C | k | mode | synthesis s (wall) | CPU s | worst face | worst edge | AC excess C | AC excess 2C |"
-              " interior corr. | roughness | rounds | over threshold |\n");
+  const Row rows[] = {
+      {"volumes", EdgeMode::volumes, 2, 16, true}, {"volumes, cuts only", EdgeMode::volumes, 2, 16, false},
+      {"volumes", EdgeMode::volumes, 3, 16, true}, {"factor", EdgeMode::factor, 2, 16, true},
+      {"none", EdgeMode::none, 2, 16, true},       {"volumes", EdgeMode::volumes, 2, 32, true}};
+  std::printf(
+      "\nSeams at every offset 0..C-1 (worst), autocorrelation excess over the sample's at lags C and 2C (largest"
+      " axis), mean pairwise correlation of cube interiors, roughness (texture / sample neighbour difference).\n"
+      "Targets: seams <= 1.10, excess <= 0.25, interior <= 0.1, roughness 0.8 to 1.25.\n");
+  std::printf(
+      "\n| sample | C | k | mode | synthesis s (wall) | CPU s | worst face | worst edge | AC excess C | AC excess 2C |"
+      " interior corr. | roughness | rounds | over threshold |\n");
   std::printf("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Sample& s : samples) {
     const double sample_ac[2][2] = {{autocorrelation(s.volume, 16), autocorrelation(s.volume, 32)},
@@ -182,9 +187,10 @@ int main(int argc, char** argv) {
     auto naive = naive_cubes(s.volume, 16, 2, 7);
     if (naive) {
       const Probed p = probe_set(*naive, s.volume, 8, 3);
-      std::printf("| %s | 16 | 2 | naive (random blocks) | - | - | %.2f | %.2f | %+.2f | %+.2f | %.3f | %.2f | - | - |\n",
-                  s.name.c_str(), p.probe.worst_face, p.probe.worst_edge, p.probe.autocorrelation_c - sample_ac[0][0],
-                  p.probe.autocorrelation_2c - sample_ac[0][1], p.interior, p.roughness);
+      std::printf(
+          "| %s | 16 | 2 | naive (random blocks) | - | - | %.2f | %.2f | %+.2f | %+.2f | %.3f | %.2f | - | - |\n",
+          s.name.c_str(), p.probe.worst_face, p.probe.worst_edge, p.probe.autocorrelation_c - sample_ac[0][0],
+          p.probe.autocorrelation_2c - sample_ac[0][1], p.interior, p.roughness);
     }
   }
 
@@ -225,8 +231,8 @@ int main(int argc, char** argv) {
       best = std::min(best, now_s() - t0);
       best_cpu = std::min(best_cpu, cpu_s() - c0);
     }
-    std::printf("| RGB, render scale 16 (exact copy), fresh output | 256x256x128 | %.4f | %.4f | %.3g |\n", best, best_cpu,
-                256.0 * 256 * 128 / best);
+    std::printf("| RGB, render scale 16 (exact copy), fresh output | 256x256x128 | %.4f | %.4f | %.3g |\n", best,
+                best_cpu, 256.0 * 256 * 128 / best);
     Volume reused;
     best = best_cpu = 1e9;
     for (int i = 0; i < 6; ++i) {

@@ -7,10 +7,10 @@
 #include <optional>
 #include <vector>
 
-#include "reseal.h"  // tests/format
 #include "limner/pack.h"
 #include "limner/pack_gpu.h"
 #include "limner/pack_views.h"
+#include "reseal.h"  // tests/format
 
 namespace {
 

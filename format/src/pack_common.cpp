@@ -52,9 +52,17 @@ namespace {
 
 bool is_known_kind(uint32_t kind) {
   switch (kind) {
-    case pack::kKindMeta: case pack::kKindVolume: case pack::kKindMask: case pack::kKindTiling:
-    case pack::kKindAtlas: case pack::kKindObjects: case pack::kKindOpacity: return true;
-    case pack::kKindBoundary: case pack::kKindLabels: case pack::kKindGradients: case pack::kKindBricks: return true;
+    case pack::kKindMeta:
+    case pack::kKindVolume:
+    case pack::kKindMask:
+    case pack::kKindTiling:
+    case pack::kKindAtlas:
+    case pack::kKindObjects:
+    case pack::kKindOpacity: return true;
+    case pack::kKindBoundary:
+    case pack::kKindLabels:
+    case pack::kKindGradients:
+    case pack::kKindBricks: return true;
     default: return false;
   }
 }
@@ -77,19 +85,18 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
   };
   const uint8_t t = e.element_type;
   switch (e.kind) {
-    case pack::kKindMeta:
-      return need(t == pack::kElemBytes && e.channels == 1, "META must be bytes with 1 channel");
+    case pack::kKindMeta: return need(t == pack::kElemBytes && e.channels == 1, "META must be bytes with 1 channel");
     case pack::kKindVolume: {
-      if (auto r = need((t == pack::kElemU8 || t == pack::kElemU16 || t == pack::kElemF32) && e.channels == 1 &&
-                            e.rank == 3,
-                        std::string("SVOL must be u8, u16 or f32, 1 channel, rank 3 (is ") + element_name(t) +
-                            ", " + std::to_string(e.channels) + " channels, rank " + std::to_string(e.rank) + ")"))
+      if (auto r =
+              need((t == pack::kElemU8 || t == pack::kElemU16 || t == pack::kElemF32) && e.channels == 1 && e.rank == 3,
+                   std::string("SVOL must be u8, u16 or f32, 1 channel, rank 3 (is ") + element_name(t) + ", " +
+                       std::to_string(e.channels) + " channels, rank " + std::to_string(e.rank) + ")"))
         return r;
       for (float s : e.spacing)
         if (!(std::isfinite(s) && s > 0)) return "SVOL spacing must be finite and positive";
-      return need(std::isfinite(e.value_range[0]) && std::isfinite(e.value_range[1]) &&
-                      e.value_range[0] <= e.value_range[1],
-                  "SVOL value_range must be finite with min <= max");
+      return need(
+          std::isfinite(e.value_range[0]) && std::isfinite(e.value_range[1]) && e.value_range[0] <= e.value_range[1],
+          "SVOL value_range must be finite with min <= max");
     }
     case pack::kKindMask:
       return need(t == pack::kElemBytes && e.channels == 1 && e.rank == 3,
@@ -106,15 +113,16 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
                       element_name(want) + ", 1 channel, rank 3 (is " + element_name(t) + ")");
     }
     case pack::kKindAtlas: {
-      if (auto r = need(t == pack::kElemU8 && e.channels == 4 && e.rank == 3, "ATLS must be u8 RGBA (4 channels), rank 3"))
+      if (auto r =
+              need(t == pack::kElemU8 && e.channels == 4 && e.rank == 3, "ATLS must be u8 RGBA (4 channels), rank 3"))
         return r;
       const uint32_t slot = e.params[pack::kAtlasSlotSize], sets = e.params[pack::kAtlasSetCount];
       const uint32_t k = e.params[pack::kAtlasColours], layers = e.params[pack::kAtlasLayersPerSet];
       const uint32_t gutter = e.params[pack::kAtlasGutter];
-      if (gutter > pack::kMaxAtlasGutter)
-        return "ATLS gutter (params[4]) must be 0 or 1, is " + std::to_string(gutter);
+      if (gutter > pack::kMaxAtlasGutter) return "ATLS gutter (params[4]) must be 0 or 1, is " + std::to_string(gutter);
       if (slot < 1 + 2 * gutter)
-        return "ATLS slot size " + std::to_string(slot) + " cannot hold a cube with a gutter of " + std::to_string(gutter);
+        return "ATLS slot size " + std::to_string(slot) + " cannot hold a cube with a gutter of " +
+               std::to_string(gutter);
       if (slot < 1 || sets < 1 || k < pack::kMinColours || k > pack::kMaxColours)
         return "ATLS params need slot size >= 1, sets >= 1, colours 1..16 (are " + std::to_string(slot) + ", " +
                std::to_string(sets) + ", " + std::to_string(k) + ")";
@@ -122,14 +130,15 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
         return "ATLS layers per set (params[3]) must be ceil(k^4/16) = " + std::to_string(pack::atlas_layers(k)) +
                ", is " + std::to_string(layers);
       uint64_t depth = 0;
-      if (__builtin_mul_overflow(uint64_t(sets) * layers, uint64_t(slot), &depth) || depth != e.dims[2] || uint64_t(4) * slot != e.dims[0] ||
-          uint64_t(4) * slot != e.dims[1])
+      if (__builtin_mul_overflow(uint64_t(sets) * layers, uint64_t(slot), &depth) || depth != e.dims[2] ||
+          uint64_t(4) * slot != e.dims[0] || uint64_t(4) * slot != e.dims[1])
         return "ATLS dims " + dims_string(e) + " do not match 4S x 4S x (M*L*S) for S=" + std::to_string(slot) +
                ", M=" + std::to_string(sets) + ", L=" + std::to_string(layers);
       return std::nullopt;
     }
     case pack::kKindObjects:
-      if (auto r = need(t == pack::kElemStruct && e.rank == 1 && e.channels == 1, "OBJS must be struct records, rank 1"))
+      if (auto r =
+              need(t == pack::kElemStruct && e.rank == 1 && e.channels == 1, "OBJS must be struct records, rank 1"))
         return r;
       return need(e.dims[0] == 0 || e.raw_size / e.dims[0] >= sizeof(pack::ObjectParams),
                   "OBJS records must be at least " + std::to_string(sizeof(pack::ObjectParams)) + " bytes");
@@ -137,7 +146,9 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
       return need(t == pack::kElemF32 && e.channels == 1 && (e.rank == 2 || e.rank == 3),
                   "OTFN must be f32, 1 channel, rank 2 (entries, tables) or 3 (entries, gradient bins, tables)");
     case pack::kKindBoundary: return check_boundary_shape(e);
-    case pack::kKindLabels: case pack::kKindGradients: case pack::kKindBricks: return check_gpu_shape(e);
+    case pack::kKindLabels:
+    case pack::kKindGradients:
+    case pack::kKindBricks: return check_gpu_shape(e);
     default: return std::nullopt;
   }
 }
@@ -162,8 +173,9 @@ std::optional<std::string> check_entry_shape(const pack::SectionEntry& e) {
     for (int i = 0; i < e.rank; ++i)
       if (__builtin_mul_overflow(n, uint64_t(e.dims[i]), &n)) return "dims " + dims_string(e) + " overflow";
     if (n != e.raw_size)
-      return "dims " + dims_string(e) + " x " + std::to_string(e.channels) + " channels x " + element_name(e.element_type) +
-             " = " + std::to_string(n) + " bytes, but raw_size is " + std::to_string(e.raw_size);
+      return "dims " + dims_string(e) + " x " + std::to_string(e.channels) + " channels x " +
+             element_name(e.element_type) + " = " + std::to_string(n) + " bytes, but raw_size is " +
+             std::to_string(e.raw_size);
   } else if (e.element_type == pack::kElemStruct) {
     if (e.dims[0] == 0 ? e.raw_size != 0 : e.raw_size % e.dims[0] != 0)
       return "struct section raw_size " + std::to_string(e.raw_size) + " is not a multiple of the record count " +

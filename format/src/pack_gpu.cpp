@@ -30,10 +30,12 @@ Result<SectionData> read_voxel_section(const PackReader& reader, uint32_t kind, 
   if (dims[2] != 0 && plane > UINT64_MAX / dims[2]) return fault(kind, "dims overflow");
   const uint64_t bytes = plane * dims[2];
   if (e->raw_size != bytes)
-    return fault(kind, "raw_size " + std::to_string(e->raw_size) + " is not " + std::to_string(bytes) + " (dims x channels)");
+    return fault(kind,
+                 "raw_size " + std::to_string(e->raw_size) + " is not " + std::to_string(bytes) + " (dims x channels)");
   auto data = reader.read(*e, /*verify_checksum=*/true);
   if (!data) return std::move(data).error();
-  if (data->size() != bytes) return fault(kind, "decoded " + std::to_string(data->size()) + " bytes, expected " + std::to_string(bytes));
+  if (data->size() != bytes)
+    return fault(kind, "decoded " + std::to_string(data->size()) + " bytes, expected " + std::to_string(bytes));
   return data;
 }
 
@@ -72,17 +74,20 @@ Result<BrickGrid> read_bricks(const PackReader& reader, const std::array<uint32_
   const uint32_t brick = e->params[pack::kBrickSize], entries = e->params[pack::kBrickObjectEntries];
   if (brick < pack::kMinBrickSize || brick > pack::kMaxBrickSize)
     return fault(pack::kKindBricks, "params[0]: brick size " + std::to_string(brick) + " outside " +
-                                        std::to_string(pack::kMinBrickSize) + ".." + std::to_string(pack::kMaxBrickSize));
+                                        std::to_string(pack::kMinBrickSize) + ".." +
+                                        std::to_string(pack::kMaxBrickSize));
   const auto grid = brick_grid_dims(volume_dims, brick);
   if (e->element_type != pack::kElemBytes || e->rank != 3 || e->dims[0] != grid[0] || e->dims[1] != grid[1] ||
       e->dims[2] != grid[2])
     return fault(pack::kKindBricks, "needs element type bytes, rank 3 and dims " + dims_text(grid.data()) +
-                                        " (SVOL dims / brick size " + std::to_string(brick) + "), has " + dims_text(e->dims));
+                                        " (SVOL dims / brick size " + std::to_string(brick) + "), has " +
+                                        dims_text(e->dims));
   const uint64_t count = uint64_t(grid[0]) * grid[1] * grid[2];
   if (e->raw_size != pack::brick_payload_size(count, entries))
     return fault(pack::kKindBricks, "raw_size " + std::to_string(e->raw_size) + " is not " +
                                         std::to_string(pack::brick_payload_size(count, entries)) + " (" +
-                                        std::to_string(count) + " bricks, " + std::to_string(entries) + " object entries)");
+                                        std::to_string(count) + " bricks, " + std::to_string(entries) +
+                                        " object entries)");
   auto data = reader.read(*e, /*verify_checksum=*/true);
   if (!data) return std::move(data).error();
   return decode_bricks(data->bytes(), grid, brick, entries, object_count);
@@ -110,7 +115,8 @@ Result<BrickGrid> decode_bricks(std::span<const std::byte> payload, const std::a
   if (payload.size() != pack::brick_payload_size(count, entries))
     return fault(pack::kKindBricks, "payload of " + std::to_string(payload.size()) + " bytes, expected " +
                                         std::to_string(pack::brick_payload_size(count, entries)));
-  const uint64_t offsets_at = count * sizeof(pack::BrickRange), objects_at = offsets_at + (count + 1) * sizeof(uint32_t);
+  const uint64_t offsets_at = count * sizeof(pack::BrickRange),
+                 objects_at = offsets_at + (count + 1) * sizeof(uint32_t);
   g.ranges.resize(count);
   if (offsets_at != 0) std::memcpy(g.ranges.data(), payload.data(), offsets_at);
   g.offsets.resize(count + 1);
@@ -119,7 +125,8 @@ Result<BrickGrid> decode_bricks(std::span<const std::byte> payload, const std::a
                    reinterpret_cast<const uint8_t*>(payload.data() + objects_at) + entries);
   for (uint64_t i = 0; i < count; ++i)
     if (g.ranges[i].value_min > g.ranges[i].value_max)
-      return fault(pack::kKindBricks, "brick " + std::to_string(i) + " (byte " + std::to_string(4 * i) + "): min > max");
+      return fault(pack::kKindBricks,
+                   "brick " + std::to_string(i) + " (byte " + std::to_string(4 * i) + "): min > max");
   if (g.offsets[0] != 0 || g.offsets[count] != entries)
     return fault(pack::kKindBricks, "offsets must start at 0 and end at params[1] = " + std::to_string(entries) +
                                         " (byte " + std::to_string(offsets_at) + ")");
@@ -130,9 +137,10 @@ Result<BrickGrid> decode_bricks(std::span<const std::byte> payload, const std::a
                                           std::to_string(offsets_at + 4 * (i + 1)) + ") decreases or passes the end");
     for (uint32_t k = a; k < b; ++k)
       if (g.objects[k] == 0 || g.objects[k] > object_count || (k > a && g.objects[k] <= g.objects[k - 1]))
-        return fault(pack::kKindBricks, "object entry " + std::to_string(k) + " (byte " + std::to_string(objects_at + k) +
-                                            ") is " + std::to_string(g.objects[k]) + ": objects are 1.." +
-                                            std::to_string(object_count) + ", strictly ascending per brick");
+        return fault(pack::kKindBricks, "object entry " + std::to_string(k) + " (byte " +
+                                            std::to_string(objects_at + k) + ") is " + std::to_string(g.objects[k]) +
+                                            ": objects are 1.." + std::to_string(object_count) +
+                                            ", strictly ascending per brick");
   }
   return g;
 }

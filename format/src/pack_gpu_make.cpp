@@ -34,7 +34,6 @@ void parallel_for(uint32_t n, F&& f) {
 
 uint8_t encode_unit(float c) { return uint8_t(std::clamp(std::lround((c * 0.5f + 0.5f) * 255.0f), 0l, 255l)); }
 
-
 }  // namespace
 
 std::vector<uint16_t> normalised_values(const StoredVolume& v) {

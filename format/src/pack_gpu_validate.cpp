@@ -25,7 +25,8 @@ Status check_labels_against(const PackReader& reader, std::span<const uint8_t> l
   auto objects = read_objects(reader, ViewOptions{.verify_checksum = false});
   if (!objects) return std::move(objects).error();
   std::vector<bool> by_value(objects->count() + 1, false);
-  for (uint32_t i = 0; i < objects->count(); ++i) by_value[i + 1] = ((*objects)[i].flags & pack::kObjectByValueRange) != 0;
+  for (uint32_t i = 0; i < objects->count(); ++i)
+    by_value[i + 1] = ((*objects)[i].flags & pack::kObjectByValueRange) != 0;
   for (size_t i = 0; i < labels.size(); ++i)
     if (by_value[labels[i]])
       return make_error(Errc::corrupt, "LABL section: byte " + std::to_string(i) + " names object " +
@@ -34,7 +35,8 @@ Status check_labels_against(const PackReader& reader, std::span<const uint8_t> l
   if (!b) return {};
   auto field = reader.read(*b);
   if (!field) return std::move(field).error();
-  if (field->size() != labels.size() * 2) return make_error(Errc::corrupt, "BNDY and LABL cover different voxel counts");
+  if (field->size() != labels.size() * 2)
+    return make_error(Errc::corrupt, "BNDY and LABL cover different voxel counts");
   const auto bytes = field->as<uint8_t>();
   for (size_t i = 0; i < labels.size(); ++i)
     if (bytes[2 * i] != labels[i])

@@ -56,7 +56,8 @@ struct PackReader::Impl {
   }
   std::string name(const pack::SectionEntry& e) const {
     const size_t i = index_of(e);
-    if (i == entries.size()) return "section (" + fourcc_string(e.kind) + " id " + std::to_string(e.id) + ", not in this pack)";
+    if (i == entries.size())
+      return "section (" + fourcc_string(e.kind) + " id " + std::to_string(e.id) + ", not in this pack)";
     return detail::describe_section(e, i, entry_offset(i));
   }
   Status parse();
@@ -64,12 +65,14 @@ struct PackReader::Impl {
   Result<std::span<const std::byte>> fetch(uint64_t off, uint64_t len, std::vector<std::byte>& buf) const;
 };
 
-Result<std::span<const std::byte>> PackReader::Impl::fetch(uint64_t off, uint64_t len, std::vector<std::byte>& buf) const {
+Result<std::span<const std::byte>> PackReader::Impl::fetch(uint64_t off, uint64_t len,
+                                                           std::vector<std::byte>& buf) const {
   if (fd < 0) return bytes.subspan(size_t(off), size_t(len));
   try {
     buf.resize(size_t(len));
   } catch (const std::bad_alloc&) {
-    return make_error(Errc::out_of_memory, "cannot read " + std::to_string(len) + " bytes at byte " + std::to_string(off));
+    return make_error(Errc::out_of_memory,
+                      "cannot read " + std::to_string(len) + " bytes at byte " + std::to_string(off));
   }
   size_t done = 0;
   while (done < len) {
@@ -109,7 +112,8 @@ Status PackReader::Impl::parse() {
     return make_error(Errc::unsupported_version,
                       "pack format " + pack_version + " is not supported by this reader (" + reader_version + ")");
   if (h.header_size < sizeof(pack::FileHeader) || h.header_size > kMaxHeaderOrEntrySize || h.header_size % 8)
-    return corrupt("header_size " + std::to_string(h.header_size) + " (header byte 16) is not a multiple of 8 in 128..4096");
+    return corrupt("header_size " + std::to_string(h.header_size) +
+                   " (header byte 16) is not a multiple of 8 in 128..4096");
   if (h.header_size > n)
     return make_error(Errc::truncated, "file is " + std::to_string(n) + " bytes, shorter than its " +
                                            std::to_string(h.header_size) + "-byte header");
@@ -125,12 +129,15 @@ Status PackReader::Impl::parse() {
                    " its header (byte 24) gives");
   if (const uint64_t unknown = h.required_features & ~pack::kKnownFeatures)
     return make_error(Errc::unsupported_feature, "pack requires feature bits " + hex(unknown) +
-                                                     " (header byte 48) unknown to this reader (" + reader_version + ")");
+                                                     " (header byte 48) unknown to this reader (" + reader_version +
+                                                     ")");
   if (h.entry_size < sizeof(pack::SectionEntry) || h.entry_size > kMaxHeaderOrEntrySize || h.entry_size % 8)
-    return corrupt("entry_size " + std::to_string(h.entry_size) + " (header byte 20) is not a multiple of 8 in 128..4096");
+    return corrupt("entry_size " + std::to_string(h.entry_size) +
+                   " (header byte 20) is not a multiple of 8 in 128..4096");
   if (h.table_offset % pack::kSectionAlignment)
     return corrupt("table_offset " + std::to_string(h.table_offset) + " (header byte 32) is not a multiple of 64");
-  if (h.table_offset < h.header_size) return corrupt("table_offset " + std::to_string(h.table_offset) + " overlaps the header");
+  if (h.table_offset < h.header_size)
+    return corrupt("table_offset " + std::to_string(h.table_offset) + " overlaps the header");
   const uint64_t table_bytes = uint64_t(h.section_count) * h.entry_size;
   if (h.table_offset > h.file_size || table_bytes > h.file_size - h.table_offset)
     return corrupt("section table at byte " + std::to_string(h.table_offset) + " (" + std::to_string(h.section_count) +
@@ -157,7 +164,8 @@ Status PackReader::Impl::parse() {
     if (auto why = detail::check_entry_shape(e)) return corrupt(where + ": " + *why);
     if (e.codec == pack::kCodecZstd && !(h.required_features & pack::kFeatureZstd))
       return corrupt(where + ": uses zstd but the header does not require the zstd feature");
-    if (e.kind == pack::kKindAtlas && e.params[pack::kAtlasGutter] > 0 && !(h.required_features & pack::kFeatureAtlasGutter))
+    if (e.kind == pack::kKindAtlas && e.params[pack::kAtlasGutter] > 0 &&
+        !(h.required_features & pack::kFeatureAtlasGutter))
       return corrupt(where + ": has a gutter but the header does not require the atlas-gutter feature");
     if (e.kind == pack::kKindTiling && e.params[pack::kTilingOrientation] == pack::kTilingOblique &&
         !(h.required_features & pack::kFeatureObliqueTiling))
@@ -165,8 +173,8 @@ Status PackReader::Impl::parse() {
     if (e.offset % pack::kSectionAlignment) return corrupt(where + ": offset is not a multiple of 64");
     if (e.offset < h.header_size) return corrupt(where + ": overlaps the header");
     if (e.offset > h.file_size || e.stored_size > h.file_size - e.offset)
-      return corrupt(where + ": " + std::to_string(e.stored_size) + " stored bytes run past the end of the file at byte " +
-                     std::to_string(h.file_size));
+      return corrupt(where + ": " + std::to_string(e.stored_size) +
+                     " stored bytes run past the end of the file at byte " + std::to_string(h.file_size));
     if (e.stored_size > 0 && e.offset < table_end && h.table_offset < e.offset + e.stored_size)
       return corrupt(where + ": overlaps the section table at byte " + std::to_string(h.table_offset));
     for (size_t j = 0; j < i; ++j)
@@ -182,9 +190,10 @@ Status PackReader::Impl::parse() {
     const pack::SectionEntry& e = entries[i];
     if (e.stored_size == 0) continue;
     if (prev && prev->offset + prev->stored_size > e.offset)
-      return corrupt(detail::describe_section(e, i, entry_offset(i)) + ": overlaps section " + std::to_string(prev_index) +
-                     " (" + fourcc_string(prev->kind) + " id " + std::to_string(prev->id) + ", bytes " +
-                     std::to_string(prev->offset) + ".." + std::to_string(prev->offset + prev->stored_size) + ")");
+      return corrupt(detail::describe_section(e, i, entry_offset(i)) + ": overlaps section " +
+                     std::to_string(prev_index) + " (" + fourcc_string(prev->kind) + " id " + std::to_string(prev->id) +
+                     ", bytes " + std::to_string(prev->offset) + ".." +
+                     std::to_string(prev->offset + prev->stored_size) + ")");
     prev = &e;
     prev_index = i;
   }
@@ -216,8 +225,9 @@ Result<PackReader> PackReader::open(const std::string& path, ReaderOptions optio
   if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     const int err = errno;
     ::close(fd);
-    return fail(make_error(Errc::io_error, S_ISDIR(st.st_mode) ? std::string("is a directory")
-                                                              : std::string("not a regular file: ") + std::strerror(err)));
+    return fail(make_error(Errc::io_error, S_ISDIR(st.st_mode)
+                                               ? std::string("is a directory")
+                                               : std::string("not a regular file: ") + std::strerror(err)));
   }
   auto impl = std::make_unique<Impl>();
   impl->path = path;
@@ -312,15 +322,16 @@ Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool ver
   if (content == ZSTD_CONTENTSIZE_UNKNOWN)
     return make_error(Errc::corrupt, name + ": zstd frame does not record its content size");
   if (content != section.raw_size)
-    return make_error(Errc::corrupt, name + ": zstd frame holds " + std::to_string(content) + " bytes but raw_size is " +
-                                         std::to_string(section.raw_size));
+    return make_error(Errc::corrupt, name + ": zstd frame holds " + std::to_string(content) +
+                                         " bytes but raw_size is " + std::to_string(section.raw_size));
   const size_t frame = ZSTD_findFrameCompressedSize(stored->data(), stored->size());
   if (ZSTD_isError(frame) || frame != stored->size())
     return make_error(Errc::corrupt, name + ": stored bytes are not exactly one zstd frame");
   // The block headers bound what the frame can produce: refuse before allocating an absurd size.
   const unsigned long long bound = ZSTD_decompressBound(stored->data(), stored->size());
   if (bound == ZSTD_CONTENTSIZE_ERROR || bound < section.raw_size)
-    return make_error(Errc::corrupt, name + ": zstd blocks cannot produce raw_size " + std::to_string(section.raw_size));
+    return make_error(Errc::corrupt,
+                      name + ": zstd blocks cannot produce raw_size " + std::to_string(section.raw_size));
   if (section.raw_size > SIZE_MAX / 2)
     return make_error(Errc::out_of_memory, name + ": raw_size " + std::to_string(section.raw_size) + " is too large");
   std::vector<std::byte> out;
@@ -330,8 +341,7 @@ Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool ver
     return make_error(Errc::out_of_memory, name + ": cannot allocate " + std::to_string(section.raw_size) + " bytes");
   }
   const size_t got = ZSTD_decompress(out.data(), out.size(), stored->data(), stored->size());
-  if (ZSTD_isError(got))
-    return make_error(Errc::corrupt, name + ": zstd: " + ZSTD_getErrorName(got));
+  if (ZSTD_isError(got)) return make_error(Errc::corrupt, name + ": zstd: " + ZSTD_getErrorName(got));
   if (got != section.raw_size)
     return make_error(Errc::corrupt, name + ": decoded " + std::to_string(got) + " bytes, raw_size is " +
                                          std::to_string(section.raw_size));

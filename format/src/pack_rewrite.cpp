@@ -49,9 +49,9 @@ Status rewrite_pack(const PackReader& original, const PackFingerprint& opened, s
   const std::string& path = original.path();
   if (path.empty()) return make_error(Errc::invalid_argument, "rewrite_pack: the pack was not opened from a file");
   if (original.version_major() != pack::kVersionMajor || original.version_minor() != pack::kVersionMinor)
-    return make_error(Errc::unsupported_version,
-                      path + ": a " + std::to_string(original.version_major()) + "." +
-                          std::to_string(original.version_minor()) + " pack cannot be saved into; run `limner-bake upgrade` first");
+    return make_error(Errc::unsupported_version, path + ": a " + std::to_string(original.version_major()) + "." +
+                                                     std::to_string(original.version_minor()) +
+                                                     " pack cannot be saved into; run `limner-bake upgrade` first");
   PackWriter writer(options);
   for (const auto& e : original.sections()) {
     if (const SectionChange* c = change_for(changes, e)) {
@@ -70,7 +70,8 @@ Status rewrite_pack(const PackReader& original, const PackFingerprint& opened, s
   {
     auto check = PackReader::open_memory(bytes);
     if (!check) return make_error(check.error().code, path + ": the new pack does not open: " + check.error().message);
-    if (Status s = check->validate(); !s) return make_error(s.error().code, path + ": the new pack fails validation: " + s.error().message);
+    if (Status s = check->validate(); !s)
+      return make_error(s.error().code, path + ": the new pack fails validation: " + s.error().message);
   }
   auto file = TempFile::create(path);
   if (!file) return std::move(file).error();

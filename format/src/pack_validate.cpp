@@ -1,7 +1,7 @@
 // validate(): every section decodes, the payload rules of the known kinds hold (through the
 // section views that every reader uses), and the rules across sections (SPEC.md section 8).
-#include "pack_internal.h"
 #include "limner/pack_views.h"
+#include "pack_internal.h"
 
 namespace limner::detail {
 
@@ -22,8 +22,12 @@ namespace {
 
 bool has_view(uint32_t kind) {
   switch (kind) {
-    case pack::kKindVolume: case pack::kKindObjects: case pack::kKindAtlas: case pack::kKindTiling:
-    case pack::kKindOpacity: case pack::kKindBoundary: return true;
+    case pack::kKindVolume:
+    case pack::kKindObjects:
+    case pack::kKindAtlas:
+    case pack::kKindTiling:
+    case pack::kKindOpacity:
+    case pack::kKindBoundary: return true;
     default: return false;
   }
 }

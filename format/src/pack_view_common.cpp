@@ -18,8 +18,8 @@ Result<SectionData> read_view_section(const PackReader& reader, uint32_t kind, V
   auto data = reader.read(*entry, options.verify_checksum);
   if (!data) return std::move(data).error();
   if (data->size() != entry->raw_size)
-    return view_error(*entry, "decoded " + std::to_string(data->size()) + " bytes, raw_size is " +
-                                  std::to_string(entry->raw_size));
+    return view_error(
+        *entry, "decoded " + std::to_string(data->size()) + " bytes, raw_size is " + std::to_string(entry->raw_size));
   return data;
 }
 

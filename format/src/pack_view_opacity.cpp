@@ -20,20 +20,22 @@ Result<OpacityView> read_opacity(const PackReader& reader, const ObjectTable* ob
   v.tables = e->dims[e->rank - 1];
   if (v.entries < pack::kMinOpacityEntries || v.entries > pack::kMaxOpacityEntries)
     return view_error(*e, "dims[0] (entries, entry byte 48) is " + std::to_string(v.entries) + ", not " +
-                              std::to_string(pack::kMinOpacityEntries) + ".." + std::to_string(pack::kMaxOpacityEntries));
+                              std::to_string(pack::kMinOpacityEntries) + ".." +
+                              std::to_string(pack::kMaxOpacityEntries));
   if (v.gradient_bins < 1 || v.gradient_bins > pack::kMaxGradientBins)
     return view_error(*e, "dims[1] (gradient bins, entry byte 52) is " + std::to_string(v.gradient_bins) + ", not 1.." +
                               std::to_string(pack::kMaxGradientBins));
   if (v.tables < 1 || v.tables > pack::kMaxOpacityTables)
-    return view_error(*e, "dims[" + std::to_string(e->rank - 1) + "] (tables) is " + std::to_string(v.tables) + ", not 1.." +
-                              std::to_string(pack::kMaxOpacityTables));
+    return view_error(*e, "dims[" + std::to_string(e->rank - 1) + "] (tables) is " + std::to_string(v.tables) +
+                              ", not 1.." + std::to_string(pack::kMaxOpacityTables));
   if (e->raw_size != uint64_t(v.entries) * v.gradient_bins * v.tables * 4)
     return view_error(*e, "raw_size " + std::to_string(e->raw_size) + " is not entries x bins x tables x 4");
   if (objects)
     for (uint32_t i = 0; i < objects->count(); ++i)
       if (const pack::ObjectParams o = (*objects)[i]; o.opacity_tf >= v.tables)
         return view_error(*e, "OBJS object " + std::to_string(i) + " \"" + o.name + "\": opacity_tf " +
-                                  std::to_string(o.opacity_tf) + " but OTFN holds " + std::to_string(v.tables) + " tables");
+                                  std::to_string(o.opacity_tf) + " but OTFN holds " + std::to_string(v.tables) +
+                                  " tables");
   auto data = detail::read_view_section(reader, pack::kKindOpacity, options, e);
   if (!data) return std::move(data).error();
   v.data = std::move(*data);
@@ -53,7 +55,8 @@ Result<BoundaryView> read_boundary(const PackReader& reader, const VolumeView& v
   if (auto why = detail::check_boundary_shape(*e)) return view_error(*e, *why);
   for (int i = 0; i < 3; ++i)
     if (e->dims[i] != volume.dims[size_t(i)])
-      return view_error(*e, "BNDY dims " + detail::coords(e->dims[0], e->dims[1], e->dims[2]) + " differ from SVOL dims " +
+      return view_error(*e, "BNDY dims " + detail::coords(e->dims[0], e->dims[1], e->dims[2]) +
+                                " differ from SVOL dims " +
                                 detail::coords(volume.dims[0], volume.dims[1], volume.dims[2]));
   BoundaryView b;
   b.dims = volume.dims;
@@ -70,8 +73,10 @@ Result<BoundaryView> read_boundary(const PackReader& reader, const VolumeView& v
     const pack::BoundaryTexel t = texels[i];
     const auto at = [&] { return "voxel " + std::to_string(i) + " (payload byte " + std::to_string(2 * i) + ")"; };
     if (t.object > b.max_object)
-      return view_error(*e, at() + ": object " + std::to_string(t.object) + " exceeds value_range max " + std::to_string(b.max_object));
-    if ((t.margin_mixed & pack::kBoundaryMarginMask) == 0) return view_error(*e, at() + ": margin is 0 (must be 1..127)");
+      return view_error(*e, at() + ": object " + std::to_string(t.object) + " exceeds value_range max " +
+                                std::to_string(b.max_object));
+    if ((t.margin_mixed & pack::kBoundaryMarginMask) == 0)
+      return view_error(*e, at() + ": margin is 0 (must be 1..127)");
   }
   return b;
 }
@@ -87,7 +92,8 @@ Status check_boundary_mixed_flags(const BoundaryView& b) {
         const uint8_t o = object(x, y, z);
         bool mixed = false;  // the cell to the +1 neighbours, clamped at the far faces
         for (int c = 1; c < 8 && !mixed; ++c)
-          mixed = object(std::min(x + (c & 1), nx - 1), std::min(y + ((c >> 1) & 1), ny - 1), std::min(z + (c >> 2), nz - 1)) != o;
+          mixed = object(std::min(x + (c & 1), nx - 1), std::min(y + ((c >> 1) & 1), ny - 1),
+                         std::min(z + (c >> 2), nz - 1)) != o;
         const bool flagged = texels[i].margin_mixed & pack::kBoundaryMixed;
         if (mixed != flagged)
           return view_error(b.entry, "voxel " + detail::coords(x, y, z) + " (payload byte " + std::to_string(2 * i) +

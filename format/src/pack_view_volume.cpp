@@ -18,7 +18,8 @@ Result<VolumeView> read_volume(const PackReader& reader, ViewOptions options) {
     return view_error(*e, "element type (entry byte 9) must be u8, u16 or f32 with 1 channel, rank 3");
   uint64_t voxels = 1;
   for (int i = 0; i < 3; ++i) {
-    if (e->dims[i] == 0) return view_error(*e, "dims[" + std::to_string(i) + "] (entry byte " + std::to_string(48 + 4 * i) + ") is 0");
+    if (e->dims[i] == 0)
+      return view_error(*e, "dims[" + std::to_string(i) + "] (entry byte " + std::to_string(48 + 4 * i) + ") is 0");
     voxels *= e->dims[i];
     if (voxels > pack::kMaxVolumeVoxels)
       return view_error(*e, "dims " + detail::coords(e->dims[0], e->dims[1], e->dims[2]) + " exceed " +
@@ -90,11 +91,16 @@ const char* non_finite_field(const pack::ObjectParams& o) {
   const struct {
     const char* name;
     float value;
-  } fields[] = {{"value_min", o.value_min},     {"value_max", o.value_max},
-                {"render_scale", o.render_scale}, {"ambient", o.ambient},
-                {"diffuse", o.diffuse},         {"opacity", o.opacity},
-                {"silhouette_rgb[0]", o.silhouette_rgb[0]}, {"silhouette_rgb[1]", o.silhouette_rgb[1]},
-                {"silhouette_rgb[2]", o.silhouette_rgb[2]}, {"silhouette_strength", o.silhouette_strength}};
+  } fields[] = {{"value_min", o.value_min},
+                {"value_max", o.value_max},
+                {"render_scale", o.render_scale},
+                {"ambient", o.ambient},
+                {"diffuse", o.diffuse},
+                {"opacity", o.opacity},
+                {"silhouette_rgb[0]", o.silhouette_rgb[0]},
+                {"silhouette_rgb[1]", o.silhouette_rgb[1]},
+                {"silhouette_rgb[2]", o.silhouette_rgb[2]},
+                {"silhouette_strength", o.silhouette_strength}};
   for (const auto& f : fields)
     if (!std::isfinite(f.value)) return f.name;
   return nullptr;
@@ -108,11 +114,14 @@ Result<ObjectTable> read_objects(const PackReader& reader, ViewOptions options) 
   const uint32_t count = e->dims[0];
   if (e->element_type != pack::kElemStruct || e->rank != 1)
     return view_error(*e, "element type (entry byte 9) must be struct, rank 1");
-  if (count == 0) return view_error(*e, "dims[0] (entry byte 48) is 0: a pack with OBJS holds 1.." + std::to_string(pack::kMaxObjects) + " objects");
+  if (count == 0)
+    return view_error(*e, "dims[0] (entry byte 48) is 0: a pack with OBJS holds 1.." +
+                              std::to_string(pack::kMaxObjects) + " objects");
   if (count > pack::kMaxObjects)
-    return view_error(*e, "dims[0] (entry byte 48): " + std::to_string(count) + " objects, more than the " +
-                              std::to_string(pack::kMaxObjects) +
-                              " a pack may hold (pack::kMaxObjects: label textures hold an object index + 1 in 8 bits)");
+    return view_error(*e,
+                      "dims[0] (entry byte 48): " + std::to_string(count) + " objects, more than the " +
+                          std::to_string(pack::kMaxObjects) +
+                          " a pack may hold (pack::kMaxObjects: label textures hold an object index + 1 in 8 bits)");
   if (e->raw_size % count || e->raw_size / count < sizeof(pack::ObjectParams) || e->raw_size / count > UINT32_MAX)
     return view_error(*e, "raw_size " + std::to_string(e->raw_size) + " is not " + std::to_string(count) +
                               " records of at least " + std::to_string(sizeof(pack::ObjectParams)) + " bytes");
@@ -126,16 +135,20 @@ Result<ObjectTable> read_objects(const PackReader& reader, ViewOptions options) 
   std::unordered_map<uint32_t, uint32_t> owner;  // label -> first record
   for (uint32_t i = 0; i < count; ++i) {
     const pack::ObjectParams o = table[i];
-    const std::string at = "object " + std::to_string(i) + " (payload byte " + std::to_string(uint64_t(i) * table.record_size_) + ")";
-    if (std::memchr(o.name, 0, sizeof(o.name)) == nullptr) return view_error(*e, at + ": name (record byte 8) is not NUL-terminated");
+    const std::string at =
+        "object " + std::to_string(i) + " (payload byte " + std::to_string(uint64_t(i) * table.record_size_) + ")";
+    if (std::memchr(o.name, 0, sizeof(o.name)) == nullptr)
+      return view_error(*e, at + ": name (record byte 8) is not NUL-terminated");
     const std::string named = at + " \"" + o.name + "\"";
     if (const char* field = non_finite_field(o)) return view_error(*e, named + ": " + field + " is not finite");
     if ((o.flags & pack::kObjectHasCubes) && !(o.render_scale > 0 && o.cube_size > 0))
-      return view_error(*e, named + ": has cubes but render_scale (record byte 64) or cube_size (record byte 100) is not positive");
+      return view_error(
+          *e, named + ": has cubes but render_scale (record byte 64) or cube_size (record byte 100) is not positive");
     if (o.flags & pack::kObjectByValueRange) continue;
     if (o.label == 0) return view_error(*e, named + ": label (record byte 0) is 0, the background");
     if (auto [it, fresh] = owner.emplace(o.label, i); !fresh)
-      return view_error(*e, named + ": label " + std::to_string(o.label) + " is also object " + std::to_string(it->second) + "'s");
+      return view_error(
+          *e, named + ": label " + std::to_string(o.label) + " is also object " + std::to_string(it->second) + "'s");
   }
   return table;
 }

@@ -37,7 +37,8 @@ Result<std::vector<std::byte>> zstd_compress(std::span<const std::byte> bytes, i
     out.resize(n);
     return out;
   } catch (const std::bad_alloc&) {
-    return make_error(Errc::out_of_memory, "zstd: out of memory compressing " + std::to_string(bytes.size()) + " bytes");
+    return make_error(Errc::out_of_memory,
+                      "zstd: out of memory compressing " + std::to_string(bytes.size()) + " bytes");
   }
 }
 

@@ -226,8 +226,8 @@ Status PackStreamWriter::append(std::span<const std::byte> bytes) {
                                                   ": appended more than the " + std::to_string(e.raw_size) +
                                                   " bytes begun");
   XXH64_update(impl_->hash.get(), bytes.data(), bytes.size());
-  const bool hole = bytes.size() >= 65536 &&
-                    std::all_of(bytes.begin(), bytes.end(), [](std::byte b) { return b == std::byte{0}; });
+  const bool hole =
+      bytes.size() >= 65536 && std::all_of(bytes.begin(), bytes.end(), [](std::byte b) { return b == std::byte{0}; });
   if (!hole)
     if (Status s = impl_->file.write_at(e.offset + impl_->pending_written, bytes); !s) return s;
   impl_->pending_written += bytes.size();

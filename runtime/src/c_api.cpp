@@ -1,7 +1,7 @@
 // The C API over PackReader and Renderer. Every entry point catches everything: no exception
 // crosses into C.
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <new>
@@ -141,7 +141,8 @@ uint32_t limner_pack_object_count(const limner_pack* pack) { return pack ? uint3
 
 limner_status limner_pack_object_info(const limner_pack* pack, uint32_t index, limner_object_info* out) {
   LIMNER_NEED(pack && out, "limner_pack_object_info: NULL argument");
-  if (index >= pack->objects.size()) return fail(LIMNER_ERROR_NOT_FOUND, "object " + std::to_string(index) + " does not exist");
+  if (index >= pack->objects.size())
+    return fail(LIMNER_ERROR_NOT_FOUND, "object " + std::to_string(index) + " does not exist");
   const auto& o = pack->objects[index];
   *out = limner_object_info{};
   std::memcpy(out->name, o.name, sizeof out->name);
@@ -182,7 +183,7 @@ limner_status limner_renderer_create(const limner_pack* pack, const limner_rende
 
 void limner_renderer_destroy(limner_renderer* renderer) { delete renderer; }
 
-#define LIMNER_RENDERER(r)                                                          \
+#define LIMNER_RENDERER(r)                                                             \
   if (!(r) || !(r)->impl) return fail(LIMNER_ERROR_INVALID_ARGUMENT, "NULL renderer"); \
   auto& R = *(r)->impl
 
@@ -247,8 +248,9 @@ limner_status limner_get_plane(const limner_renderer* r, float point[3], float n
 
 limner_status limner_set_slice_view(limner_renderer* r, float pan_x, float pan_y, float zoom, float rotation) {
   LIMNER_RENDERER(r);
-  LIMNER_NEED(std::isfinite(pan_x) && std::isfinite(pan_y) && std::isfinite(zoom) && zoom > 0 && std::isfinite(rotation),
-              "limner_set_slice_view: needs finite pan and rotation, zoom > 0");
+  LIMNER_NEED(
+      std::isfinite(pan_x) && std::isfinite(pan_y) && std::isfinite(zoom) && zoom > 0 && std::isfinite(rotation),
+      "limner_set_slice_view: needs finite pan and rotation, zoom > 0");
   R.view.pan_x = pan_x;
   R.view.pan_y = pan_y;
   R.view.zoom = zoom;
@@ -258,7 +260,8 @@ limner_status limner_set_slice_view(limner_renderer* r, float pan_x, float pan_y
 
 limner_status limner_set_sample_distance(limner_renderer* r, float voxels) {
   LIMNER_RENDERER(r);
-  LIMNER_NEED(std::isfinite(voxels) && voxels >= 0.05f && voxels <= 8.0f, "limner_set_sample_distance: needs 0.05..8 voxels");
+  LIMNER_NEED(std::isfinite(voxels) && voxels >= 0.05f && voxels <= 8.0f,
+              "limner_set_sample_distance: needs 0.05..8 voxels");
   R.view.sample_distance = voxels;
   return LIMNER_OK;
 }
@@ -289,7 +292,8 @@ uint32_t limner_renderer_object_count(const limner_renderer* r) {
 limner_status limner_get_object_params(const limner_renderer* r, uint32_t object, limner_object_params* out) {
   LIMNER_RENDERER(r);
   LIMNER_NEED(out, "limner_get_object_params: NULL argument");
-  if (object >= R.params.size()) return fail(LIMNER_ERROR_NOT_FOUND, "object " + std::to_string(object) + " does not exist");
+  if (object >= R.params.size())
+    return fail(LIMNER_ERROR_NOT_FOUND, "object " + std::to_string(object) + " does not exist");
   *out = R.params[object];
   return LIMNER_OK;
 }
@@ -297,7 +301,8 @@ limner_status limner_get_object_params(const limner_renderer* r, uint32_t object
 limner_status limner_set_object_params(limner_renderer* r, uint32_t object, const limner_object_params* p) {
   LIMNER_RENDERER(r);
   LIMNER_NEED(p, "limner_set_object_params: NULL argument");
-  if (object >= R.params.size()) return fail(LIMNER_ERROR_NOT_FOUND, "object " + std::to_string(object) + " does not exist");
+  if (object >= R.params.size())
+    return fail(LIMNER_ERROR_NOT_FOUND, "object " + std::to_string(object) + " does not exist");
   LIMNER_NEED(std::isfinite(p->opacity) && p->opacity >= 0 && std::isfinite(p->render_scale) && p->render_scale > 0 &&
                   std::isfinite(p->ambient) && std::isfinite(p->diffuse) && finite3(p->silhouette_rgb) &&
                   std::isfinite(p->silhouette_strength),
@@ -315,14 +320,16 @@ limner_status limner_set_opacity_table(limner_renderer* r, uint32_t table, const
   });
 }
 
-limner_status limner_get_opacity_table_shape(const limner_renderer* r, uint32_t* entries, uint32_t* bins, uint32_t* tables) {
+limner_status limner_get_opacity_table_shape(const limner_renderer* r, uint32_t* entries, uint32_t* bins,
+                                             uint32_t* tables) {
   LIMNER_RENDERER(r);
   LIMNER_NEED(entries && bins && tables, "limner_get_opacity_table_shape: NULL argument");
   R.opacity_shape(*entries, *bins, *tables);
   return LIMNER_OK;
 }
 
-limner_status limner_set_clip_plane(limner_renderer* r, int slot, const float point[3], const float normal[3], int enabled) {
+limner_status limner_set_clip_plane(limner_renderer* r, int slot, const float point[3], const float normal[3],
+                                    int enabled) {
   LIMNER_RENDERER(r);
   LIMNER_NEED(slot >= 0 && slot < LIMNER_MAX_CLIP_PLANES, "limner_set_clip_plane: slot must be 0..3");
   auto& c = R.view.clips[size_t(slot)];
@@ -336,15 +343,15 @@ limner_status limner_set_clip_plane(limner_renderer* r, int slot, const float po
   return LIMNER_OK;
 }
 
-limner_status limner_set_cutaway_ellipsoid(limner_renderer* r, const float center[3], const float radii[3], float falloff,
-                                           int enabled) {
+limner_status limner_set_cutaway_ellipsoid(limner_renderer* r, const float center[3], const float radii[3],
+                                           float falloff, int enabled) {
   LIMNER_RENDERER(r);
   if (!enabled) {
     R.view.ellipsoid_enabled = false;
     return LIMNER_OK;
   }
-  LIMNER_NEED(finite3(center) && finite3(radii) && radii[0] > 0 && radii[1] > 0 && radii[2] > 0 && std::isfinite(falloff) &&
-                  falloff >= 0,
+  LIMNER_NEED(finite3(center) && finite3(radii) && radii[0] > 0 && radii[1] > 0 && radii[2] > 0 &&
+                  std::isfinite(falloff) && falloff >= 0,
               "limner_set_cutaway_ellipsoid: needs a finite centre, positive radii and falloff >= 0");
   R.view.ellipsoid_center = glm::make_vec3(center);
   R.view.ellipsoid_radii = glm::make_vec3(radii);
@@ -360,7 +367,8 @@ limner_status limner_get_mode(const limner_renderer* r, limner_mode* out) {
   return LIMNER_OK;
 }
 
-limner_status limner_get_slice_view(const limner_renderer* r, float* pan_x, float* pan_y, float* zoom, float* rotation) {
+limner_status limner_get_slice_view(const limner_renderer* r, float* pan_x, float* pan_y, float* zoom,
+                                    float* rotation) {
   LIMNER_RENDERER(r);
   LIMNER_NEED(pan_x && pan_y && zoom && rotation, "limner_get_slice_view: NULL argument");
   *pan_x = R.view.pan_x, *pan_y = R.view.pan_y, *zoom = R.view.zoom, *rotation = R.view.rotation_degrees;
@@ -413,7 +421,8 @@ limner_status limner_get_opacity_table(const limner_renderer* r, uint32_t table,
   LIMNER_RENDERER(r);
   uint32_t entries = 0, bins = 0, tables = 0;
   R.opacity_shape(entries, bins, tables);
-  if (table >= tables) return fail(LIMNER_ERROR_NOT_FOUND, "opacity table " + std::to_string(table) + " does not exist");
+  if (table >= tables)
+    return fail(LIMNER_ERROR_NOT_FOUND, "opacity table " + std::to_string(table) + " does not exist");
   const auto values = R.opacity_table(table);
   LIMNER_NEED(out && count == values.size(), "limner_get_opacity_table: count must equal the table size");
   std::copy(values.begin(), values.end(), out);

@@ -92,14 +92,16 @@ extern "C" limner_status limner_headless_create(int width, int height, limner_he
     limner_headless_destroy(h);
     return fail(LIMNER_ERROR_GL, "EGL cannot bind the desktop OpenGL API");
   }
-  const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                               EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint attributes[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   // Configless contexts (EGL_KHR_no_config_context) suit surfaceless rendering into an FBO.
   h->context = eglCreateContext(h->display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
   if (h->context == EGL_NO_CONTEXT) {
     EGLConfig config;
     EGLint n = 0;
-    const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                                        EGL_NONE};
     if (eglChooseConfig(h->display, config_attributes, &config, 1, &n) && n > 0)
       h->context = eglCreateContext(h->display, config, EGL_NO_CONTEXT, attributes);
   }

@@ -1,9 +1,9 @@
 // PNG output through libpng, written to a temporary file beside the target and renamed.
 #include <png.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <string>
-#include <unistd.h>
 
 #include "c_api_internal.h"
 
@@ -37,7 +37,8 @@ bool encode(FILE* f, int width, int height, const uint8_t* rgba) {
 
 extern "C" limner_status limner_write_png(const char* path, int width, int height, const uint8_t* rgba) {
   using limner::capi::fail;
-  if (!path || !rgba || width <= 0 || height <= 0) return fail(LIMNER_ERROR_INVALID_ARGUMENT, "limner_write_png: bad arguments");
+  if (!path || !rgba || width <= 0 || height <= 0)
+    return fail(LIMNER_ERROR_INVALID_ARGUMENT, "limner_write_png: bad arguments");
   const std::string target = path;
   const std::string temp = target + ".tmp" + std::to_string(::getpid());
   FILE* f = std::fopen(temp.c_str(), "wb");

@@ -37,8 +37,7 @@ BrickGrid merge_bricks(const BrickGrid& g, const std::array<uint32_t, 3>& volume
 }
 
 std::vector<uint8_t> compute_skip_distances(const Scene& s, const BrickGrid& b,
-                                            const std::vector<ObjectActivity>& objects,
-                                            const std::vector<float>& tf) {
+                                            const std::vector<ObjectActivity>& objects, const std::vector<float>& tf) {
   const uint32_t N = s.tf_entries, G = s.tf_gradient_bins;
   // Max over gradient bins per (table, entry), so a 2D table is judged by its best gradient.
   std::vector<float> entry_max(size_t(s.tf_tables) * N, 0.0f);
@@ -55,14 +54,19 @@ std::vector<uint8_t> compute_skip_distances(const Scene& s, const BrickGrid& b,
     return false;
   };
   // Runs of the value -> object table: (first entry, last entry, object index + 1).
-  struct Run { uint32_t first, last; uint8_t object; };
+  struct Run {
+    uint32_t first, last;
+    uint8_t object;
+  };
   std::vector<Run> runs;
   if (s.has_value_objects)
     for (uint32_t n = 0; n < kValueLutSize; ++n) {
       const uint8_t o = s.value_lut[n];
       if (o == 0) continue;
-      if (!runs.empty() && runs.back().object == o && runs.back().last + 1 == n) runs.back().last = n;
-      else runs.push_back({n, n, o});
+      if (!runs.empty() && runs.back().object == o && runs.back().last + 1 == n)
+        runs.back().last = n;
+      else
+        runs.push_back({n, n, o});
     }
 
   const size_t count = b.count();
@@ -77,7 +81,8 @@ std::vector<uint8_t> compute_skip_distances(const Scene& s, const BrickGrid& b,
     for (uint32_t k = b.offsets[i]; k < b.offsets[i + 1] && !active; ++k) consider(b.objects[k]);
     if (!active && !runs.empty()) {
       const uint32_t lo = uint32_t(uint64_t(b.ranges[i].value_min) * kValueLutSize / 65536);
-      const uint32_t hi = std::min<uint32_t>(kValueLutSize - 1, uint32_t(uint64_t(b.ranges[i].value_max) * kValueLutSize / 65536) + 1);
+      const uint32_t hi =
+          std::min<uint32_t>(kValueLutSize - 1, uint32_t(uint64_t(b.ranges[i].value_max) * kValueLutSize / 65536) + 1);
       const uint32_t lo2 = lo > 0 ? lo - 1 : 0;
       for (const Run& r : runs)
         if (r.last >= lo2 && r.first <= hi) {

@@ -25,7 +25,6 @@ struct ObjectActivity {
 // d - 1 contributes nothing (capped at 255). Conservative: a brick is active if any object it
 // holds is active and its opacity table is non-zero anywhere in the brick's value range.
 std::vector<uint8_t> compute_skip_distances(const Scene& scene, const BrickGrid& grid,
-                                            const std::vector<ObjectActivity>& objects,
-                                            const std::vector<float>& tf);
+                                            const std::vector<ObjectActivity>& objects, const std::vector<float>& tf);
 
 }  // namespace limner::rt

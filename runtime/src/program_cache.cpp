@@ -20,8 +20,10 @@ std::filesystem::path cache_dir() {
   const char* setting = std::getenv("LIMNER_PROGRAM_CACHE");
   if (setting && std::strcmp(setting, "off") == 0) return {};
   if (setting && *setting) return setting;
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "limner" / "programs";
-  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "limner" / "programs";
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return std::filesystem::path(xdg) / "limner" / "programs";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".cache" / "limner" / "programs";
   return {};
 }
 

@@ -23,7 +23,17 @@ constexpr float kPi = 3.14159265358979f;
 // Adaptive step: at most this many sample distances through samples that cannot contribute.
 // At 4, rays grazing the fixture's spheres miss thin caps (VolumeRender.AdaptiveStepMatchesTheFixedStep).
 constexpr float kMaxStepFactor = 2.0f;
-enum TextureUnit : GLint { kUnitVolume, kUnitGradient, kUnitLabels, kUnitTiling, kUnitAtlas, kUnitTf, kUnitValueLut, kUnitSkip, kUnitBoundary };
+enum TextureUnit : GLint {
+  kUnitVolume,
+  kUnitGradient,
+  kUnitLabels,
+  kUnitTiling,
+  kUnitAtlas,
+  kUnitTf,
+  kUnitValueLut,
+  kUnitSkip,
+  kUnitBoundary
+};
 
 Status check_context() {
   const GLubyte* version = glGetString(GL_VERSION);
@@ -64,7 +74,8 @@ void set_tiling_placement(Program& p, const Scene& s) {
     for (int row = 0; row < 3; ++row)
       for (int col = 0; col < 3; ++col)  // GL matrices are column-major
         turn[col * 3 + row] = float(pack::oblique_tiling(row, col));
-    for (int a = 0; a < 3; ++a) pivot[a] = 0.5f * float(s.dims[size_t(a)]), centre[a] = 0.5f * float(s.tiling_dims[size_t(a)]);
+    for (int a = 0; a < 3; ++a)
+      pivot[a] = 0.5f * float(s.dims[size_t(a)]), centre[a] = 0.5f * float(s.tiling_dims[size_t(a)]);
   }
   glUniformMatrix3fv(p.uniform("u_tiling_turn"), 1, GL_FALSE, turn);
   glUniform3fv(p.uniform("u_tiling_pivot"), 1, pivot);
@@ -108,7 +119,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Scene scene, const limner_ren
 }
 
 Renderer::~Renderer() {
-  GLuint textures[] = {tex_volume_, tex_gradient_, tex_labels_, tex_tiling_, tex_atlas_, tex_tf_, tex_value_lut_, tex_skip_, tex_boundary_};
+  GLuint textures[] = {tex_volume_, tex_gradient_,  tex_labels_, tex_tiling_,  tex_atlas_,
+                       tex_tf_,     tex_value_lut_, tex_skip_,   tex_boundary_};
   glDeleteTextures(GLsizei(std::size(textures)), textures);
   if (ubo_) glDeleteBuffers(1, &ubo_);
   if (vao_) glDeleteVertexArrays(1, &vao_);
@@ -121,7 +133,8 @@ Vec3 Renderer::extent() const {
 void Renderer::set_orbit(float yaw_degrees, float pitch_degrees, float distance_scale) {
   const float fov = view.camera.fov_y_degrees > 0 ? view.camera.fov_y_degrees : 30.0f;
   const float radius = 0.5f * glm::length(extent());
-  const float distance = radius / std::sin(fov * 0.5f * kPi / 180.0f) * 1.02f * (distance_scale > 0 ? distance_scale : 1.0f);
+  const float distance =
+      radius / std::sin(fov * 0.5f * kPi / 180.0f) * 1.02f * (distance_scale > 0 ? distance_scale : 1.0f);
   const float yaw = yaw_degrees * kPi / 180.0f, pitch = std::clamp(pitch_degrees, -89.0f, 89.0f) * kPi / 180.0f;
   const Vec3 dir{std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch)};
   const Vec3 c = center();
@@ -134,9 +147,16 @@ void Renderer::set_plane_axis(int axis, float position) {
   Vec3 p = center();
   Vec3 n{0, 0, 0};
   const float f = std::clamp(position, 0.0f, 1.0f);
-  if (axis == 0) { p.x = f * e.x; n.x = 1; }
-  else if (axis == 1) { p.y = f * e.y; n.y = 1; }
-  else { p.z = f * e.z; n.z = 1; }
+  if (axis == 0) {
+    p.x = f * e.x;
+    n.x = 1;
+  } else if (axis == 1) {
+    p.y = f * e.y;
+    n.y = 1;
+  } else {
+    p.z = f * e.z;
+    n.z = 1;
+  }
   view.plane_point = p;
   view.plane_normal = n;
 }
@@ -151,7 +171,8 @@ GLuint Renderer::make_texture_3d(GLenum internal, GLenum format, GLenum type, co
   glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, filter);
   for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
     glTexParameteri(GL_TEXTURE_3D, wrap, GL_CLAMP_TO_EDGE);
-  glTexImage3D(GL_TEXTURE_3D, 0, GLint(internal), GLsizei(dims[0]), GLsizei(dims[1]), GLsizei(dims[2]), 0, format, type, data);
+  glTexImage3D(GL_TEXTURE_3D, 0, GLint(internal), GLsizei(dims[0]), GLsizei(dims[1]), GLsizei(dims[2]), 0, format, type,
+               data);
   if (counter) *counter += bytes;
   return t;
 }
@@ -160,7 +181,9 @@ Status Renderer::upload(const limner_renderer_options& options) {
   const Scene& s = scene_;
   GLint max3d = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
-  auto fits = [&](const std::array<uint32_t, 3>& d) { return d[0] <= uint32_t(max3d) && d[1] <= uint32_t(max3d) && d[2] <= uint32_t(max3d); };
+  auto fits = [&](const std::array<uint32_t, 3>& d) {
+    return d[0] <= uint32_t(max3d) && d[1] <= uint32_t(max3d) && d[2] <= uint32_t(max3d);
+  };
   if (!fits(s.dims) || (s.atlas.size() != 0 && (!fits(s.atlas_dims) || !fits(s.tiling_dims))))
     return make_error(Errc::gl_error, "a volume, tiling or atlas dimension exceeds this GL's GL_MAX_3D_TEXTURE_SIZE " +
                                           std::to_string(max3d));
@@ -172,39 +195,48 @@ Status Renderer::upload(const limner_renderer_options& options) {
   // The volume as stored; the shader maps a texel t to the normalised value t * scale + bias.
   const double range = double(s.value_max) - s.value_min;
   if (s.element_type == pack::kElemU8) {
-    tex_volume_ = make_texture_3d(GL_R8, GL_RED, GL_UNSIGNED_BYTE, s.dims, s.volume.data(), true, voxels, &memory_.volume);
+    tex_volume_ =
+        make_texture_3d(GL_R8, GL_RED, GL_UNSIGNED_BYTE, s.dims, s.volume.data(), true, voxels, &memory_.volume);
     value_scale_ = float(255.0 / range);
     value_bias_ = float(-s.value_min / range);
   } else if (s.element_type == pack::kElemU16) {
-    tex_volume_ = make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume.data(), true, voxels * 2, &memory_.volume);
+    tex_volume_ =
+        make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume.data(), true, voxels * 2, &memory_.volume);
     value_scale_ = float(65535.0 / range);
     value_bias_ = float(-s.value_min / range);
   } else {
-    tex_volume_ = make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume_norm.data(), true, voxels * 2, &memory_.volume);
+    tex_volume_ = make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume_norm.data(), true, voxels * 2,
+                                  &memory_.volume);
     value_scale_ = 1;
     value_bias_ = 0;
   }
-  tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients.data(), true, voxels * 4, &memory_.gradients);
+  tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients.data(), true, voxels * 4,
+                                  &memory_.gradients);
   has_labels_ = s.labels.size() != 0;
   // The boundary field replaces the label texture (its object channel is the labels).
   has_boundary_ = s.boundary.size() != 0 && !(flags_ & LIMNER_RENDERER_NEAREST_OBJECTS);
   if (has_boundary_)
-    tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.boundary.data(), false, voxels * 2, &memory_.labels);
+    tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.boundary.data(), false,
+                                    voxels * 2, &memory_.labels);
   else
     tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 0, nullptr);
   if (has_labels_ && !has_boundary_)
-    tex_labels_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.labels.data(), false, voxels, &memory_.labels);
+    tex_labels_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.labels.data(), false, voxels,
+                                  &memory_.labels);
   else
     tex_labels_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 1, &memory_.labels);
   if (!s.tiling.empty()) {
     const uint64_t cells = s.tiling.size();
     if (pack::cube_count(s.colours) <= 256) {
       std::vector<uint8_t> t8(s.tiling.begin(), s.tiling.end());
-      tex_tiling_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.tiling_dims, t8.data(), false, cells, &memory_.tiling);
+      tex_tiling_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.tiling_dims, t8.data(), false, cells,
+                                    &memory_.tiling);
     } else {
-      tex_tiling_ = make_texture_3d(GL_R16UI, GL_RED_INTEGER, GL_UNSIGNED_SHORT, s.tiling_dims, s.tiling.data(), false, cells * 2, &memory_.tiling);
+      tex_tiling_ = make_texture_3d(GL_R16UI, GL_RED_INTEGER, GL_UNSIGNED_SHORT, s.tiling_dims, s.tiling.data(), false,
+                                    cells * 2, &memory_.tiling);
     }
-    tex_atlas_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.atlas_dims, s.atlas.data(), true, s.atlas.size(), &memory_.atlas);
+    tex_atlas_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.atlas_dims, s.atlas.data(), true,
+                                 s.atlas.size(), &memory_.atlas);
   } else {
     tex_tiling_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 1, &memory_.tiling);
     tex_atlas_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, one, zero4, true, 4, &memory_.atlas);
@@ -212,8 +244,8 @@ Status Renderer::upload(const limner_renderer_options& options) {
   // Opacity tables as R16F: filterable everywhere (GLSL ES 3.00 included).
   // 1D tables as a 2D texture (entries x tables): half the filtering work of a 3D lookup.
   if (tf_2d()) {
-    tex_tf_ = make_texture_3d(GL_R16F, GL_RED, GL_FLOAT, {s.tf_entries, s.tf_gradient_bins, s.tf_tables}, s.tf.data(), true,
-                              s.tf.size() * 2, &memory_.opacity);
+    tex_tf_ = make_texture_3d(GL_R16F, GL_RED, GL_FLOAT, {s.tf_entries, s.tf_gradient_bins, s.tf_tables}, s.tf.data(),
+                              true, s.tf.size() * 2, &memory_.opacity);
   } else {
     glGenTextures(1, &tex_tf_);
     glBindTexture(GL_TEXTURE_2D, tex_tf_);
@@ -221,7 +253,8 @@ Status Renderer::upload(const limner_renderer_options& options) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R16F, GLsizei(s.tf_entries), GLsizei(s.tf_tables), 0, GL_RED, GL_FLOAT, s.tf.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R16F, GLsizei(s.tf_entries), GLsizei(s.tf_tables), 0, GL_RED, GL_FLOAT,
+                 s.tf.data());
     memory_.opacity += s.tf.size() * 2;
   }
   glGenTextures(1, &tex_value_lut_);
@@ -235,11 +268,13 @@ Status Renderer::upload(const limner_renderer_options& options) {
   const uint32_t pack_brick = s.bricks.brick;
   if (options.brick_size != 0 && (options.brick_size % pack_brick != 0 || options.brick_size > pack::kMaxBrickSize))
     return make_error(Errc::invalid_argument, "brick_size " + std::to_string(options.brick_size) +
-                                                  " is not a multiple of the pack's brick size " + std::to_string(pack_brick) +
-                                                  " up to " + std::to_string(pack::kMaxBrickSize));
+                                                  " is not a multiple of the pack's brick size " +
+                                                  std::to_string(pack_brick) + " up to " +
+                                                  std::to_string(pack::kMaxBrickSize));
   bricks_ = options.brick_size == 0 ? s.bricks : merge_bricks(s.bricks, s.dims, options.brick_size / pack_brick);
   std::vector<uint8_t> skip(bricks_.count(), 0);
-  tex_skip_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, bricks_.dims, skip.data(), false, skip.size(), &memory_.bricks);
+  tex_skip_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, bricks_.dims, skip.data(), false, skip.size(),
+                              &memory_.bricks);
 
   glGenBuffers(1, &ubo_);
   glBindBuffer(GL_UNIFORM_BUFFER, ubo_);
@@ -259,7 +294,7 @@ Status Renderer::upload(const limner_renderer_options& options) {
   // The boundary-field lookup is compiled in only for packs that use it: on llvmpipe its mere
   // presence behind a uniform branch slowed every frame of a pack without BNDY (bench/render).
   std::string defines = std::string(tf_2d() ? "#define LIMNER_TF_2D 1\n" : "#define LIMNER_TF_2D 0\n") +
-                              (has_boundary_ ? "#define LIMNER_BOUNDARY 1\n" : "#define LIMNER_BOUNDARY 0\n");
+                        (has_boundary_ ? "#define LIMNER_BOUNDARY 1\n" : "#define LIMNER_BOUNDARY 0\n");
   auto define = [&](const char* name, bool on) { defines += std::string("#define ") + name + (on ? " 1\n" : " 0\n"); };
   define("LIMNER_ADAPTIVE_STEP", !(flags_ & LIMNER_RENDERER_FIXED_STEP));
   define("LIMNER_JITTER", !(flags_ & LIMNER_RENDERER_NO_JITTER));
@@ -313,7 +348,8 @@ void Renderer::update_objects() {
     build_value_lut(scene_, &shown);
     glBindTexture(GL_TEXTURE_2D, tex_value_lut_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kValueLutSize, 1, GL_RED_INTEGER, GL_UNSIGNED_BYTE, scene_.value_lut.data());
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kValueLutSize, 1, GL_RED_INTEGER, GL_UNSIGNED_BYTE,
+                    scene_.value_lut.data());
   }
   // The lowest normalised value any shown object can be opaque at: samples below it are skipped
   // before the object and opacity lookups.
@@ -324,7 +360,8 @@ void Renderer::update_objects() {
     if (!activity[i].active) continue;
     const auto& o = scene_.objects[i];
     float lowest = 0.0f;
-    if (o.flags & pack::kObjectByValueRange) lowest = float(std::clamp((o.value_min - scene_.value_min) / range, 0.0, 1.0));
+    if (o.flags & pack::kObjectByValueRange)
+      lowest = float(std::clamp((o.value_min - scene_.value_min) / range, 0.0, 1.0));
     for (uint32_t n = 0; n < N; ++n) {
       bool any = false;
       for (uint32_t g = 0; g < G && !any; ++g) any = scene_.tf[(size_t(o.opacity_tf) * G + g) * N + n] > 0;
@@ -347,14 +384,15 @@ void Renderer::update_skip_grid() {
   std::vector<uint8_t> skip = compute_skip_distances(scene_, bricks_, activity_, scene_.tf);
   if (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) std::fill(skip.begin(), skip.end(), uint8_t(0));
   glBindTexture(GL_TEXTURE_3D, tex_skip_);
-  glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, 0, GLsizei(bricks_.dims[0]), GLsizei(bricks_.dims[1]), GLsizei(bricks_.dims[2]),
-                  GL_RED_INTEGER, GL_UNSIGNED_BYTE, skip.data());
+  glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, 0, GLsizei(bricks_.dims[0]), GLsizei(bricks_.dims[1]),
+                  GLsizei(bricks_.dims[2]), GL_RED_INTEGER, GL_UNSIGNED_BYTE, skip.data());
   skip_dirty_ = false;
 }
 
 Status Renderer::set_opacity_table(uint32_t table, const float* values, size_t count) {
   const size_t per_table = size_t(scene_.tf_entries) * scene_.tf_gradient_bins;
-  if (table >= scene_.tf_tables) return make_error(Errc::invalid_argument, "opacity table " + std::to_string(table) + " does not exist");
+  if (table >= scene_.tf_tables)
+    return make_error(Errc::invalid_argument, "opacity table " + std::to_string(table) + " does not exist");
   if (!values || count != per_table)
     return make_error(Errc::invalid_argument, "opacity table needs " + std::to_string(per_table) + " values");
   float* dst = scene_.tf.data() + per_table * table;
@@ -362,8 +400,8 @@ Status Renderer::set_opacity_table(uint32_t table, const float* values, size_t c
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   if (tf_2d()) {
     glBindTexture(GL_TEXTURE_3D, tex_tf_);
-    glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, GLint(table), GLsizei(scene_.tf_entries), GLsizei(scene_.tf_gradient_bins), 1,
-                    GL_RED, GL_FLOAT, dst);
+    glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, GLint(table), GLsizei(scene_.tf_entries), GLsizei(scene_.tf_gradient_bins),
+                    1, GL_RED, GL_FLOAT, dst);
   } else {
     glBindTexture(GL_TEXTURE_2D, tex_tf_);
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, GLint(table), GLsizei(scene_.tf_entries), 1, GL_RED, GL_FLOAT, dst);
@@ -408,8 +446,10 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
   const bool tiled = s.tiling_dims[0] > 0;
   glUniform3i(p.uniform("u_tiling_dims"), tiled ? GLint(s.tiling_dims[0]) : 1, tiled ? GLint(s.tiling_dims[1]) : 1,
               tiled ? GLint(s.tiling_dims[2]) : 1);
-  if (tiled) glUniform3f(p.uniform("u_inv_atlas_dims"), 1.0f / s.atlas_dims[0], 1.0f / s.atlas_dims[1], 1.0f / s.atlas_dims[2]);
-  else glUniform3f(p.uniform("u_inv_atlas_dims"), 1, 1, 1);
+  if (tiled)
+    glUniform3f(p.uniform("u_inv_atlas_dims"), 1.0f / s.atlas_dims[0], 1.0f / s.atlas_dims[1], 1.0f / s.atlas_dims[2]);
+  else
+    glUniform3f(p.uniform("u_inv_atlas_dims"), 1, 1, 1);
   set_tiling_placement(p, s);
   glUniform1f(p.uniform("u_slot_size"), float(s.slot_size));
   glUniform1f(p.uniform("u_atlas_gutter"), float(s.atlas_gutter));
@@ -417,8 +457,10 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
   glUniform1i(p.uniform("u_layers_per_set"), GLint(s.layers_per_set));
   const float N = float(s.tf_entries), G = float(s.tf_gradient_bins);
   glUniform2f(p.uniform("u_tf_scale_bias"), (N - 1) / N, 0.5f / N);
-  if (s.tf_gradient_bins > 1) glUniform2f(p.uniform("u_grad_scale_bias"), (G - 1) / G, 0.5f / G);
-  else glUniform2f(p.uniform("u_grad_scale_bias"), 0.0f, 0.5f);
+  if (s.tf_gradient_bins > 1)
+    glUniform2f(p.uniform("u_grad_scale_bias"), (G - 1) / G, 0.5f / G);
+  else
+    glUniform2f(p.uniform("u_grad_scale_bias"), 0.0f, 0.5f);
   const Vec3 l = glm::normalize(light_world);
   glUniform3f(p.uniform("u_light"), l.x, l.y, l.z);
   glUniform4fv(p.uniform("u_background"), 1, view.background.data());
@@ -426,10 +468,13 @@ void Renderer::bind_common(Program& p, Vec3 light_world) {
 
 Status Renderer::render(int width, int height) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
-    return make_error(Errc::invalid_argument, "render size " + std::to_string(width) + "x" + std::to_string(height) + " outside 1..16384");
+    return make_error(Errc::invalid_argument,
+                      "render size " + std::to_string(width) + "x" + std::to_string(height) + " outside 1..16384");
   while (glGetError() != GL_NO_ERROR) {
   }
-  if (auto st = view.mode == LIMNER_MODE_SLICE ? ensure_program(slice_, "slice.frag") : ensure_program(volume_, "volume.frag"); !st)
+  if (auto st = view.mode == LIMNER_MODE_SLICE ? ensure_program(slice_, "slice.frag")
+                                               : ensure_program(volume_, "volume.frag");
+      !st)
     return st;
   if (objects_dirty_) update_objects();
   if (skip_dirty_ && view.mode == LIMNER_MODE_VOLUME) update_skip_grid();
@@ -475,12 +520,14 @@ Status Renderer::render(int width, int height) {
     const glm::mat4 proj = glm::perspective(fov * kPi / 180.0f, aspect, near_plane, far_plane);
     const glm::mat4 inv = glm::inverse(proj * view_m);
     const Vec3 right(glm::row(view_m, 0)), cam_up(glm::row(view_m, 1)), back(glm::row(view_m, 2));
-    const Vec3 l = view.light_view_relative ? right * view.light.x + cam_up * view.light.y + back * view.light.z : view.light;
+    const Vec3 l =
+        view.light_view_relative ? right * view.light.x + cam_up * view.light.y + back * view.light.z : view.light;
     bind_common(volume_, l);
     glUniformMatrix4fv(volume_.uniform("u_inv_view_proj"), 1, GL_FALSE, glm::value_ptr(inv));
     glUniform1f(volume_.uniform("u_step"), view.sample_distance);
     glUniform1f(volume_.uniform("u_max_step"), view.sample_distance * kMaxStepFactor);
-    glUniform3i(volume_.uniform("u_brick_dims"), GLint(bricks_.dims[0]), GLint(bricks_.dims[1]), GLint(bricks_.dims[2]));
+    glUniform3i(volume_.uniform("u_brick_dims"), GLint(bricks_.dims[0]), GLint(bricks_.dims[1]),
+                GLint(bricks_.dims[2]));
     glUniform1f(volume_.uniform("u_brick"), float(bricks_.brick));
     glUniform1f(volume_.uniform("u_inv_brick"), 1.0f / float(bricks_.brick));
     glUniform1i(volume_.uniform("u_skipping"), (flags_ & LIMNER_RENDERER_NO_EMPTY_SPACE_SKIPPING) ? 0 : 1);

@@ -82,7 +82,7 @@ class Renderer {
   BrickGrid bricks_;
   uint32_t flags_ = 0;
   bool objects_dirty_ = true;
-  bool skip_dirty_ = true;                 // the skip grid lags activity_ (see update_skip_grid)
+  bool skip_dirty_ = true;                // the skip grid lags activity_ (see update_skip_grid)
   std::vector<ObjectActivity> activity_;  // per object, as update_objects last found it
   bool has_labels_ = false;
   bool has_boundary_ = false;  // BNDY uploaded: smooth object outlines

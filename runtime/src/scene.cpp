@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <string_view>
 #include <new>
+#include <string_view>
 #include <thread>
 
 #include "limner/pack_views.h"
@@ -122,10 +122,10 @@ Status load_opacity(const PackReader& reader, Scene& s) {
 // A pack of format 1.0 or 1.1 lacks what the GPU takes (GRAD, BRCK, LABL); upgrade adds it.
 Error needs_upgrade(const PackReader& reader, const std::string& what) {
   const std::string name = reader.path().empty() ? "OLD.limner" : reader.path();
-  return make_error(Errc::unsupported_version,
-                    "pack format " + std::to_string(reader.version_major()) + "." + std::to_string(reader.version_minor()) +
-                        " has no " + what + " section (GPU-ready data, format 1.2); run `limner-bake upgrade " + name +
-                        " NEW.limner` to add it without re-baking");
+  return make_error(Errc::unsupported_version, "pack format " + std::to_string(reader.version_major()) + "." +
+                                                   std::to_string(reader.version_minor()) + " has no " + what +
+                                                   " section (GPU-ready data, format 1.2); run `limner-bake upgrade " +
+                                                   name + " NEW.limner` to add it without re-baking");
 }
 
 // LABL, GRAD and BRCK: decompressed and shape-checked, then uploaded as they are.
@@ -170,14 +170,16 @@ Status read_boundary_field(const PackReader& reader, Scene& s) {
 // Byte 0 must be LABL's object: a field that disagrees would draw other objects' outlines.
 Status check_boundary_field(const Scene& s) {
   if (s.boundary.size() == 0) return {};
-  if (s.labels.size() == 0) return section_error(Errc::corrupt, pack::kKindBoundary, "present but the pack has no LABL section");
+  if (s.labels.size() == 0)
+    return section_error(Errc::corrupt, pack::kKindBoundary, "present but the pack has no LABL section");
   const auto texels = s.boundary.as<pack::BoundaryTexel>();
   const auto labels = s.labels.as<uint8_t>();
   for (size_t i = 0; i < s.voxel_count(); ++i)
     if (texels[i].object != labels[i])
       return section_error(Errc::corrupt, pack::kKindBoundary,
                            "voxel " + std::to_string(i) + " (byte " + std::to_string(2 * i) + "): object " +
-                               std::to_string(texels[i].object) + ", but LABL says object " + std::to_string(labels[i]));
+                               std::to_string(texels[i].object) + ", but LABL says object " +
+                               std::to_string(labels[i]));
   return {};
 }
 

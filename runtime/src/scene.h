@@ -14,8 +14,8 @@
 
 namespace limner::rt {
 
-using pack::kMaxObjects;                          // label texture holds object index + 1 in 8 bits
-inline constexpr uint32_t kValueLutSize = 1024;   // value -> object lookup for value-range objects
+using pack::kMaxObjects;                         // label texture holds object index + 1 in 8 bits
+inline constexpr uint32_t kValueLutSize = 1024;  // value -> object lookup for value-range objects
 
 struct Scene {
   // SVOL
@@ -45,7 +45,7 @@ struct Scene {
   std::array<uint32_t, 3> atlas_dims{};
   uint32_t slot_size = 0, set_count = 0, colours = 0, layers_per_set = 0;
   uint32_t atlas_gutter = 0;  // ATLS params[4]: texels of neighbour gutter around each cube
-  SectionData atlas;           // RGBA8, as stored (a view when codec none)
+  SectionData atlas;          // RGBA8, as stored (a view when codec none)
 
   // OBJS
   std::vector<pack::ObjectParams> objects;
@@ -60,9 +60,7 @@ struct Scene {
   bool has_value_objects = false;  // any record flagged by value range (shown or not)
 
   size_t voxel_count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
-  size_t index(uint32_t x, uint32_t y, uint32_t z) const {
-    return (size_t(z) * dims[1] + y) * dims[0] + x;
-  }
+  size_t index(uint32_t x, uint32_t y, uint32_t z) const { return (size_t(z) * dims[1] + y) * dims[0] + x; }
 };
 
 // Reads and checks everything (section checksums included). Errors name the section and field.

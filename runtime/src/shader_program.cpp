@@ -24,8 +24,10 @@ std::string shader_source(GlslDialect dialect, const char* stage_name, const std
   s += "#line 1\n";
   s += shaders::common;
   s += "#line 1\n";
-  if (name == "slice.frag") s += shaders::slice_frag;
-  else if (name == "volume.frag") s += shaders::volume_frag;
+  if (name == "slice.frag")
+    s += shaders::slice_frag;
+  else if (name == "volume.frag")
+    s += shaders::volume_frag;
   return s;
 }
 
@@ -33,11 +35,15 @@ namespace {
 
 std::string info_log(GLuint object, bool is_program) {
   GLint length = 0;
-  if (is_program) glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
-  else glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+  if (is_program)
+    glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
+  else
+    glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
   std::vector<char> log(size_t(length > 0 ? length : 1) + 1, '\0');
-  if (is_program) glGetProgramInfoLog(object, GLsizei(log.size()), nullptr, log.data());
-  else glGetShaderInfoLog(object, GLsizei(log.size()), nullptr, log.data());
+  if (is_program)
+    glGetProgramInfoLog(object, GLsizei(log.size()), nullptr, log.data());
+  else
+    glGetShaderInfoLog(object, GLsizei(log.size()), nullptr, log.data());
   return log.data();
 }
 

@@ -28,7 +28,9 @@ std::string hex64(uint64_t v) {
   return buf;
 }
 
-const char* codec_name(uint8_t c) { return c == pack::kCodecNone ? "none" : c == pack::kCodecZstd ? "zstd" : "unknown"; }
+const char* codec_name(uint8_t c) {
+  return c == pack::kCodecNone ? "none" : c == pack::kCodecZstd ? "zstd" : "unknown";
+}
 
 const char* element_name(uint8_t t) {
   static constexpr const char* kNames[] = {"bytes", "u8", "u16", "u32", "i16", "i32", "f32", "struct"};
@@ -113,9 +115,9 @@ Result<json> describe(const PackReader& reader) {
   uint32_t colours = 2;
   if (reader.find(pack::kKindAtlas)) {
     if (auto atlas = read_atlas(reader, nullptr, unverified)) {
-      out["atlas"] = {{"slot_size", atlas->slot_size},   {"sets", atlas->set_count},
-                      {"colours", atlas->colours},       {"layers_per_set", atlas->layers_per_set},
-                      {"gutter", atlas->gutter},         {"dims", atlas->dims}};
+      out["atlas"] = {{"slot_size", atlas->slot_size}, {"sets", atlas->set_count},
+                      {"colours", atlas->colours},     {"layers_per_set", atlas->layers_per_set},
+                      {"gutter", atlas->gutter},       {"dims", atlas->dims}};
       colours = atlas->colours;
     } else {
       out["atlas"] = {{"error", atlas.error().message}};
@@ -124,12 +126,8 @@ Result<json> describe(const PackReader& reader) {
   if (reader.find(pack::kKindTiling)) {
     if (auto tiling = read_tiling(reader, nullptr, unverified)) {  // cube indices and matching faces
       colours = tiling->colours;
-      out["tiling"] = {{"dims", tiling->dims},
-                       {"colours", colours},
-                       {"cube_count", pack::cube_count(colours)},
-                       {"seed", tiling->seed},
-                       {"oblique", tiling->oblique},
-                       {"faces_match", true}};
+      out["tiling"] = {{"dims", tiling->dims}, {"colours", colours},         {"cube_count", pack::cube_count(colours)},
+                       {"seed", tiling->seed}, {"oblique", tiling->oblique}, {"faces_match", true}};
     } else {
       out["tiling"] = {{"error", tiling.error().message}};
     }
@@ -207,7 +205,8 @@ void print_human(const json& d) {
     std::printf("%3s  %-4s %3s  %-5s  %-6s  %2s  %-24s  %-12s  %-12s  %s\n", s["index"].dump().c_str(),
                 s["kind"].get<std::string>().c_str(), s["id"].dump().c_str(), s["codec"].get<std::string>().c_str(),
                 s["element_type"].get<std::string>().c_str(), s["channels"].dump().c_str(), dims.c_str(),
-                s["stored_size"].dump().c_str(), s["raw_size"].dump().c_str(), s["checksum"].get<std::string>().c_str());
+                s["stored_size"].dump().c_str(), s["raw_size"].dump().c_str(),
+                s["checksum"].get<std::string>().c_str());
   }
   if (d.contains("atlas") && d["atlas"].contains("error")) {
     std::printf("\natlas: %s\n", d["atlas"]["error"].get<std::string>().c_str());
@@ -232,14 +231,16 @@ void print_human(const json& d) {
       std::printf(
           "  label %-4s %-20s %-8s scale %-6s ambient %-5s diffuse %-5s opacity %-5s silhouette %s x %s  set %s C %s "
           "tf %s source %s\n",
-          num(o["label"]).c_str(), o["name"].get<std::string>().c_str(), o["visible"].get<bool>() ? "visible" : "hidden",
-          num(o["render_scale"]).c_str(), num(o["ambient"]).c_str(), num(o["diffuse"]).c_str(), num(o["opacity"]).c_str(),
-          num(o["silhouette_rgb"]).c_str(), num(o["silhouette_strength"]).c_str(), num(o["atlas_set"]).c_str(),
-          num(o["cube_size"]).c_str(), num(o["opacity_tf"]).c_str(), num(o["texture_source"]).c_str());
+          num(o["label"]).c_str(), o["name"].get<std::string>().c_str(),
+          o["visible"].get<bool>() ? "visible" : "hidden", num(o["render_scale"]).c_str(), num(o["ambient"]).c_str(),
+          num(o["diffuse"]).c_str(), num(o["opacity"]).c_str(), num(o["silhouette_rgb"]).c_str(),
+          num(o["silhouette_strength"]).c_str(), num(o["atlas_set"]).c_str(), num(o["cube_size"]).c_str(),
+          num(o["opacity_tf"]).c_str(), num(o["texture_source"]).c_str());
   }
   const auto& cubes = d["cube_faces"]["cubes"];
   if (cubes.size() <= 256) {
-    std::printf("\ncube faces (%s colours per axis):\n  index  -x +x -y +y -z +z\n", d["cube_faces"]["colours"].dump().c_str());
+    std::printf("\ncube faces (%s colours per axis):\n  index  -x +x -y +y -z +z\n",
+                d["cube_faces"]["colours"].dump().c_str());
     for (const auto& c : cubes)
       std::printf("  %5s  %2s %2s %2s %2s %2s %2s\n", c["index"].dump().c_str(), c["-x"].dump().c_str(),
                   c["+x"].dump().c_str(), c["-y"].dump().c_str(), c["+y"].dump().c_str(), c["-z"].dump().c_str(),

@@ -36,14 +36,15 @@ std::string frame_path(const std::string& out, int frame) {
 int run(const RenderArgs& a) {
   int width = 0, height = 0;
   char tail = 0;
-  if (std::sscanf(a.size.c_str(), "%dx%d%c", &width, &height, &tail) != 2 || width <= 0 || height <= 0 || width > 16384 ||
-      height > 16384) {
+  if (std::sscanf(a.size.c_str(), "%dx%d%c", &width, &height, &tail) != 2 || width <= 0 || height <= 0 ||
+      width > 16384 || height > 16384) {
     std::fprintf(stderr, "limner-play: render: --size needs WxH (1..16384), got '%s'\n", a.size.c_str());
     return kExitUsage;
   }
   const auto t0 = std::chrono::steady_clock::now();
   limner_pack* pack = nullptr;
-  if (limner_status st = limner_pack_open(a.pack.c_str(), &pack); st != LIMNER_OK) return fail_with(st, "cannot open pack");
+  if (limner_status st = limner_pack_open(a.pack.c_str(), &pack); st != LIMNER_OK)
+    return fail_with(st, "cannot open pack");
   limner_headless* headless = nullptr;
   if (limner_status st = limner_headless_create(width, height, &headless); st != LIMNER_OK) {
     limner_pack_close(pack);
@@ -65,7 +66,8 @@ int run(const RenderArgs& a) {
     for (int f = 0; f < frames && code == 0; ++f) {
       if (a.turntable > 0) limner_set_orbit(renderer, yaw + 360.0f * float(f) / float(frames), pitch, distance);
       const std::string path = a.turntable > 0 ? frame_path(a.out, f) : a.out;
-      if (limner_status st = limner_render(renderer, width, height); st != LIMNER_OK) code = fail_with(st, "render failed");
+      if (limner_status st = limner_render(renderer, width, height); st != LIMNER_OK)
+        code = fail_with(st, "render failed");
       else if (limner_status st2 = limner_headless_read_rgba(headless, pixels.data()); st2 != LIMNER_OK)
         code = fail_with(st2, "cannot read pixels");
       else if (limner_status st3 = limner_write_png(path.c_str(), width, height, pixels.data()); st3 != LIMNER_OK)
@@ -91,7 +93,8 @@ void register_render(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("render", "render slice or volume images of a pack headless (EGL), as PNG");
   cmd->add_option("pack", args->pack, "illustration pack (.limner)")->required();
   cmd->add_option("--size", args->size, "WxH pixels (default 512x512)");
-  cmd->add_option("--turntable", args->turntable, "N frames around the volume: OUT_000.png ...")->check(CLI::Range(0, 3600));
+  cmd->add_option("--turntable", args->turntable, "N frames around the volume: OUT_000.png ...")
+      ->check(CLI::Range(0, 3600));
   cmd->add_option("--out", args->out, "output PNG")->required();
   cmd->add_flag("--quiet", args->quiet, "print nothing on success");
   add_scene_options(*cmd, args->scene);

@@ -37,10 +37,10 @@ namespace {
 struct ViewArgs {
   std::string pack;
   std::string size = "1024x768";
-  int exit_after = 0;        // frames; 0 = run until closed (for tests under Xvfb)
-  std::string screenshot;    // PNG of the last rendered frame (without the panel) before exiting
-  std::string script;        // one action a frame, then close (tests; see run_script_line)
-  int benchmark = 0;         // frames of a scripted orbit (volume) or plane sweep (slice), then exit
+  int exit_after = 0;      // frames; 0 = run until closed (for tests under Xvfb)
+  std::string screenshot;  // PNG of the last rendered frame (without the panel) before exiting
+  std::string script;      // one action a frame, then close (tests; see run_script_line)
+  int benchmark = 0;       // frames of a scripted orbit (volume) or plane sweep (slice), then exit
   SceneOptions scene;
 };
 
@@ -52,7 +52,7 @@ struct App {
   limner_pack* pack = nullptr;
   limner_renderer* r = nullptr;
   float yaw = 60, pitch = 25, distance = 1;
-  float pan[2] = {0, 0};        // volume: target offset along the camera's right/up (mm)
+  float pan[2] = {0, 0};  // volume: target offset along the camera's right/up (mm)
   int mode = LIMNER_MODE_VOLUME;
   int axis = 2;
   float plane_pos = 0.5f, tilt[2] = {0, 0};
@@ -66,13 +66,13 @@ struct App {
   bool ellipsoid = false;
   float ell_center[3] = {0.5f, 0.5f, 0.5f}, ell_radii[3] = {0.3f, 0.3f, 0.3f}, ell_falloff = 0.2f;
   std::vector<Ramp> ramps;
-  bool dirty = true;        // the view changed: a preview now, the full frame once it settles
-  bool full_now = true;     // the next frame is the full frame (start, resize)
+  bool dirty = true;     // the view changed: a preview now, the full frame once it settles
+  bool full_now = true;  // the next frame is the full frame (start, resize)
   double last_x = 0, last_y = 0;
   limner_volume_info info{};
   // Named views and saving (view_state.h).
   std::string pack_path;
-  std::optional<SavablePack> savable;  // the pack as opened: its views and fingerprint
+  std::optional<SavablePack> savable;          // the pack as opened: its views and fingerprint
   std::vector<limner_object_params> defaults;  // the pack's object parameters
   int current_view = -1;
   char save_name[64] = "";
@@ -92,7 +92,8 @@ void apply_camera(App& a) {
     float right[3] = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
     const float rl = std::sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]) + 1e-9f;
     const float fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) + 1e-9f;
-    float u[3] = {right[1] * f[2] - right[2] * f[1], right[2] * f[0] - right[0] * f[2], right[0] * f[1] - right[1] * f[0]};
+    float u[3] = {right[1] * f[2] - right[2] * f[1], right[2] * f[0] - right[0] * f[2],
+                  right[0] * f[1] - right[1] * f[0]};
     for (int i = 0; i < 3; ++i) {
       const float d = a.pan[0] * right[i] / rl + a.pan[1] * u[i] / (rl * fl);
       c.eye[i] += d;
@@ -120,7 +121,8 @@ void apply_cutaways(App& a) {
   normal[a.clip_axis] = a.clip_flip ? -1.0f : 1.0f;
   limner_set_clip_plane(a.r, 0, point, normal, a.clip ? 1 : 0);
   float c[3], radii[3];
-  for (int i = 0; i < 3; ++i) c[i] = a.ell_center[i] * extent(a, i), radii[i] = std::max(a.ell_radii[i], 0.01f) * extent(a, i);
+  for (int i = 0; i < 3; ++i)
+    c[i] = a.ell_center[i] * extent(a, i), radii[i] = std::max(a.ell_radii[i], 0.01f) * extent(a, i);
   limner_set_cutaway_ellipsoid(a.r, c, radii, a.ell_falloff, a.ellipsoid ? 1 : 0);
 }
 
@@ -244,8 +246,10 @@ void on_scroll(GLFWwindow* w, double, double dy) {
   if (ui_wants_mouse()) return;
   App& a = *app_of(w);
   const float f = std::pow(0.9f, float(dy));
-  if (a.mode == LIMNER_MODE_VOLUME) a.distance = std::clamp(a.distance * f, 0.1f, 10.0f), apply_camera(a);
-  else a.slice_zoom = std::clamp(a.slice_zoom / f, 0.1f, 50.0f), apply_plane(a);
+  if (a.mode == LIMNER_MODE_VOLUME)
+    a.distance = std::clamp(a.distance * f, 0.1f, 10.0f), apply_camera(a);
+  else
+    a.slice_zoom = std::clamp(a.slice_zoom / f, 0.1f, 50.0f), apply_plane(a);
   a.dirty = true;
 }
 
@@ -255,17 +259,25 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
 #endif
   if (action == GLFW_RELEASE) return;
   App& a = *app_of(w);
-  if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, 1);
-  else if (key == GLFW_KEY_S) a.mode = LIMNER_MODE_SLICE, limner_set_mode(a.r, LIMNER_MODE_SLICE);
-  else if (key == GLFW_KEY_V) a.mode = LIMNER_MODE_VOLUME, limner_set_mode(a.r, LIMNER_MODE_VOLUME);
-  else if (key == GLFW_KEY_X || key == GLFW_KEY_Y || key == GLFW_KEY_Z) a.axis = key - GLFW_KEY_X, apply_plane(a);
+  if (key == GLFW_KEY_ESCAPE)
+    glfwSetWindowShouldClose(w, 1);
+  else if (key == GLFW_KEY_S)
+    a.mode = LIMNER_MODE_SLICE, limner_set_mode(a.r, LIMNER_MODE_SLICE);
+  else if (key == GLFW_KEY_V)
+    a.mode = LIMNER_MODE_VOLUME, limner_set_mode(a.r, LIMNER_MODE_VOLUME);
+  else if (key == GLFW_KEY_X || key == GLFW_KEY_Y || key == GLFW_KEY_Z)
+    a.axis = key - GLFW_KEY_X, apply_plane(a);
   else if (key == GLFW_KEY_PAGE_UP || key == GLFW_KEY_PAGE_DOWN) {
     a.plane_pos = std::clamp(a.plane_pos + (key == GLFW_KEY_PAGE_UP ? 0.01f : -0.01f), 0.0f, 1.0f);
     apply_plane(a);
-  } else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9) toggle_object(a, uint32_t(key - GLFW_KEY_1));
-  else if (key == GLFW_KEY_RIGHT_BRACKET) step_view(a, +1);
-  else if (key == GLFW_KEY_LEFT_BRACKET) step_view(a, -1);
-  else return;
+  } else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9)
+    toggle_object(a, uint32_t(key - GLFW_KEY_1));
+  else if (key == GLFW_KEY_RIGHT_BRACKET)
+    step_view(a, +1);
+  else if (key == GLFW_KEY_LEFT_BRACKET)
+    step_view(a, -1);
+  else
+    return;
   a.dirty = true;
 }
 
@@ -288,7 +300,8 @@ void handle_drag(GLFWwindow* w, App& a) {
     if (middle) a.pan[0] -= dx * mm_per_px * a.distance, a.pan[1] += dy * mm_per_px * a.distance;
     apply_camera(a);
   } else {
-    if (left || middle) a.slice_pan[0] -= dx * mm_per_px / a.slice_zoom, a.slice_pan[1] += dy * mm_per_px / a.slice_zoom;
+    if (left || middle)
+      a.slice_pan[0] -= dx * mm_per_px / a.slice_zoom, a.slice_pan[1] += dy * mm_per_px / a.slice_zoom;
     if (right) a.slice_zoom = std::clamp(a.slice_zoom * std::pow(0.99f, dy), 0.1f, 50.0f);
     apply_plane(a);
   }
@@ -316,7 +329,8 @@ void panel(App& a) {
     if (ImGui::SliderFloat("sample distance", &a.sample_distance, 0.25f, 2.0f, "%.2f voxel"))
       limner_set_sample_distance(a.r, a.sample_distance), changed = true;
     if (ImGui::SliderFloat3("light", a.light, -1, 1)) {
-      if (std::fabs(a.light[0]) + std::fabs(a.light[1]) + std::fabs(a.light[2]) > 1e-3f) limner_set_light(a.r, a.light, 1);
+      if (std::fabs(a.light[0]) + std::fabs(a.light[1]) + std::fabs(a.light[2]) > 1e-3f)
+        limner_set_light(a.r, a.light, 1);
       changed = true;
     }
   }
@@ -402,10 +416,14 @@ bool run_script_line(App& a, const std::string& line) {
     return i;
   };
   if (verb.empty() || verb[0] == '#') return true;
-  if (verb == "save-view") save_view_named(a, rest);
-  else if (verb == "save-look") save_the_look(a);
-  else if (verb == "next-view") step_view(a, +1);
-  else if (verb == "previous-view") step_view(a, -1);
+  if (verb == "save-view")
+    save_view_named(a, rest);
+  else if (verb == "save-look")
+    save_the_look(a);
+  else if (verb == "next-view")
+    step_view(a, +1);
+  else if (verb == "previous-view")
+    step_view(a, -1);
   else if (verb == "view") {
     const auto& list = a.savable->views.views;
     const auto it = std::find_if(list.begin(), list.end(), [&](const auto& v) { return v.name == rest; });
@@ -438,8 +456,8 @@ bool run_script_line(App& a, const std::string& line) {
 }
 
 constexpr double kPreviewSeconds = 1.0 / 25;  // what a preview may take: leaves room for 15+ window fps
-constexpr double kSettleSeconds = 0.15;        // no change for this long: render the full frame
-constexpr double kMinPreviewScale = 0.125;     // 128 x 128 in a 1024 x 1024 window
+constexpr double kSettleSeconds = 0.15;       // no change for this long: render the full frame
+constexpr double kMinPreviewScale = 0.125;    // 128 x 128 in a 1024 x 1024 window
 
 struct Framebuffer {
   GLuint fbo = 0, colour = 0;
@@ -493,8 +511,10 @@ limner_status render_preview(App& a, Progressive& prog, Framebuffer& preview, Fr
 // frame a change as a drag makes it, then the full frame once the view settles.
 void benchmark_step(App& a, int frame, int frames) {
   if (frame == 0 || frame >= frames) return;  // frame 0: the full first frame; the last: settle
-  if (a.mode == LIMNER_MODE_VOLUME) a.yaw += 360.0f / float(frames), apply_camera(a);
-  else a.plane_pos = 0.2f + 0.6f * float(frame) / float(frames), apply_plane(a);
+  if (a.mode == LIMNER_MODE_VOLUME)
+    a.yaw += 360.0f / float(frames), apply_camera(a);
+  else
+    a.plane_pos = 0.2f + 0.6f * float(frame) / float(frames), apply_plane(a);
   a.dirty = true;
 }
 
@@ -505,10 +525,11 @@ struct BenchmarkClock {
     if (frame == 1) start = now;  // after the first (full) frame: the moving frames 2..frames-1
     if (frame == frames - 1) moving_end = now;
     if (frame == frames)
-      std::printf("view benchmark: %dx%d %s, moving: %.1f window frames/s over %d (preview scale %.2f, last preview "
-                  "%.3f s, sample distance x2); still: full frame %.3f s\n",
-                  w, h, a.mode == LIMNER_MODE_VOLUME ? "volume" : "slice", (frames - 2) / (moving_end - start), frames - 2,
-                  prog.scale, prog.last_seconds, now - moving_end);
+      std::printf(
+          "view benchmark: %dx%d %s, moving: %.1f window frames/s over %d (preview scale %.2f, last preview "
+          "%.3f s, sample distance x2); still: full frame %.3f s\n",
+          w, h, a.mode == LIMNER_MODE_VOLUME ? "volume" : "slice", (frames - 2) / (moving_end - start), frames - 2,
+          prog.scale, prog.last_seconds, now - moving_end);
   }
 };
 
@@ -616,8 +637,10 @@ int run(const ViewArgs& args) {
         script_done = script_line >= script.size() && args.exit_after <= 0;
         if (script_done) a.full_now = true;  // the script's last frame is the full frame, as `render` draws it
       }
-      if (args.exit_after > 0 || args.benchmark > 0 || !script.empty()) glfwPollEvents();
-      else glfwWaitEventsTimeout(prog.pending_full ? kSettleSeconds / 2 : 0.05);
+      if (args.exit_after > 0 || args.benchmark > 0 || !script.empty())
+        glfwPollEvents();
+      else
+        glfwWaitEventsTimeout(prog.pending_full ? kSettleSeconds / 2 : 0.05);
       handle_drag(window, a);
       if (args.benchmark > 0) benchmark_step(a, frame, args.benchmark);
       if (args.benchmark > 0 && frame == args.benchmark) a.full_now = true;  // the camera stopped: settle now
@@ -697,8 +720,9 @@ void register_view(CLI::App& app, int& exit_code) {
   cmd->add_option("pack", args->pack, "illustration pack (.limner)")->required();
   cmd->add_option("--size", args->size, "window WxH (default 1024x768)");
   cmd->add_option("--exit-after", args->exit_after, "close after N frames (tests)");
-  cmd->add_option("--screenshot", args->screenshot,
-                  "with --exit-after, --script or --benchmark: write the last rendered frame (without the panel) as PNG");
+  cmd->add_option(
+      "--screenshot", args->screenshot,
+      "with --exit-after, --script or --benchmark: write the last rendered frame (without the panel) as PNG");
   cmd->add_option("--script", args->script,
                   "FILE of actions, one a frame, then close (tests): save-view NAME, save-look, next-view, "
                   "previous-view, view NAME, hide NAME, show NAME, opacity NAME VALUE, orbit YAW PITCH DISTANCE");

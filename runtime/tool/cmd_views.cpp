@@ -62,7 +62,8 @@ Result<views::NamedView> view_from_options(const ViewsArgs& a) {
 int add(const ViewsArgs& a) {
   auto pack = open_savable(a.pack);  // the fingerprint comes first: a change from here on is refused
   if (!pack) return fail(pack.error());
-  if (std::string why = views::check_new_name(pack->views, a.name); !why.empty()) return fail(why, Errc::invalid_argument);
+  if (std::string why = views::check_new_name(pack->views, a.name); !why.empty())
+    return fail(why, Errc::invalid_argument);
   auto view = view_from_options(a);
   if (!view) return fail(view.error());
   views::ViewSet set = pack->views;
@@ -101,7 +102,8 @@ int rename(const ViewsArgs& a) {
 
 void register_views(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<ViewsArgs>();
-  auto* cmd = app.add_subcommand("views", "list, add, remove and rename the pack's named views (saved into the pack safely)");
+  auto* cmd =
+      app.add_subcommand("views", "list, add, remove and rename the pack's named views (saved into the pack safely)");
   cmd->add_option("pack", args->pack, "illustration pack (.limner)")->required();
   cmd->require_subcommand(1);
   auto* l = cmd->add_subcommand("list", "the views: NAME<TAB>MODE per line, or the VIEW JSON");

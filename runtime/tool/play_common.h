@@ -16,19 +16,19 @@ void register_view(CLI::App& app, int& exit_code);    // view           (cmd_vie
 // View options shared by render and view: parsed strings, applied to a renderer.
 // Unset options (empty, 0) take the defaults, or with --view the view's values.
 struct SceneOptions {
-  std::string view;                   // a named view of the pack (VIEW section) to start from
-  std::string mode;                   // "slice" or "volume" (default volume)
-  std::string camera;                 // "YAW,PITCH[,DISTANCE]"
-  std::string eye, target, up;        // "X,Y,Z" world mm (overrides --camera)
-  float fov = 0;                      // 0: 30 degrees
-  std::string plane;                  // "z=0.5" or "PX,PY,PZ,NX,NY,NZ"
-  std::vector<std::string> cuts;      // "x>0.5", "plane:PX,PY,PZ,NX,NY,NZ", "ellipsoid:CX,CY,CZ,RX,RY,RZ[,FALLOFF]"
-  std::vector<std::string> hide;      // object names
-  std::vector<std::string> opacity;   // "NAME=VALUE"
-  float sample_distance = 0;          // 0: 0.5 voxel
-  std::string background;             // "R,G,B[,A]" 0..1
-  std::string light;                  // "X,Y,Z" view relative
-  std::string slice_view;             // "PAN_X,PAN_Y,ZOOM" (mm, mm, x)
+  std::string view;                  // a named view of the pack (VIEW section) to start from
+  std::string mode;                  // "slice" or "volume" (default volume)
+  std::string camera;                // "YAW,PITCH[,DISTANCE]"
+  std::string eye, target, up;       // "X,Y,Z" world mm (overrides --camera)
+  float fov = 0;                     // 0: 30 degrees
+  std::string plane;                 // "z=0.5" or "PX,PY,PZ,NX,NY,NZ"
+  std::vector<std::string> cuts;     // "x>0.5", "plane:PX,PY,PZ,NX,NY,NZ", "ellipsoid:CX,CY,CZ,RX,RY,RZ[,FALLOFF]"
+  std::vector<std::string> hide;     // object names
+  std::vector<std::string> opacity;  // "NAME=VALUE"
+  float sample_distance = 0;         // 0: 0.5 voxel
+  std::string background;            // "R,G,B[,A]" 0..1
+  std::string light;                 // "X,Y,Z" view relative
+  std::string slice_view;            // "PAN_X,PAN_Y,ZOOM" (mm, mm, x)
 };
 void add_scene_options(CLI::App& cmd, SceneOptions& o);
 

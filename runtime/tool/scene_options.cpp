@@ -24,23 +24,30 @@ bool parse_floats(const std::string& text, std::vector<float>& out, size_t min_n
 }
 
 void add_scene_options(CLI::App& cmd, SceneOptions& o) {
-  cmd.add_option("--view", o.view, "start from the pack's view of this name (limner-play views PACK list); other options override it");
+  cmd.add_option("--view", o.view,
+                 "start from the pack's view of this name (limner-play views PACK list); other options override it");
   cmd.add_option("--mode", o.mode, "slice or volume (default volume)")->check(CLI::IsMember({"slice", "volume"}));
-  cmd.add_option("--camera", o.camera, "orbit YAW,PITCH[,DISTANCE] in degrees (default 60,25,1: three-quarter view; yaw 0 looks from +x, 90 from +y)");
+  cmd.add_option(
+      "--camera", o.camera,
+      "orbit YAW,PITCH[,DISTANCE] in degrees (default 60,25,1: three-quarter view; yaw 0 looks from +x, 90 from +y)");
   cmd.add_option("--eye", o.eye, "camera position X,Y,Z in mm (overrides --camera)");
   cmd.add_option("--target", o.target, "camera target X,Y,Z in mm (default: volume centre)");
   cmd.add_option("--up", o.up, "camera up X,Y,Z (default 0,0,1)");
   cmd.add_option("--fov", o.fov, "vertical field of view in degrees (default 30)")->check(CLI::Range(1.0f, 179.0f));
-  cmd.add_option("--plane", o.plane, "slice plane: AXIS=FRACTION (x|y|z, 0..1; default z=0.5) or PX,PY,PZ,NX,NY,NZ in mm");
-  cmd.add_option("--cut", o.cuts,
-                 "cutaway, repeatable: x>F / y<F ... (F = fraction of the extent), plane:PX,PY,PZ,NX,NY,NZ (mm, removes "
-                 "the side the normal points to), ellipsoid:CX,CY,CZ,RX,RY,RZ[,FALLOFF] (fractions of the extent)");
+  cmd.add_option("--plane", o.plane,
+                 "slice plane: AXIS=FRACTION (x|y|z, 0..1; default z=0.5) or PX,PY,PZ,NX,NY,NZ in mm");
+  cmd.add_option(
+      "--cut", o.cuts,
+      "cutaway, repeatable: x>F / y<F ... (F = fraction of the extent), plane:PX,PY,PZ,NX,NY,NZ (mm, removes "
+      "the side the normal points to), ellipsoid:CX,CY,CZ,RX,RY,RZ[,FALLOFF] (fractions of the extent)");
   cmd.add_option("--hide", o.hide, "hide the object of this name (repeatable)");
   cmd.add_option("--opacity", o.opacity, "NAME=VALUE: the object's opacity multiplier (repeatable)");
-  cmd.add_option("--sample-distance", o.sample_distance, "ray step in voxels (default 0.5)")->check(CLI::Range(0.05f, 8.0f));
+  cmd.add_option("--sample-distance", o.sample_distance, "ray step in voxels (default 0.5)")
+      ->check(CLI::Range(0.05f, 8.0f));
   cmd.add_option("--background", o.background, "R,G,B[,A] in 0..1 (default 0,0,0,1)");
   cmd.add_option("--light", o.light, "direction towards the light X,Y,Z in camera space (default -0.4,0.6,1)");
-  cmd.add_option("--slice-view", o.slice_view, "slice mode: PAN_X,PAN_Y,ZOOM (pan in mm along the image axes; zoom 1 frames the volume)");
+  cmd.add_option("--slice-view", o.slice_view,
+                 "slice mode: PAN_X,PAN_Y,ZOOM (pan in mm along the image axes; zoom 1 frames the volume)");
 }
 
 namespace {
@@ -69,7 +76,8 @@ bool apply_named_view(const std::string& name, const std::string& pack_path, lim
   if (!view) {
     std::string names;
     for (const auto& v : set->views) names += (names.empty() ? "" : ", ") + ("'" + v.name + "'");
-    return bad(pack_path + ": no view named '" + name + "' (the pack has " + (names.empty() ? "no views" : names) + ")");
+    return bad(pack_path + ": no view named '" + name + "' (the pack has " + (names.empty() ? "no views" : names) +
+               ")");
   }
   return apply_view(*view, pack, r, object_defaults(r));
 }
@@ -130,7 +138,8 @@ bool apply_scene_options(const SceneOptions& o, const std::string& pack_path, li
   }
 
   if (!o.slice_view.empty()) {
-    if (!parse_floats(o.slice_view, v, 3, 3) || !(v[2] > 0)) return bad("--slice-view needs PAN_X,PAN_Y,ZOOM with ZOOM > 0");
+    if (!parse_floats(o.slice_view, v, 3, 3) || !(v[2] > 0))
+      return bad("--slice-view needs PAN_X,PAN_Y,ZOOM with ZOOM > 0");
     if (!check(limner_set_slice_view(r, v[0], v[1], v[2], 0.0f))) return false;
   }
   if (!o.plane.empty()) {
@@ -169,7 +178,8 @@ bool apply_scene_options(const SceneOptions& o, const std::string& pack_path, li
         point[i] = v[size_t(i)];
         normal[i] = v[size_t(i) + 3];
       }
-    } else if (cut.size() > 2 && (cut[0] == 'x' || cut[0] == 'y' || cut[0] == 'z') && (cut[1] == '>' || cut[1] == '<')) {
+    } else if (cut.size() > 2 && (cut[0] == 'x' || cut[0] == 'y' || cut[0] == 'z') &&
+               (cut[1] == '>' || cut[1] == '<')) {
       if (!parse_floats(cut.substr(2), v, 1, 1)) return bad("--cut AXIS>F needs a fraction");
       const int axis = cut[0] - 'x';
       point[axis] = v[0] * ext[axis];

@@ -27,7 +27,8 @@ views::ObjectOverride diff(const std::string& name, const limner_object_params& 
   if (p.render_scale != d.render_scale) o.render_scale = p.render_scale;
   if (p.ambient != d.ambient) o.ambient = p.ambient;
   if (p.diffuse != d.diffuse) o.diffuse = p.diffuse;
-  if (std::memcmp(p.silhouette_rgb, d.silhouette_rgb, sizeof p.silhouette_rgb) != 0) o.silhouette_rgb = vec3(p.silhouette_rgb);
+  if (std::memcmp(p.silhouette_rgb, d.silhouette_rgb, sizeof p.silhouette_rgb) != 0)
+    o.silhouette_rgb = vec3(p.silhouette_rgb);
   if (p.silhouette_strength != d.silhouette_strength) o.silhouette_strength = p.silhouette_strength;
   return o;
 }
@@ -73,7 +74,8 @@ views::NamedView capture_view(const limner_pack* pack, const limner_renderer* r,
   for (uint32_t i = 0; i < defaults.size(); ++i) {
     limner_object_params p{};
     limner_object_info info{};
-    if (limner_get_object_params(r, i, &p) != LIMNER_OK || limner_pack_object_info(pack, i, &info) != LIMNER_OK) continue;
+    if (limner_get_object_params(r, i, &p) != LIMNER_OK || limner_pack_object_info(pack, i, &info) != LIMNER_OK)
+      continue;
     views::ObjectOverride o = diff(info.name, p, defaults[i]);
     if (overrides_anything(o)) v.objects.push_back(o);
   }
@@ -97,7 +99,8 @@ bool apply_view(const views::NamedView& v, const limner_pack* pack, limner_rende
   if (!check(limner_set_sample_distance(r, v.sample_distance.value_or(0.5f)))) return false;
   if (v.camera) {
     limner_camera c{};
-    for (int i = 0; i < 3; ++i) c.eye[i] = v.camera->eye[size_t(i)], c.target[i] = v.camera->target[size_t(i)], c.up[i] = v.camera->up[size_t(i)];
+    for (int i = 0; i < 3; ++i)
+      c.eye[i] = v.camera->eye[size_t(i)], c.target[i] = v.camera->target[size_t(i)], c.up[i] = v.camera->up[size_t(i)];
     c.fov_y_degrees = v.camera->fov;
     if (!check(limner_set_camera(r, &c))) return false;
   } else {
@@ -117,13 +120,15 @@ bool apply_view(const views::NamedView& v, const limner_pack* pack, limner_rende
     if (!check(limner_set_clip_plane(r, slot, p.point.data(), p.normal.data(), on ? 1 : 0))) return false;
   }
   const views::Ellipsoid e = v.ellipsoid.value_or(views::Ellipsoid{});
-  if (!check(limner_set_cutaway_ellipsoid(r, e.center.data(), e.radii.data(), e.falloff, v.ellipsoid ? 1 : 0))) return false;
+  if (!check(limner_set_cutaway_ellipsoid(r, e.center.data(), e.radii.data(), e.falloff, v.ellipsoid ? 1 : 0)))
+    return false;
   for (uint32_t i = 0; i < defaults.size(); ++i)
     if (!check(limner_set_object_params(r, i, &defaults[i]))) return false;
   for (const auto& o : v.objects) {
     const int32_t i = limner_pack_find_object(pack, o.name.c_str());
     if (i < 0) {
-      std::fprintf(stderr, "limner-play: warning: view '%s' names object '%s', which the pack no longer has; ignoring it\n",
+      std::fprintf(stderr,
+                   "limner-play: warning: view '%s' names object '%s', which the pack no longer has; ignoring it\n",
                    v.name.c_str(), o.name.c_str());
       continue;
     }
@@ -204,8 +209,12 @@ Result<SectionChange> objects_change(const PackReader& reader, const limner_rend
   const pack::SectionEntry& e = table->entry();
   auto data = reader.read(e);
   if (!data) return std::move(data).error();
-  SectionChange c{e.kind, e.id, shape_of(e), std::vector<std::byte>(data->bytes().begin(), data->bytes().end()),
-                  pack::Codec(e.codec), false};
+  SectionChange c{e.kind,
+                  e.id,
+                  shape_of(e),
+                  std::vector<std::byte>(data->bytes().begin(), data->bytes().end()),
+                  pack::Codec(e.codec),
+                  false};
   for (uint32_t i = 0; i < table->count(); ++i) {
     limner_object_params p{};
     if (limner_get_object_params(r, i, &p) != LIMNER_OK) return make_error(Errc::invalid_argument, limner_last_error());
@@ -229,7 +238,8 @@ Result<SectionChange> opacity_change(const PackReader& reader, const limner_rend
   for (uint32_t t = 0; t < view->tables; ++t)
     if (limner_get_opacity_table(r, t, values.data() + per_table * t, per_table) != LIMNER_OK)
       return make_error(Errc::invalid_argument, limner_last_error());
-  if (values.size() * sizeof(float) != c.bytes.size()) return make_error(Errc::corrupt, "OTFN: size does not match its tables");
+  if (values.size() * sizeof(float) != c.bytes.size())
+    return make_error(Errc::corrupt, "OTFN: size does not match its tables");
   std::memcpy(c.bytes.data(), values.data(), c.bytes.size());
   return c;
 }

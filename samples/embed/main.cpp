@@ -26,11 +26,16 @@ struct Options {
 
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc) o.frames = std::atoi(argv[++i]);
-    else if (std::strcmp(argv[i], "--headless") == 0) o.headless = true;
-    else if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc) o.out = argv[++i];
-    else if (argv[i][0] != '-' && !o.pack) o.pack = argv[i];
-    else return false;
+    if (std::strcmp(argv[i], "--frames") == 0 && i + 1 < argc)
+      o.frames = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--headless") == 0)
+      o.headless = true;
+    else if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc)
+      o.out = argv[++i];
+    else if (argv[i][0] != '-' && !o.pack)
+      o.pack = argv[i];
+    else
+      return false;
   }
   return o.pack != nullptr && o.frames >= 0;
 }
@@ -65,9 +70,9 @@ int run_headless(const Options& o) {
       std::fprintf(stderr, "read: %s\n", limner::last_error().c_str());
       return 1;
     }
-  }  // the renderer goes before its context
+  }                                         // the renderer goes before its context
   uint64_t hash = 14695981039346656037ull;  // FNV-1a of the last frame's pixels
-  size_t lit = 0;                            // pixels that are not the black background
+  size_t lit = 0;                           // pixels that are not the black background
   for (size_t i = 0; i < rgba.size(); ++i) hash = (hash ^ rgba[i]) * 1099511628211ull;
   for (size_t i = 0; i < rgba.size(); i += 4) lit += (rgba[i] | rgba[i + 1] | rgba[i + 2]) != 0;
   std::printf("limner %s, %s\n%d frames of %dx%d, last frame: %zu lit pixels, fnv1a64 %016llx\n", limner_version(),

@@ -16,7 +16,10 @@ namespace {
 // LMS = [0.3811 0.5783 0.0402; 0.1967 0.7244 0.0782; 0.0241 0.1288 0.8444] RGB,
 // log10(LMS + 1/255), l = (L+M+S)/sqrt3, alpha = (L+M-2S)/sqrt6, beta = (L-M)/sqrt2.
 TEST(Lab, MatchesPublishedMatricesNotCielab) {
-  struct Case { std::array<float, 3> rgb; Lab lab; };
+  struct Case {
+    std::array<float, 3> rgb;
+    Lab lab;
+  };
   const Case cases[] = {
       {{1, 1, 1}, {0.0019940f, 0.0007606f, 0.0000918f}},
       {{1, 0, 0}, {-1.5384334f, 0.8135890f, 0.2001872f}},
@@ -25,7 +28,8 @@ TEST(Lab, MatchesPublishedMatricesNotCielab) {
   };
   for (const auto& c : cases) {
     const Lab lab = rgb_to_lab(c.rgb);
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(lab[j], c.lab[j], 2e-5f) << "rgb " << c.rgb[0] << "," << c.rgb[1] << "," << c.rgb[2];
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(lab[j], c.lab[j], 2e-5f) << "rgb " << c.rgb[0] << "," << c.rgb[1] << "," << c.rgb[2];
   }
   // CIELab would give L* = 100 for white; this space gives l close to 0.
   EXPECT_LT(std::abs(rgb_to_lab({1, 1, 1})[0]), 0.01f);
@@ -35,7 +39,8 @@ TEST(Lab, InverseMatchesPublishedMatrix) {
   // Reinhard et al. 2001 print an inverse that is not quite the inverse of their forward matrix:
   // exactly it is [4.4687 -3.5887 0.1196; -1.2197 2.3831 -0.1626; 0.0585 -0.2611 1.2057]
   // (computed with exact fractions). The bottom row differs by up to 0.018, the rest by < 3e-3.
-  const float published[3][3] = {{4.4679f, -3.5873f, 0.1193f}, {-1.2186f, 2.3809f, -0.1624f}, {0.0497f, -0.2439f, 1.2045f}};
+  const float published[3][3] = {
+      {4.4679f, -3.5873f, 0.1193f}, {-1.2186f, 2.3809f, -0.1624f}, {0.0497f, -0.2439f, 1.2045f}};
   const auto inverse = lms_to_rgb_matrix();
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(inverse[r][c], published[r][c], r == 2 ? 0.02f : 3e-3f) << r << "," << c;
@@ -363,7 +368,7 @@ TEST(Report, JsonAndSvgCarryTheFit) {
   const std::string svg = transfer_plot_svg(report);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
-  EXPECT_GE(std::count(svg.begin(), svg.end(), 'p') , 4);
+  EXPECT_GE(std::count(svg.begin(), svg.end(), 'p'), 4);
 }
 
 }  // namespace

@@ -11,8 +11,8 @@
 #include <random>
 #include <set>
 
-#include "limner/color_transfer.h"
 #include "../../baker/src/color/marginals.h"
+#include "limner/color_transfer.h"
 
 namespace limner {
 namespace {
@@ -87,7 +87,8 @@ TEST(ShrinkExample, KeepsLabMeansAndSigmaOnRealImages) {
 TEST(ShrinkExample, TakesEachBlocksCentrePixelAndItsMask) {
   Image image;
   image.width = 10, image.height = 7;
-  for (int p = 0; p < image.width * image.height; ++p) image.rgb.insert(image.rgb.end(), {p / 100.0f, 0.5f, 1.0f - p / 100.0f});
+  for (int p = 0; p < image.width * image.height; ++p)
+    image.rgb.insert(image.rgb.end(), {p / 100.0f, 0.5f, 1.0f - p / 100.0f});
   image.mask.resize(size_t(image.width) * image.height);
   for (size_t p = 0; p < image.mask.size(); ++p) image.mask[p] = p % 3 == 0;
   EXPECT_EQ(example_shrink_factor(10, 7, 70), 1);
@@ -220,7 +221,8 @@ TEST(Transfer, ColourIsAFunctionOfTheSourceValue) {
         std::map<std::vector<float>, std::array<float, 3>> seen;
         size_t checked = 0;
         for (size_t i = 0; i < out->data.size() / 3; ++i) {
-          const std::vector<float> key(source->data.begin() + ptrdiff_t(i * ch), source->data.begin() + ptrdiff_t(i * ch + ch));
+          const std::vector<float> key(source->data.begin() + ptrdiff_t(i * ch),
+                                       source->data.begin() + ptrdiff_t(i * ch + ch));
           const std::array<float, 3> rgb{out->data[i * 3], out->data[i * 3 + 1], out->data[i * 3 + 2]};
           const auto [it, first] = seen.emplace(key, rgb);
           if (!first) {

@@ -21,7 +21,8 @@ std::string kEngine;
 class CubesCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    kEngine = (fs::temp_directory_path() / ("limner_cubes_cli_engine_" + std::to_string(::getpid()) + ".nii.gz")).string();
+    kEngine =
+        (fs::temp_directory_path() / ("limner_cubes_cli_engine_" + std::to_string(::getpid()) + ".nii.gz")).string();
     auto full = read_volume(kEngineFull);
     ASSERT_TRUE(full.ok()) << full.error().message;
     ASSERT_TRUE(write_nifti(kEngine, crop(*full, Box{{80, 96, 0}, {64, 64, 40}})).ok());

@@ -100,7 +100,9 @@ TEST(Atlas, PackUnpackRoundTrip) {
   // The cube sits one texel inside the slot pack::atlas_slot gives; alpha is opaque; around it
   // the gutter holds the texel its +x neighbour in a tiling starts with; beyond, the slot is 0.
   const auto slot = pack::atlas_slot(1, 5, 11, 1);
-  auto at = [&](uint32_t x, uint32_t y, uint32_t z) { return ((size_t(slot.z + z) * 44 + slot.y + y) * 44 + slot.x + x) * 4; };
+  auto at = [&](uint32_t x, uint32_t y, uint32_t z) {
+    return ((size_t(slot.z + z) * 44 + slot.y + y) * 44 + slot.x + x) * 4;
+  };
   EXPECT_EQ((*atlas)[at(1, 1, 1) + 3], 255);
   EXPECT_NEAR((*atlas)[at(1, 1, 1)] / 255.0, set->cube(5)[0], 0.5 / 255 + 1e-6);
   const TexelSource right = gutter_source(5, {8, 0, 0}, 8, 2);
@@ -108,7 +110,7 @@ TEST(Atlas, PackUnpackRoundTrip) {
   EXPECT_EQ(right.texel, (std::array<int, 3>{0, 0, 0}));
   EXPECT_NEAR((*atlas)[at(9, 1, 1)] / 255.0, set->cube(right.cube)[0], 0.5 / 255 + 1e-6);
   EXPECT_EQ((*atlas)[at(10, 1, 1) + 3], 0);
-  EXPECT_FALSE(pack_atlas_rgba8(sets, 9).ok());  // slot smaller than the cube and its gutter
+  EXPECT_FALSE(pack_atlas_rgba8(sets, 9).ok());                    // slot smaller than the cube and its gutter
   EXPECT_FALSE(unpack_atlas_set(*atlas, dims, 11, 2, 2, 8).ok());  // no third set
 }
 
@@ -128,7 +130,7 @@ TEST(Compose, ScaledTextureFiltersAcrossCubeFaces) {
   ASSERT_TRUE(set.ok()) << set.error().message;
   auto tiling = make_tiling({4, 4, 4}, 2, 9);
   ASSERT_TRUE(tiling.ok());
-  auto exact = compose(*set, *tiling, {32, 32, 32}, 8.0f);  // one voxel per texel
+  auto exact = compose(*set, *tiling, {32, 32, 32}, 8.0f);    // one voxel per texel
   auto scaled = compose(*set, *tiling, {80, 80, 80}, 20.0f);  // 2.5 voxels per texel
   ASSERT_TRUE(exact.ok() && scaled.ok());
   double worst = 0;

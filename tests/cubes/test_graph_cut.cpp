@@ -72,7 +72,8 @@ TEST(GraphCut, ResultIsAValidMixRespectingConstraints) {
           for (int a = 0; a < 3; ++a) {
             if (!ok[a] || take_b[s] == take_b[nb[a]]) continue;
             for (int k = 0; k < 3; ++k)
-              cost += std::fabs(va.data[s * 3 + k] - vb.data[s * 3 + k]) + std::fabs(va.data[nb[a] * 3 + k] - vb.data[nb[a] * 3 + k]);
+              cost += std::fabs(va.data[s * 3 + k] - vb.data[s * 3 + k]) +
+                      std::fabs(va.data[nb[a] * 3 + k] - vb.data[nb[a] * 3 + k]);
             if (pairs) ++*pairs;
           }
         }

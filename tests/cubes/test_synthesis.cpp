@@ -147,7 +147,9 @@ TEST(Synthesis, FaceLayersAreSharedByColourAndEdgesByAll) {
   auto set = synthesize_cubes(sample, o);
   ASSERT_TRUE(set.ok()) << set.error().message;
   const int C = 8;
-  auto texel = [&](int cube, int x, int y, int z, int k) { return set->cube(cube)[size_t((z * C + y) * C + x) * 3 + size_t(k)]; };
+  auto texel = [&](int cube, int x, int y, int z, int k) {
+    return set->cube(cube)[size_t((z * C + y) * C + x) * 3 + size_t(k)];
+  };
   for (int i = 0; i < 16; ++i)
     for (int j = 0; j < 16; ++j) {
       const pack::CubeFaces fi = pack::cube_faces(uint32_t(i), 2), fj = pack::cube_faces(uint32_t(j), 2);
@@ -166,7 +168,7 @@ TEST(Synthesis, FaceLayersAreSharedByColourAndEdgesByAll) {
           }
       for (int w = 0; w < C; ++w)
         for (int k = 0; k < 3; ++k) {
-          ASSERT_EQ(texel(i, 0, 0, w, k), texel(j, 0, 0, w, k));          // a z edge
+          ASSERT_EQ(texel(i, 0, 0, w, k), texel(j, 0, 0, w, k));                  // a z edge
           ASSERT_EQ(texel(i, w, C - 1, C - 1, k), texel(j, w, C - 1, C - 1, k));  // an x edge
         }
     }

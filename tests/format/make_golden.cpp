@@ -105,7 +105,6 @@ bool write(const std::string& path, const std::vector<std::byte>& b) {
   return bool(f);
 }
 
-
 // A 1.1 pack as a newer writer might make it: 192-byte header, 160-byte entries, a kind 'FUTR'
 // with a new element type, followed by the golden volume.
 std::vector<std::byte> future_minor(const PackReader& golden) {

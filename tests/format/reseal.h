@@ -40,7 +40,8 @@ inline bool reseal(std::vector<std::byte>& b, Reseal what = Reseal::header_and_t
   }
   std::memcpy(b.data(), &h, sizeof(h));  // the header checksum covers the table checksum
   std::vector<std::byte> covered(b.begin(), b.begin() + 120);
-  if (h.header_size > 128 && h.header_size <= n) covered.insert(covered.end(), b.begin() + 128, b.begin() + h.header_size);
+  if (h.header_size > 128 && h.header_size <= n)
+    covered.insert(covered.end(), b.begin() + 128, b.begin() + h.header_size);
   h.header_checksum = xxhash64(covered.data(), covered.size());
   std::memcpy(b.data(), &h, sizeof(h));
   return true;

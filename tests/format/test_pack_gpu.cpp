@@ -123,14 +123,16 @@ TEST(GpuSections, ShapesThatDisagreeWithTheVolumeAreRefusedNamingTheSection) {
   ASSERT_TRUE(reader.ok());
   auto labels = read_labels(*reader, {kX, kY, kZ + 1}, 2);
   ASSERT_FALSE(labels.ok());
-  EXPECT_NE(labels.error().message.find("LABL section: dims 10x6x5 differ from the SVOL dims 10x6x6"), std::string::npos)
+  EXPECT_NE(labels.error().message.find("LABL section: dims 10x6x5 differ from the SVOL dims 10x6x6"),
+            std::string::npos)
       << labels.error().message;
   auto grad = read_gradients(*reader, {kX + 1, kY, kZ});
   ASSERT_FALSE(grad.ok());
   EXPECT_NE(grad.error().message.find("GRAD section"), std::string::npos);
   auto bricks = read_bricks(*reader, {kX + 4, kY, kZ}, 2);  // a volume with another brick grid
   ASSERT_FALSE(bricks.ok());
-  EXPECT_NE(bricks.error().message.find("BRCK section: needs element type bytes, rank 3 and dims 4x2x2"), std::string::npos)
+  EXPECT_NE(bricks.error().message.find("BRCK section: needs element type bytes, rank 3 and dims 4x2x2"),
+            std::string::npos)
       << bricks.error().message;
   auto few = read_labels(*reader, {kX, kY, kZ}, 1);  // one object only: byte 5 names object 2
   ASSERT_FALSE(few.ok());
@@ -159,7 +161,8 @@ TEST(GpuSections, BrickPayloadFaultsNameTheByte) {
   bad_offsets[8 + 4] = std::byte{4};  // offset 1 = 4: past the 3 entries
   r = decode_bricks(bad_offsets, g.dims, 4, 3, 2);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("offset 1 (byte 12) decreases or passes the end"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("offset 1 (byte 12) decreases or passes the end"), std::string::npos)
+      << r.error().message;
   EXPECT_FALSE(decode_bricks(std::span(good).first(good.size() - 1), g.dims, 4, 3, 2).ok());  // short
 }
 

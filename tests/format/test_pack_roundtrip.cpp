@@ -215,7 +215,8 @@ TEST(Reader, ViewsOutliveCopiesAndStayValidWhileTheReaderLives) {
 TEST(Writer, RefusesInconsistentSections) {
   PackWriter w;
   std::vector<uint8_t> v(10);
-  EXPECT_EQ(w.add(pack::kKindVolume, 0, shape3(pack::kElemU8, 3, 3, 1), bytes_of(v)).error().code, Errc::invalid_argument);
+  EXPECT_EQ(w.add(pack::kKindVolume, 0, shape3(pack::kElemU8, 3, 3, 1), bytes_of(v)).error().code,
+            Errc::invalid_argument);
   EXPECT_EQ(w.add(pack::kKindVolume, 0, shape3(pack::kElemU16, 5, 1, 1), bytes_of(v), pack::Codec(7)).error().code,
             Errc::invalid_argument);
   SectionShape bad_rank = shape3(pack::kElemU8, 10, 1, 1);

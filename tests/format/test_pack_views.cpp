@@ -62,7 +62,8 @@ TEST(ObjectTable, ANewerMinorsLongerRecordsAreReadByTheirFirst160Bytes) {
   EXPECT_EQ(second.render_scale, 2.0f);
   EXPECT_EQ(second.opacity, 0.5f);
   EXPECT_EQ(second.opacity_tf, 0u);
-  EXPECT_EQ(std::memcmp(second.reserved, std::vector<uint8_t>(40, 0).data(), 40), 0) << "the record's own bytes, not the next";
+  EXPECT_EQ(std::memcmp(second.reserved, std::vector<uint8_t>(40, 0).data(), 40), 0)
+      << "the record's own bytes, not the next";
   EXPECT_TRUE(r->validate().ok()) << r->validate().error().message;
 }
 
@@ -108,7 +109,8 @@ TEST(ObjectTable, DuplicateAndBackgroundLabelsAndNonFiniteFieldsAreRefused) {
   ASSERT_TRUE(w2.add(pack::kKindObjects, 0, s, payload).ok());
   const auto b2 = w2.finish_memory();
   auto r2 = PackReader::open_memory(b2);
-  EXPECT_TRUE(contains(read_objects(*r2).error().message, "label (record byte 0) is 0")) << read_objects(*r2).error().message;
+  EXPECT_TRUE(contains(read_objects(*r2).error().message, "label (record byte 0) is 0"))
+      << read_objects(*r2).error().message;
 
   o.label = 7, o.diffuse = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(payload.data() + 160, &o, sizeof o);
@@ -116,7 +118,8 @@ TEST(ObjectTable, DuplicateAndBackgroundLabelsAndNonFiniteFieldsAreRefused) {
   ASSERT_TRUE(w3.add(pack::kKindObjects, 0, s, payload).ok());
   const auto b3 = w3.finish_memory();
   auto r3 = PackReader::open_memory(b3);
-  EXPECT_TRUE(contains(read_objects(*r3).error().message, "diffuse is not finite")) << read_objects(*r3).error().message;
+  EXPECT_TRUE(contains(read_objects(*r3).error().message, "diffuse is not finite"))
+      << read_objects(*r3).error().message;
 }
 
 // A 2 x 2 x 1 tiling of k = 2 (16 cubes).
@@ -143,7 +146,8 @@ TEST(Tiling, NeighbouringFacesMustMatch) {
   ASSERT_FALSE(tb.ok());
   EXPECT_EQ(tb.error().code, Errc::corrupt);
   EXPECT_TRUE(contains(tb.error().message, "TILE section")) << tb.error().message;
-  EXPECT_TRUE(contains(tb.error().message, "cell (1, 1, 0) (cube 3): its -x face has colour 1 but the neighbour's +x face has 0"))
+  EXPECT_TRUE(contains(tb.error().message,
+                       "cell (1, 1, 0) (cube 3): its -x face has colour 1 but the neighbour's +x face has 0"))
       << tb.error().message;
   EXPECT_FALSE(rb->validate().ok());
 }

@@ -45,7 +45,6 @@ inline void set_entry(std::vector<std::byte>& b, size_t i, const pack::SectionEn
   std::memcpy(b.data() + h.table_offset + i * h.entry_size, &e, sizeof(e));
 }
 
-
 // A small pack: META (zstd), SVOL u8 (raw), TILE (raw), OBJS (raw).
 inline std::vector<std::byte> small_pack() {
   PackWriter w;

@@ -21,7 +21,7 @@ class TempDir {
  public:
   TempDir() {
     path_ = fs::temp_directory_path() / ("limner_io_" + std::to_string(getpid()) + "_" +
-                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
+                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(path_);
   }
   ~TempDir() { fs::remove_all(path_); }
@@ -90,11 +90,15 @@ TEST(Nifti, Rgb24RoundTrip) {
   char header[348];
   std::ifstream raw(dir / "rgb.nii", std::ios::binary);
   ASSERT_TRUE(raw.read(header, sizeof header).good());
-  auto i16 = [&](int offset) { int16_t x; std::memcpy(&x, header + offset, 2); return x; };
-  EXPECT_EQ(i16(68), 0);     // intent_code
-  EXPECT_EQ(i16(70), 128);   // datatype DT_RGB24
-  EXPECT_EQ(i16(72), 24);    // bitpix
-  EXPECT_EQ(i16(254), 1);    // sform_code scanner
+  auto i16 = [&](int offset) {
+    int16_t x;
+    std::memcpy(&x, header + offset, 2);
+    return x;
+  };
+  EXPECT_EQ(i16(68), 0);    // intent_code
+  EXPECT_EQ(i16(70), 128);  // datatype DT_RGB24
+  EXPECT_EQ(i16(72), 24);   // bitpix
+  EXPECT_EQ(i16(254), 1);   // sform_code scanner
   EXPECT_EQ(std::string(header + 344, 3), "n+1");
 }
 
@@ -235,7 +239,9 @@ TEST(RealData, Seg3dMasksAndMri) {
   // scl_slope 2.00784 applied: values exceed the uint8 range and are multiples of the slope.
   const float hi = *std::max_element(mr->data.begin(), mr->data.end());
   EXPECT_GT(hi, 255.0f);
-  EXPECT_NEAR(std::fmod(hi / 2.00784f, 1.0f) < 0.5f ? std::fmod(hi / 2.00784f, 1.0f) : 1 - std::fmod(hi / 2.00784f, 1.0f), 0, 1e-3);
+  EXPECT_NEAR(
+      std::fmod(hi / 2.00784f, 1.0f) < 0.5f ? std::fmod(hi / 2.00784f, 1.0f) : 1 - std::fmod(hi / 2.00784f, 1.0f), 0,
+      1e-3);
   // Same dims, but the MRI is flipped in x and y against the masks: the check must say so.
   const Status grid = check_same_grid(mr->grid, "MR.nii.gz", brain->grid, "Brain.nrrd");
   ASSERT_FALSE(grid.ok());

@@ -23,8 +23,8 @@ const std::string kData = LIMNER_TEST_DATA;
 class Truncated : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("limner_trunc_" + std::to_string(getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("limner_trunc_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -68,7 +68,8 @@ class Truncated : public ::testing::Test {
   }
   // The read fails, and its message names the file and both byte counts.
   template <class R>
-  static void expect_truncated(const R& r, const std::string& file, const std::string& got, const std::string& expected) {
+  static void expect_truncated(const R& r, const std::string& file, const std::string& got,
+                               const std::string& expected) {
     ASSERT_FALSE(r.ok()) << file << " was read as if whole";
     const std::string& m = r.error().message;
     EXPECT_NE(m.find(file), std::string::npos) << m;

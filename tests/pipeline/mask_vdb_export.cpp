@@ -39,9 +39,12 @@ Labelled synthetic() {
         const int64_t dx = x - 18, dy = y - 14, dz = z - 11;
         const int64_t r2 = dx * dx + dy * dy + 4 * dz * dz;
         uint16_t o = 0;
-        if (x == 0 || y == 0 || z == 0 || x == s.dims[0] - 1 || y == s.dims[1] - 1 || z == s.dims[2] - 1) o = 5;
-        else if (r2 < 49) o = x < 18 ? 2 : 3;
-        else if (r2 < 144) o = 1;
+        if (x == 0 || y == 0 || z == 0 || x == s.dims[0] - 1 || y == s.dims[1] - 1 || z == s.dims[2] - 1)
+          o = 5;
+        else if (r2 < 49)
+          o = x < 18 ? 2 : 3;
+        else if (r2 < 144)
+          o = 1;
         if (x == 30 && y == 5 && z == 4) o = 4;
         s.object_of_voxel[v] = o;
       }
@@ -82,8 +85,11 @@ nlohmann::json expected(const Labelled& s, float background) {
     if (count[o] == 0) continue;
     std::string name = s.objects[o].name;
     for (int i = 2; !taken.insert(name).second; ++i) name = s.objects[o].name + "#" + std::to_string(i);
-    grids.push_back({{"name", name}, {"label", s.objects[o].label}, {"count", count[o]},
-                     {"min", {box[o][0], box[o][1], box[o][2]}}, {"max", {box[o][3], box[o][4], box[o][5]}}});
+    grids.push_back({{"name", name},
+                     {"label", s.objects[o].label},
+                     {"count", count[o]},
+                     {"min", {box[o][0], box[o][1], box[o][2]}},
+                     {"max", {box[o][3], box[o][4], box[o][5]}}});
   }
   return {{"dims", s.dims}, {"spacing", s.spacing}, {"background", background}, {"grids", grids}};
 }
@@ -110,7 +116,8 @@ int run(const std::string& out_dir, const Labelled& s) {
   o.element_type = pack::kElemStruct, o.rank = 1, o.dims[0] = uint32_t(params.size());
   const std::string pack_path = out_dir + "/masks.limner";
   if (auto st = w.add(pack::kKindMask, 0, m, *vdb); !st.ok()) return fail(st.error().message);
-  if (auto st = w.add(pack::kKindObjects, 0, o, std::as_bytes(std::span(params))); !st.ok()) return fail(st.error().message);
+  if (auto st = w.add(pack::kKindObjects, 0, o, std::as_bytes(std::span(params))); !st.ok())
+    return fail(st.error().message);
   if (auto st = w.write_file(pack_path); !st.ok()) return fail(st.error().message);
   // What a user would do: take the section out of the pack file.
   auto pack = PackReader::open(pack_path);

@@ -49,8 +49,8 @@ class BakeTest : public ::testing::Test {
           const size_t i = size_t(v.grid.index(x, y, z));
           l.labels[i] = label_at(x, y, z);
           const float base = l.labels[i] == 1 ? 80.f : l.labels[i] == 2 ? 170.f : 30.f;
-          v.data[i] = std::round(base + 20.f * std::sin(0.7f * float(x)) * std::cos(0.5f * float(y + z)) +
-                                 float(rng() % 15));
+          v.data[i] =
+              std::round(base + 20.f * std::sin(0.7f * float(x)) * std::cos(0.5f * float(y + z)) + float(rng() % 15));
         }
     const Status sv = write_nifti((dir_ / "vol.nii.gz").string(), v);
     ASSERT_TRUE(sv.ok()) << sv.error().message;
@@ -67,8 +67,10 @@ class BakeTest : public ::testing::Test {
       "objects": [
         {"name": "a", "label": 1, "cube_size": 4, "render_scale": 2, "ambient": 0.2, "diffuse": 0.8,
          "silhouette": {"colour": [0.1, 0.2, 0.3], "strength": 0.6},
-         "example": {"image": ")" + example() + R"(", "crop": [0, 0, 48, 48]})" + a_extra + R"(},
-        {"name": "b", "label": 2, "cube_size": 4, "render_scale": 3, "opacity": 0.5, "visible": false)" + b_extra + R"(}
+         "example": {"image": ")" +
+           example() + R"(", "crop": [0, 0, 48, 48]})" + a_extra + R"(},
+        {"name": "b", "label": 2, "cube_size": 4, "render_scale": 3, "opacity": 0.5, "visible": false)" +
+           b_extra + R"(}
       ]})";
   }
   static Recipe recipe(const std::string& text) {
@@ -293,7 +295,8 @@ TEST_F(BakeTest, DefaultRenderScaleFollowsTheTextureSource) {
   const std::string text = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"seed": 5, "colours": 2},
       "objects": [
         {"name": "solid", "label": 1, "cube_size": 8, "sample": "example",
-         "example": {"image": ")" + example() + R"(", "crop": [0, 0, 120, 120]}},
+         "example": {"image": ")" +
+                           example() + R"(", "crop": [0, 0, 120, 120]}},
         {"name": "scan", "label": 2, "cube_size": 8}]})";
   auto rep = run(recipe(text), "scales.limner");
   ASSERT_TRUE(rep.ok()) << rep.error().message;
@@ -305,8 +308,9 @@ TEST_F(BakeTest, DefaultRenderScaleFollowsTheTextureSource) {
   EXPECT_FLOAT_EQ(objects_of(*p)[1].render_scale, 4.f);
   // One working example pixel per texel: 2 voxels (mean spacing 4/3 mm) over 8 texels.
   const json meta = meta_of(*p);
-  EXPECT_NEAR(meta["objects"][0]["example_pixel_mm"].get<double>() * meta["objects"][0]["example_working_factor"].get<double>(),
-              1.0 / 3.0, 1e-6);
+  EXPECT_NEAR(
+      meta["objects"][0]["example_pixel_mm"].get<double>() * meta["objects"][0]["example_working_factor"].get<double>(),
+      1.0 / 3.0, 1e-6);
 
   auto again = run(recipe(text), "scales.limner", true);
   ASSERT_TRUE(again.ok()) << again.error().message;
@@ -435,10 +439,9 @@ TEST_F(BakeTest, AbsentLabelsAndTooSmallVolumesAreNamed) {
       "objects": [{"name": "a", "label": 1, "cube_size": 11}]})";
   auto r2 = run(recipe(small), "small.limner");
   ASSERT_FALSE(r2.ok());
-  EXPECT_EQ(
-      r2.error().message,
-      "objects[0] (a): the sample volume vol.nii.gz is 32x20x20 voxels, smaller than two cubes (22 voxels) "
-      "along y; lower cube_size to at most 10 or give a larger sample volume");
+  EXPECT_EQ(r2.error().message,
+            "objects[0] (a): the sample volume vol.nii.gz is 32x20x20 voxels, smaller than two cubes (22 voxels) "
+            "along y; lower cube_size to at most 10 or give a larger sample volume");
   EXPECT_FALSE(fs::exists(path("small.limner")));
 }
 

@@ -55,8 +55,8 @@ class BakeCli : public ::testing::Test {
     std::ofstream(path("r.json")) << R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "objects": [
         {"name": "a", "label": 1, "cube_size": )"
                                   << cube_size << R"(, "sample": )" << sample << "}]}";
-    const std::string cmd = std::string(LIMNER_BAKE) + " bake " + path("r.json") + " --out " +
-                            path("out.limner") + " >" + path("stdout.txt") + " 2>" + path("stderr.txt");
+    const std::string cmd = std::string(LIMNER_BAKE) + " bake " + path("r.json") + " --out " + path("out.limner") +
+                            " >" + path("stdout.txt") + " 2>" + path("stderr.txt");
     const int rc = std::system(cmd.c_str());
     std::ifstream e(path("stderr.txt"));
     std::stringstream ss;
@@ -80,8 +80,7 @@ class BakeCli : public ::testing::Test {
 TEST_F(BakeCli, SampleVolumeOnAnotherGridThanItsLabels) {
   EXPECT_EQ(bake(R"({"volume": "other.nii.gz", "labels": "lab_narrow.nii.gz"})"), 1);
   expect_refused("objects[0] (a).sample.labels: grids differ", "lab_narrow.nii.gz");
-  EXPECT_NE(err_.find("other.nii.gz is 32x20x20 voxels but lab_narrow.nii.gz is 30x20x20"), std::string::npos)
-      << err_;
+  EXPECT_NE(err_.find("other.nii.gz is 32x20x20 voxels but lab_narrow.nii.gz is 30x20x20"), std::string::npos) << err_;
 }
 
 TEST_F(BakeCli, RgbSampleWithLabelsOfItsChannelCount) {
@@ -98,13 +97,11 @@ TEST_F(BakeCli, RgbVolumeGivenAsSampleLabels) {
 
 TEST_F(BakeCli, BoxOutsideTheVolume) {
   EXPECT_EQ(bake(R"({"box": [20, 0, 0, 16, 16, 16]})"), 1);
-  expect_refused(
-      "objects[0] (a).sample.box: 16x16x16 at (20,0,0) exceeds vol.nii.gz (32x20x20 voxels) along x",
-      "vol.nii.gz");
+  expect_refused("objects[0] (a).sample.box: 16x16x16 at (20,0,0) exceeds vol.nii.gz (32x20x20 voxels) along x",
+                 "vol.nii.gz");
   EXPECT_EQ(bake(R"({"volume": "rgb.nii.gz", "box": [0, 0, 10, 16, 16, 16]})"), 1);
-  expect_refused(
-      "objects[0] (a).sample.box: 16x16x16 at (0,0,10) exceeds rgb.nii.gz (32x20x20 voxels) along z",
-      "rgb.nii.gz");
+  expect_refused("objects[0] (a).sample.box: 16x16x16 at (0,0,10) exceeds rgb.nii.gz (32x20x20 voxels) along z",
+                 "rgb.nii.gz");
 }
 
 TEST_F(BakeCli, SampleLabelThatIsAbsent) {
@@ -142,7 +139,8 @@ TEST_F(BakeCli, TruncatedVolumeIsRefusedAsTruncated) {
     std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::ofstream(path("cut.nii.gz"), std::ios::binary) << whole.substr(0, whole.size() / 2);
   }
-  std::ofstream(path("r.json")) << R"({"volume": "cut.nii.gz", "objects": [{"name": "a", "value_range": [0, 50], "cube_size": 4}]})";
+  std::ofstream(path("r.json"))
+      << R"({"volume": "cut.nii.gz", "objects": [{"name": "a", "value_range": [0, 50], "cube_size": 4}]})";
   const auto run = [&](const std::string& args) {
     const int rc = std::system((std::string(LIMNER_BAKE) + " " + args + " 2>" + path("stderr.txt")).c_str());
     std::ifstream e(path("stderr.txt"));
@@ -154,7 +152,8 @@ TEST_F(BakeCli, TruncatedVolumeIsRefusedAsTruncated) {
   EXPECT_EQ(run("bake " + path("r.json") + " --out " + path("out.limner")), 1);
   expect_refused(want, of);
   EXPECT_EQ(run("transfer --source " + path("cut.nii.gz") + " --box 0,0,0,8,8,8 --example " + path("rgb.nii.gz") +
-                " --out " + path("out.limner")), 1);
+                " --out " + path("out.limner")),
+            1);
   expect_refused(want, of);
 }
 

@@ -123,10 +123,12 @@ limner_headless* BakeRender::headless_ = nullptr;
 // The slice through the ball centres, objects as ids: each pixel shows the object whose label the
 // recipe gave its voxel (the balls' areas within the anti-aliasing of their rims).
 TEST_F(BakeRender, SliceShowsEachObjectWhereTheRecipePutIt) {
-  const Image img = render([](limner_renderer* r) {
-    ASSERT_EQ(limner_set_mode(r, LIMNER_MODE_SLICE), LIMNER_OK);
-    ASSERT_EQ(limner_set_plane_axis(r, 2, 16.5f / kN), LIMNER_OK);  // through voxel centres z = 16
-  }, LIMNER_RENDERER_OBJECT_IDS);
+  const Image img = render(
+      [](limner_renderer* r) {
+        ASSERT_EQ(limner_set_mode(r, LIMNER_MODE_SLICE), LIMNER_OK);
+        ASSERT_EQ(limner_set_plane_axis(r, 2, 16.5f / kN), LIMNER_OK);  // through voxel centres z = 16
+      },
+      LIMNER_RENDERER_OBJECT_IDS);
   ASSERT_EQ(img.rgba.size(), size_t(kSize) * kSize * 4);
   EXPECT_EQ(img.at(31, kSize / 2)[0], 1);  // voxel x = 10 (10.5 mm): object a
   EXPECT_EQ(img.at(67, kSize / 2)[0], 2);  // voxel x = 22: object b

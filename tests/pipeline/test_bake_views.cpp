@@ -46,7 +46,8 @@ class BakeViews : public ::testing::Test {
                             objects + "]" + (views.empty() ? "" : R"(, "views": )" + views) + "}",
                         dir_.string());
   }
-  static constexpr const char* kBoth = R"({"name": "a", "label": 1, "cube_size": 4}, {"name": "b", "label": 2, "cube_size": 4})";
+  static constexpr const char* kBoth =
+      R"({"name": "a", "label": 1, "cube_size": 4}, {"name": "b", "label": 2, "cube_size": 4})";
   static constexpr const char* kOnlyB = R"({"name": "b", "label": 2, "cube_size": 4})";
 
   static Result<BakeReport> bake_to(const Recipe& r, const std::string& out, const std::string& reuse = "") {
@@ -129,7 +130,8 @@ TEST_F(BakeViews, RecipeViewsLandInThePackAndSurviveRebakes) {
   report = bake_to(*only_b, pack);
   ASSERT_TRUE(report.ok()) << report.error().message;
   ASSERT_EQ(report->warnings.size(), 2u);
-  EXPECT_EQ(report->warnings[0], "view 'b alone' names object 'a', which this bake no longer has; the view keeps working without it");
+  EXPECT_EQ(report->warnings[0],
+            "view 'b alone' names object 'a', which this bake no longer has; the view keeps working without it");
   set = views_of(pack);
   ASSERT_EQ(set.views.size(), 3u);
   EXPECT_TRUE(set.views[1].objects.empty());
@@ -144,7 +146,8 @@ TEST_F(BakeViews, RecipeViewsAreCheckedLikeTheSection) {
   EXPECT_NE(bad.error().message.find("views[0].zoom: unknown key"), std::string::npos) << bad.error().message;
   bad = recipe(kBoth, R"([{"name": "x", "mode": "slice", "objects": [{"name": "skull", "visible": false}]}])");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().message.find("views[0].objects[0].name: \"skull\" is not an object of this recipe"), std::string::npos)
+  EXPECT_NE(bad.error().message.find("views[0].objects[0].name: \"skull\" is not an object of this recipe"),
+            std::string::npos)
       << bad.error().message;
   bad = recipe(kBoth, R"({"name": "x"})");
   ASSERT_FALSE(bad.ok());

@@ -100,7 +100,7 @@ TEST(ObjectMasks, OneVoxelObjectsAtTheCornersAndAFullVolume) {
 TEST(ObjectMasks, GridsAreNamedLabelledLevelSetsInWorldUnits) {
   const Dims d{12, 12, 12};
   std::vector<uint16_t> labels(size_t(12 * 12 * 12), 0);
-  labels[at(d, 6, 6, 6)] = 1;                                          // one voxel
+  labels[at(d, 6, 6, 6)] = 1;                                   // one voxel
   for (int64_t x = 0; x < 12; ++x) labels[at(d, x, 1, 1)] = 3;  // a rod; object 2 has no voxels
   labels[at(d, 9, 9, 9)] = 4;
   const auto objects = objects_named({"dot", "empty", "dot", "dot"});
@@ -157,7 +157,7 @@ TEST(ObjectMasks, DeepInsideIsANegativeTile) {
   EXPECT_FLOAT_EQ(g->tree().getValue(openvdb::Coord(5, 20, 20)), -3.f);
   EXPECT_FALSE(g->tree().isValueOn(openvdb::Coord(5, 20, 20)));
   EXPECT_FLOAT_EQ(g->tree().getValue(openvdb::Coord(0, 20, 20)), 1.5f);
-  EXPECT_FLOAT_EQ(g->tree().getValue(openvdb::Coord(-1, 20, 20)), 3.f);  // beyond the volume: background
+  EXPECT_FLOAT_EQ(g->tree().getValue(openvdb::Coord(-1, 20, 20)), 3.f);      // beyond the volume: background
   EXPECT_EQ(g->tree().probeConstLeaf(openvdb::Coord(20, 20, 20)), nullptr);  // the interior is tiles, not leaves
   EXPECT_EQ(g->tree().leafCount(), 125u - 27u);  // the 3^3 leaves (8..31) deep inside became tiles
   EXPECT_EQ(*decode_object_masks(*bytes, d, objects), labels);

@@ -28,8 +28,8 @@ int64_t brute_force(const std::vector<uint8_t>& m, std::array<int64_t, 3> d, std
             for (int64_t z1 = z0 + min_side[2]; z1 <= Z; ++z1) {
               const int64_t vol = (x1 - x0) * (y1 - y0) * (z1 - z0);
               if (vol <= best) continue;
-              const int64_t ones = at(x1, y1, z1) - at(x0, y1, z1) - at(x1, y0, z1) - at(x1, y1, z0) +
-                                   at(x0, y0, z1) + at(x0, y1, z0) + at(x1, y0, z0) - at(x0, y0, z0);
+              const int64_t ones = at(x1, y1, z1) - at(x0, y1, z1) - at(x1, y0, z1) - at(x1, y1, z0) + at(x0, y0, z1) +
+                                   at(x0, y1, z0) + at(x1, y0, z0) - at(x0, y0, z0);
               if (ones == vol) best = vol;
             }
   return best;

@@ -23,7 +23,8 @@ class RecipeTest : public ::testing::Test {
   // A valid recipe with one replacement applied to its objects[1].
   std::string with_object(const std::string& second) const {
     return R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz",
-               "objects": [{"name": "a", "label": 1, "example": "ex.png"}, )" + second + "]}";
+               "objects": [{"name": "a", "label": 1, "example": "ex.png"}, )" +
+           second + "]}";
   }
   Result<Recipe> parse(const std::string& text) const { return parse_recipe(text, dir_.string(), "r.json"); }
   // Parses and expects failure whose message has `needle`.
@@ -59,7 +60,8 @@ TEST_F(RecipeTest, ValidRecipeParsesWithDefaultsAndAbsolutePaths) {
 TEST_F(RecipeTest, MissingFileNamesPathAndFile) {
   expect_error(with_object(R"({"name": "b", "label": 2, "example": "nope.png"})"),
                "objects[1].example: file not found: " + (dir_ / "nope.png").string());
-  expect_error(R"({"volume": "missing.nii", "objects": [{"name": "a", "value_range": [0, 1]}]})", "volume: file not found");
+  expect_error(R"({"volume": "missing.nii", "objects": [{"name": "a", "value_range": [0, 1]}]})",
+               "volume: file not found");
 }
 
 TEST_F(RecipeTest, UnknownKeysAreTypos) {
@@ -72,7 +74,8 @@ TEST_F(RecipeTest, UnknownKeysAreTypos) {
 
 TEST_F(RecipeTest, NumbersOutOfRangeOrWrongType) {
   expect_error(with_object(R"({"name": "b", "label": 2, "cube_size": 2})"), "objects[1].cube_size: must be in [4, 64]");
-  expect_error(with_object(R"({"name": "b", "label": 2, "render_scale": "big"})"), "objects[1].render_scale: expected a number");
+  expect_error(with_object(R"({"name": "b", "label": 2, "render_scale": "big"})"),
+               "objects[1].render_scale: expected a number");
   expect_error(with_object(R"({"name": "b", "label": 2, "opacity": 1.5})"), "objects[1].opacity: must be in [0, 1]");
   expect_error(with_object(R"({"name": "b", "label": -2})"), "objects[1].label: must be in [1, ");
 }
@@ -114,7 +117,8 @@ TEST_F(RecipeTest, SettingsEnumsAndSampleKinds) {
                "settings.compression: expected \"none\" or \"zstd\"");
   expect_error(R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"threshold": 0}, )" + objs + "}",
                "settings.threshold: must be in (0, 1)");
-  expect_error(with_object(R"({"name": "b", "label": 2, "sample": "largest"})"), "objects[1].sample: expected \"auto\"");
+  expect_error(with_object(R"({"name": "b", "label": 2, "sample": "largest"})"),
+               "objects[1].sample: expected \"auto\"");
   expect_error(R"({"volume": "vol.nii.gz", "objects": [{"name": "a", "label": 1}]})",
                "objects[0].label: the recipe has no \"labels\" volume");
 }
@@ -180,7 +184,7 @@ TEST_F(RecipeTest, SampleSourcesAndExamplePixelSize) {
       "example": {"image": "ex.png", "pixel_mm": 0.25}})"));
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->objects[0].sample.source, SampleSpec::Source::automatic);  // "auto" by default
-  EXPECT_FLOAT_EQ(r->objects[0].render_scale, 0.f);                        // chosen by the bake
+  EXPECT_FLOAT_EQ(r->objects[0].render_scale, 0.f);                       // chosen by the bake
   EXPECT_EQ(r->objects[1].sample.source, SampleSpec::Source::example);
   EXPECT_FLOAT_EQ(r->objects[1].example->pixel_mm, 0.25f);
 
@@ -201,7 +205,8 @@ TEST_F(RecipeTest, SampleSourcesAndExamplePixelSize) {
   expect_error(with_object(R"({"name": "b", "label": 2, "sample": {"guided": true}})"), "needs an \"example\"");
   expect_error(with_object(R"({"name": "b", "label": 2, "sample": {"guided": 1}, "example": "ex.png"})"),
                "objects[1].sample.guided");
-  expect_error(with_object(R"({"name": "b", "label": 2, "sample": "photo", "example": "ex.png"})"), "objects[1].sample");
+  expect_error(with_object(R"({"name": "b", "label": 2, "sample": "photo", "example": "ex.png"})"),
+               "objects[1].sample");
   expect_error(with_object(R"({"name": "b", "label": 2, "example": {"image": "ex.png", "pixel_mm": 0}})"),
                "objects[1].example.pixel_mm");
 }
@@ -216,7 +221,8 @@ namespace {
 std::string many_objects(int n, const std::string& settings) {
   std::string objects;
   for (int i = 1; i <= n; ++i)
-    objects += std::string(i > 1 ? ", " : "") + R"({"name": "o)" + std::to_string(i) + R"(", "label": )" + std::to_string(i) + "}";
+    objects += std::string(i > 1 ? ", " : "") + R"({"name": "o)" + std::to_string(i) + R"(", "label": )" +
+               std::to_string(i) + "}";
   return R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", )" + settings + R"("objects": [)" + objects + "]}";
 }
 

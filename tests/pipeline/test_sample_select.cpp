@@ -55,10 +55,9 @@ TEST(TextureFeatures, CellTablesEqualDirectSumsOnAlignedBoxes) {
       field_of({37, 29, 23}, [&](int64_t, int64_t, int64_t) { return double(rng() % 1000) / 999.0; });
   const VolumeCells cells = build_volume_cells(f, 4);
   EXPECT_EQ(cells.cells, (std::array<int64_t, 3>{10, 8, 6}));
-  for (const auto& [c0, c1] :
-       {std::pair<std::array<int64_t, 3>, std::array<int64_t, 3>>{{0, 0, 0}, {10, 8, 6}},
-        {{2, 1, 3}, {7, 8, 6}},
-        {{9, 0, 0}, {10, 1, 1}}}) {
+  for (const auto& [c0, c1] : {std::pair<std::array<int64_t, 3>, std::array<int64_t, 3>>{{0, 0, 0}, {10, 8, 6}},
+                               {{2, 1, 3}, {7, 8, 6}},
+                               {{9, 0, 0}, {10, 1, 1}}}) {
     Box b;
     for (size_t a = 0; a < 3; ++a) {
       b.origin[a] = c0[a] * 4;
@@ -70,8 +69,7 @@ TEST(TextureFeatures, CellTablesEqualDirectSumsOnAlignedBoxes) {
     EXPECT_NEAR(table.gradient, direct.gradient, 1e-9);
     EXPECT_NEAR(table.contrast, direct.contrast, 1e-9);
     for (size_t i = 0; i < 16; ++i) EXPECT_NEAR(table.histogram[i], direct.histogram[i], 1e-9);
-    for (size_t i = 0; i < 8; ++i)
-      EXPECT_NEAR(table.gradient_histogram[i], direct.gradient_histogram[i], 1e-9);
+    for (size_t i = 0; i < 8; ++i) EXPECT_NEAR(table.gradient_histogram[i], direct.gradient_histogram[i], 1e-9);
   }
 }
 
@@ -110,8 +108,7 @@ TEST(SampleSearch, SpatialStatisticsFindTheMatchingTexture) {
 TEST(SampleSearch, PrefersTheRegionThenItsNeighbourhood) {
   // One texture everywhere: only the region terms decide.
   std::mt19937 rng(5);
-  const FeatureField f =
-      field_of({80, 80, 80}, [&](int64_t, int64_t, int64_t) { return double(rng() % 256) / 255.0; });
+  const FeatureField f = field_of({80, 80, 80}, [&](int64_t, int64_t, int64_t) { return double(rng() % 256) / 255.0; });
   const VolumeCells cells = build_volume_cells(f);
   const TextureFeatures target = features_of_box(f, Box{{0, 0, 0}, {80, 80, 80}});
   SampleSearch o;

@@ -37,7 +37,8 @@ TEST(AbdomenSample, ExamplesAreDeterministicAndTheRecipeIsValid) {
   }
   EXPECT_EQ(examples, 11);
   for (const char* f : {"abdomen.json", "ct.nii.gz", "labels.nii.gz"}) fs::copy_file(sample / f, dir / f);
-  const std::string check = std::string(LIMNER_BAKE) + " bake " + (dir / "abdomen.json").string() + " --check >/dev/null";
+  const std::string check =
+      std::string(LIMNER_BAKE) + " bake " + (dir / "abdomen.json").string() + " --check >/dev/null";
   EXPECT_EQ(std::system(check.c_str()), 0);
   fs::remove_all(dir);
 }
@@ -46,7 +47,8 @@ TEST(BrainSample, CommittedExamplesAreWhatTheScriptMakesAndTheRecipeIsValid) {
   const fs::path sample = fs::path(LIMNER_SOURCE_DIR) / "samples" / "brain";
   const fs::path dir = fs::temp_directory_path() / ("limner_brain_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const std::string make = "/usr/bin/python3 " + (sample / "make_examples.py").string() + " " + dir.string() + " >/dev/null";
+  const std::string make =
+      "/usr/bin/python3 " + (sample / "make_examples.py").string() + " " + dir.string() + " >/dev/null";
   ASSERT_EQ(std::system(make.c_str()), 0);
   int examples = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -55,7 +57,8 @@ TEST(BrainSample, CommittedExamplesAreWhatTheScriptMakesAndTheRecipeIsValid) {
     EXPECT_GT(fs::file_size(e.path()), 10000u) << e.path();
   }
   EXPECT_EQ(examples, 7);
-  const std::string check = std::string(LIMNER_BAKE) + " bake " + (sample / "brain.json").string() + " --check >/dev/null";
+  const std::string check =
+      std::string(LIMNER_BAKE) + " bake " + (sample / "brain.json").string() + " --check >/dev/null";
   EXPECT_EQ(std::system(check.c_str()), 0);
   fs::remove_all(dir);
 }

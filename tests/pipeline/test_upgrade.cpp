@@ -50,7 +50,8 @@ TEST(Upgrade, KeepsEverySectionButMaskByteForByteAndAddsTheGpuSections) {
     auto sa = old->stored_view(e);
     auto sb = now->stored_view(*n);
     ASSERT_TRUE(sa.ok() && sb.ok());
-    EXPECT_TRUE(std::equal(sa->begin(), sa->end(), sb->begin(), sb->end())) << fourcc_string(e.kind) << " bytes changed";
+    EXPECT_TRUE(std::equal(sa->begin(), sa->end(), sb->begin(), sb->end()))
+        << fourcc_string(e.kind) << " bytes changed";
   }
   // LABL holds the old mask's objects: every voxel the old Int32Grid labels, as OBJS index + 1.
   const auto* svol = now->find(pack::kKindVolume);
@@ -134,11 +135,17 @@ TEST_F(UpgradeCli, RefusesADamagedPackWithoutWritingAnything) {
   ASSERT_TRUE(reader.ok());
   const auto* svol = reader->find(pack::kKindVolume);
   bytes[size_t(svol->offset) + 3] ^= std::byte{0x40};  // a payload byte: only the checksum sees it
-  { std::ofstream(path("bad.limner"), std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size())); }
+  {
+    std::ofstream(path("bad.limner"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  }
   expect_one_line_refusal(upgrade(path("bad.limner"), path("out.limner")), "checksum");
   EXPECT_FALSE(fs::exists(path("out.limner")));
   bytes.resize(bytes.size() / 2);  // truncated
-  { std::ofstream(path("short.limner"), std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size())); }
+  {
+    std::ofstream(path("short.limner"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  }
   expect_one_line_refusal(upgrade(path("short.limner"), path("out.limner")), "short.limner");
   EXPECT_FALSE(fs::exists(path("out.limner")));
   for (const auto& entry : fs::directory_iterator(dir_))  // no temporary file left behind either

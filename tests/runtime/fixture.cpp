@@ -106,7 +106,9 @@ Fixture make_fixture(const FixtureOptions& o) {
   for (uint32_t z = 0; z < 8; ++z)
     for (uint32_t y = 0; y < 8; ++y)
       for (uint32_t x = 0; x < 8; ++x) {
-        const auto cell = [&](uint32_t i, uint32_t j, uint32_t k) { return pack::cube_faces(f.tiling[(k * 8 + j) * 8 + i]); };
+        const auto cell = [&](uint32_t i, uint32_t j, uint32_t k) {
+          return pack::cube_faces(f.tiling[(k * 8 + j) * 8 + i]);
+        };
         const uint32_t a = x ? cell(x - 1, y, z).pos_x : next() % 2, b = y ? cell(x, y - 1, z).pos_y : next() % 2;
         const uint32_t c = z ? cell(x, y, z - 1).pos_z : next() % 2;
         f.tiling[(z * 8 + y) * 8 + x] = uint16_t(pack::cube_index(a, b, c, next() % 2));
@@ -165,14 +167,17 @@ Fixture make_fixture(const FixtureOptions& o) {
   const uint32_t N = 64, G = o.rank3_tf > 0 ? uint32_t(o.rank3_tf) : 1, T = 2;
   tf.rank = o.rank3_tf > 0 ? 3 : 2;
   tf.dims[0] = N;
-  if (o.rank3_tf > 0) tf.dims[1] = G, tf.dims[2] = T;
-  else tf.dims[1] = T;
+  if (o.rank3_tf > 0)
+    tf.dims[1] = G, tf.dims[2] = T;
+  else
+    tf.dims[1] = T;
   tf.value_range[0] = 0;
   tf.value_range[1] = 1;
   std::vector<float> table(size_t(N) * G * T);
   for (uint32_t t = 0; t < T; ++t)
     for (uint32_t g = 0; g < G; ++g)
-      for (uint32_t n = 0; n < N; ++n) table[(size_t(t) * G + g) * N + n] = float(n) / (N - 1) > 0.3f ? o.opacity : 0.0f;
+      for (uint32_t n = 0; n < N; ++n)
+        table[(size_t(t) * G + g) * N + n] = float(n) / (N - 1) > 0.3f ? o.opacity : 0.0f;
   must(w.add(pack::kKindOpacity, 0, tf, bytes_of(table)));
   f.pack = w.finish_memory();
   set_minor_version(f.pack, o.version_minor);

@@ -17,17 +17,17 @@ namespace limner::test {
 // k = 2, two sets; set 0 is red-dominant, set 1 green-dominant, every texel different.
 // Tiling 8^3 (render scale 4) of pseudo-random cubes. Opacity tables: 0 above value 0.3.
 struct FixtureOptions {
-  bool segmented = true;            // MASK + label objects, else value-range objects
+  bool segmented = true;  // MASK + label objects, else value-range objects
   float silhouette_strength = 0.0f;
   float ambient = 0.35f, diffuse = 0.65f;
-  float opacity = 1.0f;             // table level above the threshold
-  int rank3_tf = 0;                 // > 0: a 2D table with this many gradient bins
+  float opacity = 1.0f;  // table level above the threshold
+  int rank3_tf = 0;      // > 0: a 2D table with this many gradient bins
   // OBJS as a newer minor may write it (SPEC.md OBJS): records longer than 160 bytes, the bytes
   // past 160 filled with 0xA5, which readers must skip.
   uint32_t object_record_size = sizeof(pack::ObjectParams);
-  uint32_t object_count = 2;        // > 2: hidden objects without cubes added (labels 100, 101, ...)
+  uint32_t object_count = 2;                     // > 2: hidden objects without cubes added (labels 100, 101, ...)
   uint16_t version_minor = pack::kVersionMinor;  // the header's minor version (resealed)
-  bool oblique_tiling = false;      // TILE params[4] = 1: the lattice turned (SPEC.md "Texture lookup")
+  bool oblique_tiling = false;                   // TILE params[4] = 1: the lattice turned (SPEC.md "Texture lookup")
 };
 
 struct Fixture {
@@ -35,7 +35,7 @@ struct Fixture {
   std::vector<uint8_t> volume;
   std::vector<uint8_t> labels;  // object index + 1 per voxel (0 none), as the renderer densifies it
   std::vector<uint16_t> tiling;
-  std::vector<uint8_t> atlas;   // RGBA8 16 x 16 x 8
+  std::vector<uint8_t> atlas;  // RGBA8 16 x 16 x 8
   uint32_t slot = 4, sets = 2;
   bool oblique_tiling = false;
   std::vector<pack::ObjectParams> objects;

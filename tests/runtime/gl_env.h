@@ -39,7 +39,8 @@ struct Image {
 
 // Opens `pack`, creates a renderer, lets `setup` configure it, renders one frame, reads it back.
 inline Image render_pack(const std::vector<std::byte>& pack, int width, int height,
-                         const std::function<void(limner_renderer*)>& setup, const limner_renderer_options* options = nullptr) {
+                         const std::function<void(limner_renderer*)>& setup,
+                         const limner_renderer_options* options = nullptr) {
   Image img;
   limner_headless* h = gl_context(width, height);
   if (!h) return img;

@@ -29,7 +29,9 @@ std::vector<std::byte> with_padding(const std::vector<std::byte>& pack, size_t b
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: make_runtime_fixture OUT [segmented|unsegmented|silhouette|truncated|corrupt|objs_stride_192|objects_256|large]\n");
+    std::fprintf(stderr,
+                 "usage: make_runtime_fixture OUT "
+                 "[segmented|unsegmented|silhouette|truncated|corrupt|objs_stride_192|objects_256|large]\n");
     return 2;
   }
   const std::string variant = argc > 2 ? argv[2] : "segmented";

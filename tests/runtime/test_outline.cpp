@@ -77,10 +77,13 @@ std::vector<std::byte> shapes_pack(bool with_boundary, bool tamper = false) {
 Image id_slice(const std::vector<std::byte>& pack, uint32_t flags, float z) {
   limner_renderer_options options{};
   options.flags = flags | LIMNER_RENDERER_OBJECT_IDS;
-  return render_pack(pack, kN * kPx, kN * kPx, [&](limner_renderer* r) {
-    ASSERT_EQ(limner_set_mode(r, LIMNER_MODE_SLICE), LIMNER_OK);
-    ASSERT_EQ(limner_set_plane_axis(r, 2, z / float(kN)), LIMNER_OK);
-  }, &options);
+  return render_pack(
+      pack, kN * kPx, kN * kPx,
+      [&](limner_renderer* r) {
+        ASSERT_EQ(limner_set_mode(r, LIMNER_MODE_SLICE), LIMNER_OK);
+        ASSERT_EQ(limner_set_plane_axis(r, 2, z / float(kN)), LIMNER_OK);
+      },
+      &options);
 }
 
 std::array<double, 5> areas(const Image& img) {  // in voxels
@@ -98,7 +101,8 @@ TEST(Outline, ThinObjectsKeepTheirSliceArea) {
     for (int o : {kSphere, kSheet, kRod, kTilted}) {
       if (voxel[size_t(o)] == 0) continue;  // the sphere misses z = 12.5
       EXPECT_NEAR(drawn[size_t(o)] / voxel[size_t(o)], 1.0, o == kRod ? 0.12 : 0.05)
-          << "object " << o << " at z " << z << ": " << drawn[size_t(o)] << " px^2/64 vs " << voxel[size_t(o)] << " voxels";
+          << "object " << o << " at z " << z << ": " << drawn[size_t(o)] << " px^2/64 vs " << voxel[size_t(o)]
+          << " voxels";
     }
   }
 }
@@ -116,8 +120,10 @@ TEST(Outline, OutlinesLeaveTheVoxelGrid) {
         if (img.at(x, y + 1)[0] != o) ++edges, on_grid += (y + 1) % kPx == 0;
       }
     ASSERT_GT(edges, 100);
-    if (flags) EXPECT_EQ(on_grid, edges);
-    else EXPECT_LT(double(on_grid) / edges, 0.3) << on_grid << " of " << edges;
+    if (flags)
+      EXPECT_EQ(on_grid, edges);
+    else
+      EXPECT_LT(double(on_grid) / edges, 0.3) << on_grid << " of " << edges;
   }
 }
 
@@ -131,7 +137,8 @@ TEST(Outline, WithoutTheFieldRendersExactlyAsTheLabelLookup) {
     ASSERT_EQ(limner_set_plane_axis(r, 2, 20.3f / kN), LIMNER_OK);
   };
   auto volume = [](limner_renderer* r) { ASSERT_EQ(limner_set_orbit(r, 30, 20, 1), LIMNER_OK); };
-  for (const auto& setup : {std::function<void(limner_renderer*)>(slice), std::function<void(limner_renderer*)>(volume)}) {
+  for (const auto& setup :
+       {std::function<void(limner_renderer*)>(slice), std::function<void(limner_renderer*)>(volume)}) {
     const Image a = render_pack(plain, 160, 160, setup), b = render_pack(smooth, 160, 160, setup, &nearest);
     const Image c = render_pack(smooth, 160, 160, setup);
     ASSERT_FALSE(a.rgba.empty());
@@ -147,7 +154,8 @@ TEST(Outline, FieldThatDisagreesWithTheMaskIsRefusedNamingTheSection) {
   gl_context(8, 8);
   limner_renderer* r = nullptr;
   EXPECT_NE(limner_renderer_create(p, nullptr, &r), LIMNER_OK);
-  EXPECT_NE(std::string(limner_last_error()).find("BNDY section: voxel 1000"), std::string::npos) << limner_last_error();
+  EXPECT_NE(std::string(limner_last_error()).find("BNDY section: voxel 1000"), std::string::npos)
+      << limner_last_error();
   limner_renderer_destroy(r);
   limner_pack_close(p);
 }

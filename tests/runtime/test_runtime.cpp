@@ -8,8 +8,8 @@
 #include <string>
 
 #include "gl_env.h"
-#include "shader_program.h"
 #include "renderer_flags.h"
+#include "shader_program.h"
 
 namespace limner::test {
 namespace {
@@ -27,8 +27,10 @@ Dominance dominance(const Image& img, int x0, int x1) {
       const uint8_t* p = img.at(x, y);
       if (p[0] + p[1] < 40) continue;
       ++d.lit;
-      if (p[0] > p[1]) ++d.red;
-      else if (p[1] > p[0]) ++d.green;
+      if (p[0] > p[1])
+        ++d.red;
+      else if (p[1] > p[0])
+        ++d.green;
     }
   return d;
 }
@@ -56,9 +58,8 @@ TEST(VolumeRender, UnsegmentedObjectsColourByValueRange) {
   o.segmented = false;
   const Fixture f = make_fixture(o);
   // A slice through both ball centres: value ranges pick each ball's own cube set.
-  const Image img = render_pack(f.pack, kSize, kSize, [](limner_renderer* r) {
-    ASSERT_EQ(limner_set_mode(r, LIMNER_MODE_SLICE), LIMNER_OK);
-  });
+  const Image img = render_pack(
+      f.pack, kSize, kSize, [](limner_renderer* r) { ASSERT_EQ(limner_set_mode(r, LIMNER_MODE_SLICE), LIMNER_OK); });
   ASSERT_EQ(img.width, kSize);
   // Fixture x = 10 and 22 of 32 map to columns 30 and 66 of 96 (zoom 1 frames the 32 mm extent).
   const uint8_t* red = img.at(30, kSize / 2);
@@ -148,8 +149,10 @@ TEST(VolumeRender, SilhouettesDarkenOutlines) {
       const uint8_t* s = sil.at(x, y);
       const double bp = p[0] + p[1] + p[2], bs = s[0] + s[1] + s[2];
       if (bp < 30) continue;
-      if (classify(x, y, 2)) outline_plain += bp, outline_sil += bs, ++outline_n;
-      else if (!classify(x, y, 6)) core_plain += bp, core_sil += bs, ++core_n;
+      if (classify(x, y, 2))
+        outline_plain += bp, outline_sil += bs, ++outline_n;
+      else if (!classify(x, y, 6))
+        core_plain += bp, core_sil += bs, ++core_n;
     }
   ASSERT_GT(outline_n, 50);
   ASSERT_GT(core_n, 50);
@@ -308,7 +311,8 @@ TEST(BadPacks, TruncatedAndCorruptedCopiesFailCleanly) {
     return st;
   };
   std::string message;
-  for (size_t cut : {size_t(0), size_t(7), size_t(64), size_t(128), f.pack.size() / 3, f.pack.size() / 2, f.pack.size() - 1}) {
+  for (size_t cut :
+       {size_t(0), size_t(7), size_t(64), size_t(128), f.pack.size() / 3, f.pack.size() / 2, f.pack.size() - 1}) {
     // Cut 0 is one zero byte (an empty buffer is refused before it is read).
     std::vector<std::byte> truncated(f.pack.begin(), f.pack.begin() + std::ptrdiff_t(std::max<size_t>(cut, 1)));
     if (cut == 0) truncated[0] = std::byte{0};
@@ -345,8 +349,9 @@ TEST(Shaders, CompileAsGlslEs300) {
   if (es == EGL_NO_CONTEXT) GTEST_SKIP() << "no GLES 3.0 context on this EGL";
   ASSERT_TRUE(eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, es));
   // The shipped variant (every speed-up on, the shader's defaults) and the comparison one (all off).
-  const std::string speedups_off = "#define LIMNER_ADAPTIVE_STEP 0\n#define LIMNER_JITTER 0\n#define LIMNER_CUBE_CACHE 0\n"
-                                   "#define LIMNER_REFINE_ENTRY 0\n";
+  const std::string speedups_off =
+      "#define LIMNER_ADAPTIVE_STEP 0\n#define LIMNER_JITTER 0\n#define LIMNER_CUBE_CACHE 0\n"
+      "#define LIMNER_REFINE_ENTRY 0\n";
   for (const std::string& defines : {std::string(), speedups_off})
     for (const char* stage : {"slice.frag", "volume.frag"}) {
       auto program = rt::Program::build(rt::shader_source(rt::GlslDialect::es300, "fullscreen.vert"),

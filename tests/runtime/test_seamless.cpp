@@ -191,11 +191,13 @@ void expect_seamless(Scale sc) {
   EXPECT_LT(with.mean_near_boundary, with.mean + 0.2);
   // Without the gutter (the 1.0 layout) the lookup stops half a texel short of every cube face.
   const Agreement without = compare(textured_pack(*cubes, *tiling, 0, sc), sc);
-  std::printf("C %d, %d voxels per cube: mean |GPU - reference| (1/255) %.3f overall, %.3f next to cube faces; "
-              "without the gutter %.3f / %.3f\n",
-              sc.C, sc.r, with.mean, with.mean_near_boundary, without.mean, without.mean_near_boundary);
+  std::printf(
+      "C %d, %d voxels per cube: mean |GPU - reference| (1/255) %.3f overall, %.3f next to cube faces; "
+      "without the gutter %.3f / %.3f\n",
+      sc.C, sc.r, with.mean, with.mean_near_boundary, without.mean, without.mean_near_boundary);
   EXPECT_GT(without.mean_near_boundary, 3 * std::max(with.mean_near_boundary, 0.3))
-      << "near cube faces: " << without.mean_near_boundary << " without the gutter, " << with.mean_near_boundary << " with";
+      << "near cube faces: " << without.mean_near_boundary << " without the gutter, " << with.mean_near_boundary
+      << " with";
 }
 
 TEST(Seamless, SliceEqualsTheComposedTextureAcrossCubeBoundaries) { expect_seamless({8, 8}); }

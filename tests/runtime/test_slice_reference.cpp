@@ -88,7 +88,8 @@ void compare_plane(V3 normal, V3 point, int width, int height, bool oblique_tili
   const Fixture f = make_fixture(options);
   const Image img = render_pack(f.pack, width, height, [&](limner_renderer* r) {
     ASSERT_EQ(limner_set_mode(r, LIMNER_MODE_SLICE), LIMNER_OK);
-    const float plane_point[3] = {float(point.x), float(point.y), float(point.z)}, n[3] = {float(normal.x), float(normal.y), float(normal.z)};
+    const float plane_point[3] = {float(point.x), float(point.y), float(point.z)},
+                n[3] = {float(normal.x), float(normal.y), float(normal.z)};
     ASSERT_EQ(limner_set_plane(r, plane_point, n), LIMNER_OK);
   });
   ASSERT_EQ(img.width, width);
@@ -145,7 +146,10 @@ TEST(SliceReference, ReliefLightingFollowsTheGradient) {
   // Column 7 mirrors column 56 (64 - 1 - 7) on the green ball's right rim.
   // The emboss at full weight lightens by 1 + 0.12 * 0.65 * dot(n, L) and darkens by as much: at
   // most 1.17 times brighter facing the light than facing away; the rim faces it at an angle.
-  auto brightness = [](const Image& img, int x, int y) { const uint8_t* p = img.at(x, y); return p[0] + p[1] + p[2]; };
+  auto brightness = [](const Image& img, int x, int y) {
+    const uint8_t* p = img.at(x, y);
+    return p[0] + p[1] + p[2];
+  };
   EXPECT_GT(brightness(from_left, 7, 32), 1.08 * brightness(from_right, 7, 32));
   EXPECT_GT(brightness(from_right, 56, 32), 1.08 * brightness(from_left, 56, 32));
 }

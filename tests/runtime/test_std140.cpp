@@ -22,10 +22,12 @@ TEST(Std140, ObjectBlockOffsetsMatchTheCppStruct) {
     glGetActiveUniformBlockiv(id, block, GL_UNIFORM_BLOCK_DATA_SIZE, &size);
     EXPECT_EQ(size_t(size), sizeof(rt::GpuObjectBlock)) << stage;
 
-    const char* names[] = {"objects[0].silhouette", "objects[0].shading", "objects[0].extra", "objects[0].info",
-                           "objects[1].silhouette", "objects[255].info"};
-    const size_t expected[] = {offsetof(rt::GpuObject, silhouette), offsetof(rt::GpuObject, shading),
-                               offsetof(rt::GpuObject, extra), offsetof(rt::GpuObject, info),
+    const char* names[] = {"objects[0].silhouette", "objects[0].shading",    "objects[0].extra",
+                           "objects[0].info",       "objects[1].silhouette", "objects[255].info"};
+    const size_t expected[] = {offsetof(rt::GpuObject, silhouette),
+                               offsetof(rt::GpuObject, shading),
+                               offsetof(rt::GpuObject, extra),
+                               offsetof(rt::GpuObject, info),
                                sizeof(rt::GpuObject) + offsetof(rt::GpuObject, silhouette),
                                255 * sizeof(rt::GpuObject) + offsetof(rt::GpuObject, info)};
     GLuint indices[6];

@@ -28,7 +28,8 @@ Image blob_example(int side, uint64_t seed) {
       const int ix = int(fx), iy = int(fy);
       const float tx = fx - float(ix), ty = fy - float(iy);
       auto at = [&](int i, int j) { return field[size_t(j) * size_t(cells) + size_t(i)]; };
-      const float v = (1 - ty) * ((1 - tx) * at(ix, iy) + tx * at(ix + 1, iy)) + ty * ((1 - tx) * at(ix, iy + 1) + tx * at(ix + 1, iy + 1));
+      const float v = (1 - ty) * ((1 - tx) * at(ix, iy) + tx * at(ix + 1, iy)) +
+                      ty * ((1 - tx) * at(ix, iy + 1) + tx * at(ix + 1, iy + 1));
       const float c = v > 0.5f ? 1.0f : 0.0f;
       for (int k = 0; k < 3; ++k) im.rgb[(size_t(y) * size_t(side) + size_t(x)) * 3 + size_t(k)] = c;
     }

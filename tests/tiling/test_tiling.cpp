@@ -9,7 +9,8 @@ namespace limner {
 namespace {
 
 TEST(Tiling, ValidForManySeedsAndDims) {
-  const std::array<uint32_t, 3> dims_list[] = {{1, 1, 1}, {1, 7, 1}, {3, 1, 5}, {5, 5, 5}, {8, 8, 8}, {2, 9, 4}, {17, 3, 2}};
+  const std::array<uint32_t, 3> dims_list[] = {{1, 1, 1}, {1, 7, 1}, {3, 1, 5}, {5, 5, 5},
+                                               {8, 8, 8}, {2, 9, 4}, {17, 3, 2}};
   for (const auto& dims : dims_list)
     for (uint64_t seed = 0; seed < 40; ++seed)
       for (uint32_t k : {2u, 3u}) {
@@ -56,7 +57,8 @@ TEST(Tiling, NoShorterPeriodOnAnyAxis) {
     auto t = make_tiling({12, 10, 9}, 2, seed);
     ASSERT_TRUE(t.ok());
     for (int axis = 0; axis < 3; ++axis)
-      for (uint32_t p = 1; p < t->dims[size_t(axis)]; ++p) EXPECT_FALSE(tiling_has_period(*t, axis, p)) << axis << " " << p;
+      for (uint32_t p = 1; p < t->dims[size_t(axis)]; ++p)
+        EXPECT_FALSE(tiling_has_period(*t, axis, p)) << axis << " " << p;
   }
 }
 

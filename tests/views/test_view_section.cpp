@@ -54,15 +54,18 @@ TEST(ViewSection, TypesAndRangesAreChecked) {
             "VIEW.views[0].clip_planes: must be an array of at most 4 planes");
   EXPECT_EQ(refusal(wrap(R"({"name":"a","mode":"volume","camera":{"eye":[1,1,1],"target":[1,1,1]}})")).message,
             "VIEW.views[0].camera: eye and target coincide");
-  EXPECT_EQ(refusal(wrap(R"({"name":"a","mode":"volume","camera":{"eye":[1,1,1],"target":[0,0,0]},"orbit":{}})")).message,
-            "VIEW.views[0]: has both camera and orbit; give one");
+  EXPECT_EQ(
+      refusal(wrap(R"({"name":"a","mode":"volume","camera":{"eye":[1,1,1],"target":[0,0,0]},"orbit":{}})")).message,
+      "VIEW.views[0]: has both camera and orbit; give one");
 }
 
 TEST(ViewSection, NamesAreNonEmptyShortUniqueUtf8) {
-  EXPECT_EQ(refusal(wrap(R"({"name":"","mode":"slice"})")).message, "VIEW.views[0].name: a view name must not be empty");
+  EXPECT_EQ(refusal(wrap(R"({"name":"","mode":"slice"})")).message,
+            "VIEW.views[0].name: a view name must not be empty");
   const std::string n63(63, 'x'), n64(64, 'x');
   EXPECT_TRUE(parse_views(wrap(R"({"name":")" + n63 + R"(","mode":"slice"})")).ok());
-  EXPECT_NE(refusal(wrap(R"({"name":")" + n64 + R"(","mode":"slice"})")).message.find("at most 63 bytes"), std::string::npos);
+  EXPECT_NE(refusal(wrap(R"({"name":")" + n64 + R"(","mode":"slice"})")).message.find("at most 63 bytes"),
+            std::string::npos);
   EXPECT_EQ(refusal(wrap(R"({"name":"a","mode":"slice"},{"name":"a","mode":"volume"})")).message,
             "VIEW.views[1].name: 'a' is the name of an earlier view");
   EXPECT_EQ(refusal(wrap(R"({"name":"a\tb","mode":"slice"})")).message,
@@ -70,7 +73,10 @@ TEST(ViewSection, NamesAreNonEmptyShortUniqueUtf8) {
   ViewSet set;
   set.views.push_back(named("skull removed"));
   EXPECT_EQ(check_new_name(set, "skull removed"), "the pack already has a view named 'skull removed'");
-  EXPECT_EQ(check_new_name(set, "sch\xc3\xa4" "del"), "");                 // UTF-8
+  EXPECT_EQ(check_new_name(set,
+                           "sch\xc3\xa4"
+                           "del"),
+            "");                                                            // UTF-8
   EXPECT_EQ(check_new_name(set, "bad \xc3"), "a view name must be UTF-8");  // cut inside a character
 }
 

@@ -48,11 +48,11 @@ struct ColorCluster {
 
 // A fitted cluster set with the histograms it was fitted to (for reports and plots).
 struct ColorFit {
-  int channels = 3;                          // 3 = colour, 1 = luminance only (scalar source)
+  int channels = 3;  // 3 = colour, 1 = luminance only (scalar source)
   std::vector<ColorCluster> clusters;
-  float fit_error = 0;                       // see FitOptions; < threshold unless max reached
+  float fit_error = 0;  // see FitOptions; < threshold unless max reached
   bool reached_threshold = false;
-  std::array<float, 3> range_min{0, 0, 0};   // channel value ranges of the samples (V in Eq. 2)
+  std::array<float, 3> range_min{0, 0, 0};  // channel value ranges of the samples (V in Eq. 2)
   std::array<float, 3> range_max{0, 0, 0};
   std::array<std::vector<float>, 3> histogram;  // per channel, bins over [min,max], sums to 1
   int64_t sample_count = 0;
@@ -82,21 +82,20 @@ Result<ColorFit> fit_clusters(std::span<const float> samples, int channels, cons
 
 // ---- mapping (Eq. 1) ----
 struct ClusterMapping {
-  std::vector<int> source_to_example;      // one entry per source cluster
-  std::vector<std::vector<int>> groups;    // per example cluster: the source clusters merged into it
-  double error = 0;                        // sum over merged groups of (s'_j - e_f(j))^2
-  std::string search;                      // "exhaustive", "greedy-sorted", "partitions", ...
+  std::vector<int> source_to_example;    // one entry per source cluster
+  std::vector<std::vector<int>> groups;  // per example cluster: the source clusters merged into it
+  double error = 0;                      // sum over merged groups of (s'_j - e_f(j))^2
+  std::string search;                    // "exhaustive", "greedy-sorted", "partitions", ...
 };
 // source_areas.size() >= example_areas.size() >= 1; both sum to 1.
-Result<ClusterMapping> map_clusters(std::span<const float> source_areas,
-                                    std::span<const float> example_areas,
+Result<ClusterMapping> map_clusters(std::span<const float> source_areas, std::span<const float> example_areas,
                                     std::span<const ColorCluster> source_clusters = {});
 
 // ---- transfer ----
 struct TransferOptions {
   enum class Method { clusters, reinhard };
   Method method = Method::clusters;
-  float threshold = 0.05f;    // fit error threshold, in (0,1)
+  float threshold = 0.05f;  // fit error threshold, in (0,1)
   int max_clusters = 12;
   // q(D) = 1 / D^p, evaluated as (D_min / D)^p so it is scale free; weight_epsilon is added to
   // D^2 (normalised units) so a voxel exactly on a centre stays finite. p = 2, 4, 8, 16 are fast
@@ -106,11 +105,11 @@ struct TransferOptions {
   // After Eq. 3, remap each l-alpha-beta channel monotonically so its distribution over the
   // region equals the example's (the clusters method only; docs/color.md, "Marginals").
   bool match_marginals = true;
-  bool progress = false;      // progress bar on stderr when it is a terminal
+  bool progress = false;  // progress bar on stderr when it is a terminal
   // Scalar sources: the output colour is a function of the scalar alone, so it is tabulated at
   // kScalarLookupSize values and interpolated linearly (false = evaluate Eq. 2/3 per voxel).
   bool scalar_lookup_table = true;
-  FitOptions fit;             // bins, EM limits; its threshold and max_clusters are set from above
+  FitOptions fit;  // bins, EM limits; its threshold and max_clusters are set from above
 };
 inline constexpr int kScalarLookupSize = 4096;
 
@@ -122,8 +121,8 @@ struct TransferReport {
   float source_scalar_min = 0, source_scalar_max = 0;  // normalisation range of scalar sources
   int64_t region_voxels = 0;
   int64_t example_pixels = 0;
-  double fit_seconds = 0;       // clustering of example and source (and mapping)
-  double transfer_seconds = 0;  // per-voxel recolouring (wall clock)
+  double fit_seconds = 0;           // clustering of example and source (and mapping)
+  double transfer_seconds = 0;      // per-voxel recolouring (wall clock)
   double transfer_cpu_seconds = 0;  // the same step in process CPU time, all threads together
 };
 
@@ -133,9 +132,8 @@ struct TransferReport {
 // Returns an RGB volume (channels 3, values in [0,1]) on the source grid.
 // Errors: empty region, NaN/Inf in the region or example, an example without colour variance,
 // a threshold outside (0,1).
-Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> source_region,
-                               const Image& example, const TransferOptions& options,
-                               TransferReport* report = nullptr);
+Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> source_region, const Image& example,
+                               const TransferOptions& options, TransferReport* report = nullptr);
 
 // The report as JSON text, and an SVG of the channel histograms with the fitted Gaussians over
 // them (paper Fig. 3 g, h), source and example side by side.
@@ -146,7 +144,7 @@ std::string transfer_plot_svg(const TransferReport& report);
 // of `directions` unit directions (deterministic), between two sets of RGB samples (n * 3 floats).
 // Raw l-alpha-beta is dominated by l (its spread is ~10x that of alpha and beta); `standardise`
 // divides each channel by rgb_a's standard deviation first so chroma counts equally.
-double sliced_wasserstein_lab(std::span<const float> rgb_a, std::span<const float> rgb_b,
-                              int directions = 64, int max_samples = 100000, bool standardise = false);
+double sliced_wasserstein_lab(std::span<const float> rgb_a, std::span<const float> rgb_b, int directions = 64,
+                              int max_samples = 100000, bool standardise = false);
 
 }  // namespace limner

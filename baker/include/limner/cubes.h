@@ -31,22 +31,22 @@ Result<EdgeMode> parse_edge_mode(std::string_view name);  // "volumes" | "factor
 inline constexpr int kCubeAlgorithmsVersion = 3;
 
 struct CubeSynthesisOptions {
-  int cube_size = 16;                    // C: cube edge in voxels, >= 4, <= half the sample on each axis
+  int cube_size = 16;  // C: cube edge in voxels, >= 4, <= half the sample on each axis
   uint64_t seed = 1;
   EdgeMode edges = EdgeMode::volumes;
-  float sharpen = 0.0f;                  // unsharp-mask amount (0 = off); keeps each cube's mean
-  int max_iterations = 4;                // synthesis rounds: cubes over the threshold get a new base block
-  int block_candidates = 32;             // distinct random blocks compared per base block; the best is kept
-  float error_threshold = 1.1f;          // a cube is done once its cut error is at most this times the
-                                         // first round's median cut error
-  bool gradient_normalised_cost = false; // Kwatra cost divided by the gradient magnitudes
-  int colours = 2;                       // colours per axis (k); k^4 cubes
-  float band_depth = 3.0f;               // deepest (voxels below the face layer) a face volume may reach
-  float reach_penalty = 0.0f;            // cost per pasted voxel outside forced regions, in units of the
-                                         // sample's mean neighbour difference: keeps shared texture thin
-  bool fuse_seams = true;                // gradient-domain fusion after every cut (forced voxels kept)
-  int factor_trials = 4;                 // EdgeMode::factor: face volume sets tried
-  int factor_candidates = 12;            // EdgeMode::factor: candidate blocks per face volume
+  float sharpen = 0.0f;                   // unsharp-mask amount (0 = off); keeps each cube's mean
+  int max_iterations = 4;                 // synthesis rounds: cubes over the threshold get a new base block
+  int block_candidates = 32;              // distinct random blocks compared per base block; the best is kept
+  float error_threshold = 1.1f;           // a cube is done once its cut error is at most this times the
+                                          // first round's median cut error
+  bool gradient_normalised_cost = false;  // Kwatra cost divided by the gradient magnitudes
+  int colours = 2;                        // colours per axis (k); k^4 cubes
+  float band_depth = 3.0f;                // deepest (voxels below the face layer) a face volume may reach
+  float reach_penalty = 0.0f;             // cost per pasted voxel outside forced regions, in units of the
+                                          // sample's mean neighbour difference: keeps shared texture thin
+  bool fuse_seams = true;                 // gradient-domain fusion after every cut (forced voxels kept)
+  int factor_trials = 4;                  // EdgeMode::factor: face volume sets tried
+  int factor_candidates = 12;             // EdgeMode::factor: candidate blocks per face volume
 };
 
 // Synthesised cubes. Texels are float, `channels` interleaved (1 scalar, 3 RGB in [0,1]),
@@ -65,19 +65,18 @@ struct CubeSet {
 };
 
 struct CubeReport {
-  double seconds_total = 0, seconds_face_volumes = 0, seconds_edge_volumes = 0, seconds_cubes = 0,
-         seconds_sharpen = 0;
-  int graph_cuts = 0;                     // max-flow problems solved
-  int attempts = 0;                       // cube synthesis attempts, all cubes
-  double cut_error = 0;                   // E_i: mean normalised cut cost per cut voxel pair (kept cubes)
-  double edge_error = 0;                  // E_e: mean normalised mismatch of face volumes along edges
-  double weighted_error = 0;              // E_s = p_i E_i + p_e E_e
-  std::vector<double> cube_cut_error;     // per cube, normalised
-  int rounds = 0;                         // synthesis rounds run (1 + rounds with cubes over the threshold)
-  int cubes_over_threshold = 0;           // cubes whose best error stayed above the threshold
-  double error_threshold = 0;             // the threshold in cut-error units (options x first median)
-  double base_overlap_max = 0;            // largest overlap (voxel fraction) of two cubes' base blocks
-  std::vector<std::array<int64_t, 3>> base_block_origins;  // per cube
+  double seconds_total = 0, seconds_face_volumes = 0, seconds_edge_volumes = 0, seconds_cubes = 0, seconds_sharpen = 0;
+  int graph_cuts = 0;                  // max-flow problems solved
+  int attempts = 0;                    // cube synthesis attempts, all cubes
+  double cut_error = 0;                // E_i: mean normalised cut cost per cut voxel pair (kept cubes)
+  double edge_error = 0;               // E_e: mean normalised mismatch of face volumes along edges
+  double weighted_error = 0;           // E_s = p_i E_i + p_e E_e
+  std::vector<double> cube_cut_error;  // per cube, normalised
+  int rounds = 0;                      // synthesis rounds run (1 + rounds with cubes over the threshold)
+  int cubes_over_threshold = 0;        // cubes whose best error stayed above the threshold
+  double error_threshold = 0;          // the threshold in cut-error units (options x first median)
+  double base_overlap_max = 0;         // largest overlap (voxel fraction) of two cubes' base blocks
+  std::vector<std::array<int64_t, 3>> base_block_origins;   // per cube
   std::vector<std::array<int64_t, 3>> face_volume_origins;  // axis-major: axis * k + colour
   std::vector<std::array<int64_t, 3>> edge_volume_origins;  // line directions x, y, z, then the corner volume
 };
@@ -153,8 +152,7 @@ struct CutResult {
 // gradient magnitudes along the pair's axis (Kwatra et al. 2003). `b_cost` > 0 adds that cost for
 // every free voxel that takes B (a unary term: it keeps pasted regions thin).
 CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::array<int, 3> dims, int channels,
-                    std::span<const uint8_t> constraint, bool gradient_normalised,
-                    float b_cost = 0.0f);
+                    std::span<const uint8_t> constraint, bool gradient_normalised, float b_cost = 0.0f);
 
 // ---- Gutters ----
 // In every tiling the texel just outside cube i across a face is the neighbour's face layer,
@@ -206,15 +204,15 @@ Result<CubeSet> unpack_atlas_set(std::span<const uint8_t> atlas, std::array<uint
 
 // A cube pack: ATLS (one set), TILE, OBJS (one object with kObjectHasCubes), META (JSON).
 struct CubePack {
-  CubeSet set;           // as unpacked from the atlas (RGB), or exact floats when META holds them
+  CubeSet set;  // as unpacked from the atlas (RGB), or exact floats when META holds them
   Tiling tiling;
   pack::ObjectParams object{};
   std::string meta_json;
 };
 // Writes atomically through PackWriter. `meta_json` must be a JSON object; the scalar value range
 // and the channel count are recorded in it so read_cube_pack can restore scalar sets.
-Status write_cube_pack(const std::string& path, const CubeSet& set, const Tiling& tiling,
-                       std::string_view object_name, float render_scale, const std::string& meta_json);
+Status write_cube_pack(const std::string& path, const CubeSet& set, const Tiling& tiling, std::string_view object_name,
+                       float render_scale, const std::string& meta_json);
 Result<CubePack> read_cube_pack(const std::string& path);
 
 }  // namespace limner

@@ -17,9 +17,9 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
-  void advance(int64_t n);        // adds n units of work done
+  void advance(int64_t n);  // adds n units of work done
   void set_label(std::string label);
-  void finish();                  // draws 100% and ends the line
+  void finish();  // draws 100% and ends the line
   bool active() const { return active_; }
 
  private:

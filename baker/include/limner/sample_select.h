@@ -103,7 +103,7 @@ struct SampleChoice {
 // The largest box with the best-matching statistics over the whole volume, preferring boxes
 // in (pass 1) or near (pass 2) `region` (on the cells' grid). size 0 = the volume is smaller than
 // 2C on an axis.
-SampleChoice search_sample(const VolumeCells& cells, std::span<const uint8_t> region,
-                           const TextureFeatures& target, const SampleSearch& options);
+SampleChoice search_sample(const VolumeCells& cells, std::span<const uint8_t> region, const TextureFeatures& target,
+                           const SampleSearch& options);
 
 }  // namespace limner

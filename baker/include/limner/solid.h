@@ -36,7 +36,7 @@ struct SolidOptions {
   bool discrete = false;
   // After each optimisation, every channel's distribution is made the example's (quantiles).
   bool match_histograms = true;
-  float search_eps = 0.5f;                  // nanoflann's approximate search: within (1 + eps) of the nearest
+  float search_eps = 0.5f;  // nanoflann's approximate search: within (1 + eps) of the nearest
   uint64_t seed = 1;
   // Guidance, both empty or both set: one value per example pixel (example.width * height) and
   // one per voxel of `size` (x fastest). Values in the same units on both sides.
@@ -48,9 +48,9 @@ struct SolidOptions {
 struct SolidReport {
   double seconds = 0;
   int levels = 0;
-  int64_t searches = 0;            // nearest-neighbour queries, all levels
+  int64_t searches = 0;  // nearest-neighbour queries, all levels
   std::vector<double> level_seconds;
-  double final_energy = 0;         // mean squared neighbourhood distance at the finest level's last search
+  double final_energy = 0;  // mean squared neighbourhood distance at the finest level's last search
 };
 
 // A solid of options.size voxels (RGB in [0,1], 3 channels, periodic along every axis) from

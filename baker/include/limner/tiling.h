@@ -37,7 +37,7 @@ struct Tiling {
   std::array<uint32_t, 3> dims{0, 0, 0};  // cells along x, y, z
   uint32_t colours = 2;                   // colours per axis (k); the set has k^4 cubes
   uint64_t seed = 0;
-  std::vector<uint16_t> cells;            // cube index per cell, x fastest
+  std::vector<uint16_t> cells;  // cube index per cell, x fastest
 
   size_t cell_count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
   size_t index(uint32_t x, uint32_t y, uint32_t z) const { return x + size_t(dims[0]) * (y + size_t(dims[1]) * z); }

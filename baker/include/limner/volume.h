@@ -51,8 +51,8 @@ struct Box {
 // (from a mask image or the image's alpha): 1 = inside the example region.
 struct Image {
   int width = 0, height = 0;
-  std::vector<float> rgb;      // width * height * 3
-  std::vector<uint8_t> mask;   // empty = whole image, else width * height
+  std::vector<float> rgb;     // width * height * 3
+  std::vector<uint8_t> mask;  // empty = whole image, else width * height
 };
 
 // ---- I/O (baker/src/io) ----
@@ -70,8 +70,7 @@ Status write_nifti_labels(const std::string& path, const LabelVolume& labels);
 Status write_vdb(const std::string& path, const Volume& volume);  // FloatGrid "density"
 
 // Fails with a message naming both files when dims (or, beyond tolerance, spacing/affine) differ.
-Status check_same_grid(const VolumeGrid& a, const std::string& a_name, const VolumeGrid& b,
-                       const std::string& b_name);
+Status check_same_grid(const VolumeGrid& a, const std::string& a_name, const VolumeGrid& b, const std::string& b_name);
 
 // Copies a box out of a volume (box must lie inside).
 Volume crop(const Volume& volume, const Box& box);

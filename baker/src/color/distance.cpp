@@ -17,7 +17,8 @@ double sliced_wasserstein_lab(std::span<const float> rgb_a, std::span<const floa
     const size_t n = rgb.size() / 3, m = std::min<size_t>(n, static_cast<size_t>(std::max(1, max_samples)));
     std::vector<float> lab(m * 3);
     for (size_t i = 0; i < m; ++i) {
-      const size_t s = static_cast<size_t>((static_cast<double>(i) + 0.5) * static_cast<double>(n) / static_cast<double>(m));
+      const size_t s =
+          static_cast<size_t>((static_cast<double>(i) + 0.5) * static_cast<double>(n) / static_cast<double>(m));
       const Lab c = rgb_to_lab({rgb[s * 3], rgb[s * 3 + 1], rgb[s * 3 + 2]});
       lab[i * 3] = c[0], lab[i * 3 + 1] = c[1], lab[i * 3 + 2] = c[2];
     }
@@ -44,7 +45,8 @@ double sliced_wasserstein_lab(std::span<const float> rgb_a, std::span<const floa
     const double dir[3] = {z, radius * std::cos(golden * d), radius * std::sin(golden * d)};  // l first
     auto project = [&](const std::vector<float>& lab) {
       std::vector<double> p(lab.size() / 3);
-      for (size_t i = 0; i < p.size(); ++i) p[i] = dir[0] * lab[i * 3] + dir[1] * lab[i * 3 + 1] + dir[2] * lab[i * 3 + 2];
+      for (size_t i = 0; i < p.size(); ++i)
+        p[i] = dir[0] * lab[i * 3] + dir[1] * lab[i * 3 + 1] + dir[2] * lab[i * 3 + 2];
       std::sort(p.begin(), p.end());
       return p;
     };

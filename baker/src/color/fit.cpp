@@ -22,14 +22,15 @@ constexpr int kMaxClustersHard = 32;
 
 struct Mixture {
   int channels = 3;
-  std::vector<double> weight;        // K
-  std::vector<double> mean, sigma;   // K * channels
+  std::vector<double> weight;       // K
+  std::vector<double> mean, sigma;  // K * channels
   int size() const { return static_cast<int>(weight.size()); }
 };
 
 // One EM run from `m`; returns the mean log-likelihood per sample. Components that lose all
 // their samples are dropped.
-double run_em(const std::vector<float>& x, int ch, Mixture& m, const std::array<double, 3>& min_sigma, int max_iterations) {
+double run_em(const std::vector<float>& x, int ch, Mixture& m, const std::array<double, 3>& min_sigma,
+              int max_iterations) {
   const int64_t n = static_cast<int64_t>(x.size()) / ch;
   const int64_t chunks = (n + kChunk - 1) / kChunk;
   double previous = -std::numeric_limits<double>::infinity();
@@ -142,8 +143,10 @@ void split_best(Mixture& m, const std::vector<float>& probe, const std::array<do
     const double ll = run_em(probe, m.channels, candidate, min_sigma, kProbeIterations);
     if (candidate.size() > m.size() && ll > best_ll + 1e-12) best_ll = ll, best = std::move(candidate);
   }
-  if (best.size() > m.size()) m = std::move(best);
-  else split_cluster(m, 0, range);
+  if (best.size() > m.size())
+    m = std::move(best);
+  else
+    split_cluster(m, 0, range);
 }
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z * 0.7071067811865476); }
@@ -214,7 +217,8 @@ Result<ColorFit> fit_clusters(std::span<const float> samples, int channels, cons
   std::vector<float> subset(static_cast<size_t>(m_count) * channels);
   for (int64_t i = 0; i < m_count; ++i) {
     const int64_t src = static_cast<int64_t>((static_cast<double>(i) + 0.5) * static_cast<double>(n) / m_count);
-    for (int j = 0; j < channels; ++j) subset[static_cast<size_t>(i) * channels + j] = samples[static_cast<size_t>(src) * channels + j];
+    for (int j = 0; j < channels; ++j)
+      subset[static_cast<size_t>(i) * channels + j] = samples[static_cast<size_t>(src) * channels + j];
   }
 
   // A smaller evenly strided probe set for choosing which cluster to split.
@@ -222,8 +226,10 @@ Result<ColorFit> fit_clusters(std::span<const float> samples, int channels, cons
   const int64_t probe_count = std::min<int64_t>(m_count, kProbeSamples);
   std::vector<float> probe(static_cast<size_t>(probe_count) * channels);
   for (int64_t i = 0; i < probe_count; ++i) {
-    const int64_t src = static_cast<int64_t>((static_cast<double>(i) + 0.5) * static_cast<double>(m_count) / probe_count);
-    for (int j = 0; j < channels; ++j) probe[static_cast<size_t>(i) * channels + j] = subset[static_cast<size_t>(src) * channels + j];
+    const int64_t src =
+        static_cast<int64_t>((static_cast<double>(i) + 0.5) * static_cast<double>(m_count) / probe_count);
+    for (int j = 0; j < channels; ++j)
+      probe[static_cast<size_t>(i) * channels + j] = subset[static_cast<size_t>(src) * channels + j];
   }
 
   Mixture mixture;

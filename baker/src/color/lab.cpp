@@ -7,7 +7,8 @@
 namespace limner {
 namespace {
 
-constexpr float kRgbToLms[3][3] = {{0.3811f, 0.5783f, 0.0402f}, {0.1967f, 0.7244f, 0.0782f}, {0.0241f, 0.1288f, 0.8444f}};
+constexpr float kRgbToLms[3][3] = {
+    {0.3811f, 0.5783f, 0.0402f}, {0.1967f, 0.7244f, 0.0782f}, {0.0241f, 0.1288f, 0.8444f}};
 // The inverse of kRgbToLms, computed (double cofactors). Reinhard et al. print
 // [4.4679 -3.5873 0.1193; -1.2186 2.3809 -0.1624; 0.0497 -0.2439 1.2045], which is not quite the
 // inverse of their forward matrix (bottom row off by up to 0.018): it round-trips RGB only to about

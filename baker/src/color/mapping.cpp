@@ -9,8 +9,8 @@
 // (mean distance normalised by the channel ranges) are merged repeatedly until N_e remain.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <numeric>
 
 #include "limner/color_transfer.h"
@@ -108,7 +108,8 @@ Result<ClusterMapping> map_clusters(std::span<const float> source_areas, std::sp
   const int ns = static_cast<int>(source_areas.size()), ne = static_cast<int>(example_areas.size());
   if (ne < 1 || ns < ne)
     return make_error(Errc::invalid_argument, "mapping needs at least as many source clusters (" + std::to_string(ns) +
-                                                  ") as example clusters (" + std::to_string(ne) + "), and one or more");
+                                                  ") as example clusters (" + std::to_string(ne) +
+                                                  "), and one or more");
   if (!source_clusters.empty() && static_cast<int>(source_clusters.size()) != ns)
     return make_error(Errc::invalid_argument, "mapping: source cluster list does not match the areas");
   std::array<double, 3> scale{1, 1, 1};
@@ -169,7 +170,8 @@ Result<ClusterMapping> map_clusters(std::span<const float> source_areas, std::sp
   std::iota(group_of.begin(), group_of.end(), 0);
   std::vector<std::array<double, 4>> groups(ns);  // normalised mean l, a, b and area
   for (int i = 0; i < ns; ++i) {
-    for (int j = 0; j < 3; ++j) groups[i][j] = source_clusters.empty() ? source_areas[i] : source_clusters[i].mean[j] / scale[j];
+    for (int j = 0; j < 3; ++j)
+      groups[i][j] = source_clusters.empty() ? source_areas[i] : source_clusters[i].mean[j] / scale[j];
     groups[i][3] = source_areas[i];
   }
   std::vector<bool> alive(ns, true);

@@ -54,7 +54,8 @@ MarginalMap match_marginals(std::span<const float> output_lab, std::span<const f
   MarginalMap map;
   if (output_lab.size() < 3 || example_lab.size() < 3 || knots < 2) return map;
   for (int j = 0; j < 3; ++j) {
-    const std::vector<float> from = channel_quantiles(output_lab, j, knots), to = channel_quantiles(example_lab, j, knots);
+    const std::vector<float> from = channel_quantiles(output_lab, j, knots),
+                             to = channel_quantiles(example_lab, j, knots);
     auto& x = map.from[static_cast<size_t>(j)];
     auto& y = map.to[static_cast<size_t>(j)];
     for (size_t k = 0; k < from.size();) {

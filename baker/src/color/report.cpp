@@ -45,8 +45,8 @@ std::string fmt(double v) {
 // their sum dashed.
 void draw_panel(std::ostringstream& svg, const ColorFit& fit, int j, double x0, double y0, double w, double h,
                 const std::string& title) {
-  static const char* kColours[] = {"#d62728", "#000000", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
-                                   "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  static const char* kColours[] = {"#d62728", "#000000", "#2ca02c", "#ff7f0e", "#9467bd",
+                                   "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
   const auto& hist = fit.histogram[j];
   const int bins = static_cast<int>(hist.size());
   const double lo = fit.range_min[j], width = (fit.range_max[j] - fit.range_min[j]) / std::max(bins, 1);

@@ -42,8 +42,10 @@ Image shrink_example(Image image, int max_pixels) {
   for (int y = 0; y < out.height; ++y)
     for (int x = 0; x < out.width; ++x) {
       const uint64_t h = mix(static_cast<uint64_t>(y) * static_cast<uint64_t>(out.width) + static_cast<uint64_t>(x));
-      const int dx = static_cast<int>(h % static_cast<uint64_t>(f)), dy = static_cast<int>((h >> 32) % static_cast<uint64_t>(f));
-      const size_t from = static_cast<size_t>(y * f + dy) * static_cast<size_t>(image.width) + static_cast<size_t>(x * f + dx);
+      const int dx = static_cast<int>(h % static_cast<uint64_t>(f)),
+                dy = static_cast<int>((h >> 32) % static_cast<uint64_t>(f));
+      const size_t from =
+          static_cast<size_t>(y * f + dy) * static_cast<size_t>(image.width) + static_cast<size_t>(x * f + dx);
       const size_t to = static_cast<size_t>(y) * static_cast<size_t>(out.width) + static_cast<size_t>(x);
       for (size_t c = 0; c < 3; ++c) out.rgb[to * 3 + c] = image.rgb[from * 3 + c];
       if (!image.mask.empty()) out.mask[to] = image.mask[from];

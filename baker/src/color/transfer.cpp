@@ -11,9 +11,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 
 #include "limner/color_transfer.h"
@@ -64,8 +64,14 @@ inline float relative_weight(const TransferModel& m, float ratio) {
   switch (m.power_kind) {
     case 1: return ratio;
     case 2: return ratio * ratio;
-    case 3: { const float r2 = ratio * ratio; return r2 * r2; }
-    case 4: { const float r2 = ratio * ratio, r4 = r2 * r2; return r4 * r4; }
+    case 3: {
+      const float r2 = ratio * ratio;
+      return r2 * r2;
+    }
+    case 4: {
+      const float r2 = ratio * ratio, r4 = r2 * r2;
+      return r4 * r4;
+    }
     default: return std::pow(ratio, m.half_power);
   }
 }
@@ -168,8 +174,8 @@ TransferModel build_model(const ColorFit& source, const ColorFit& example, const
 // dithered fit samples: these are the colours the voxels get), matched to the example's marginals.
 // source_colour(k, c) writes region voxel k's l-alpha-beta colour ([l,l,l] for scalars) to c.
 template <class SourceColour>
-color::MarginalMap output_marginals(const TransferModel& model, int64_t region_voxels, const SourceColour& source_colour,
-                                    const std::vector<float>& example_lab) {
+color::MarginalMap output_marginals(const TransferModel& model, int64_t region_voxels,
+                                    const SourceColour& source_colour, const std::vector<float>& example_lab) {
   constexpr int64_t kMaxSamples = 200000;
   const int64_t m = std::min(region_voxels, kMaxSamples);
   std::vector<float> output(static_cast<size_t>(m) * 3);
@@ -196,8 +202,8 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
                                const TransferOptions& options, TransferReport* report) {
   const auto start = Clock::now();
   if (!(options.threshold > 0.0f && options.threshold < 1.0f))
-    return make_error(Errc::invalid_argument, "threshold must lie strictly between 0 and 1 (got " +
-                                                  std::to_string(options.threshold) + ")");
+    return make_error(Errc::invalid_argument,
+                      "threshold must lie strictly between 0 and 1 (got " + std::to_string(options.threshold) + ")");
   if (!(options.weight_power > 0.0f) || !(options.weight_epsilon > 0.0f))
     return make_error(Errc::invalid_argument, "weight power and epsilon must be positive");
   if (source.channels != 1 && source.channels != 3)
@@ -237,10 +243,12 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
     const float* c = &example.rgb[p * 3];
     if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]))
       return make_error(Errc::bad_input, "example has a NaN or infinite pixel at (" +
-                                             std::to_string(p % example.width) + "," + std::to_string(p / example.width) + ")");
+                                             std::to_string(p % example.width) + "," +
+                                             std::to_string(p / example.width) + ")");
     // Dithered by one 8-bit step so flat colours fit as narrow Gaussians, not deltas.
     const uint64_t key = static_cast<uint64_t>(p) * 3;
-    const Lab lab = rgb_to_lab({c[0] + dither(key) / 255.0f, c[1] + dither(key + 1) / 255.0f, c[2] + dither(key + 2) / 255.0f});
+    const Lab lab =
+        rgb_to_lab({c[0] + dither(key) / 255.0f, c[1] + dither(key + 1) / 255.0f, c[2] + dither(key + 2) / 255.0f});
     example_lab.insert(example_lab.end(), lab.begin(), lab.end());
   }
   const int64_t example_count = static_cast<int64_t>(example_lab.size() / 3);
@@ -250,11 +258,14 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
     float lo_rgb[3] = {1e30f, 1e30f, 1e30f}, hi_rgb[3] = {-1e30f, -1e30f, -1e30f};
     for (size_t p = 0; p < pixels; ++p) {
       if (!example.mask.empty() && example.mask[p] == 0) continue;
-      for (int j = 0; j < 3; ++j) lo_rgb[j] = std::min(lo_rgb[j], example.rgb[p * 3 + j]), hi_rgb[j] = std::max(hi_rgb[j], example.rgb[p * 3 + j]);
+      for (int j = 0; j < 3; ++j)
+        lo_rgb[j] = std::min(lo_rgb[j], example.rgb[p * 3 + j]),
+        hi_rgb[j] = std::max(hi_rgb[j], example.rgb[p * 3 + j]);
     }
     float spread = 0;
     for (int j = 0; j < 3; ++j) spread = std::max(spread, hi_rgb[j] - lo_rgb[j]);
-    if (spread < 0.5f / 255.0f) return make_error(Errc::bad_input, "example has no colour variance (its region is one flat colour)");
+    if (spread < 0.5f / 255.0f)
+      return make_error(Errc::bad_input, "example has no colour variance (its region is one flat colour)");
   }
 
   // Source samples: luminance of normalised grey for scalars, l-alpha-beta for colour.
@@ -280,8 +291,8 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
         source_samples[static_cast<size_t>(k)] = grey_luminance(normalised(v));
       } else {
         const float* c = &source.data[static_cast<size_t>(i * 3)];
-        const Lab lab = rgb_to_lab({c[0] + rgb_step * dither(key), c[1] + rgb_step * dither(key + 1),
-                                    c[2] + rgb_step * dither(key + 2)});
+        const Lab lab = rgb_to_lab(
+            {c[0] + rgb_step * dither(key), c[1] + rgb_step * dither(key + 1), c[2] + rgb_step * dither(key + 2)});
         for (int j = 0; j < 3; ++j) source_samples[static_cast<size_t>(k * 3 + j)] = lab[j];
       }
     }
@@ -350,7 +361,8 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
       if (!inside(i)) continue;
       std::array<float, 3> rgb;
       if (use_table) {
-        const float x = std::clamp(normalised(source.data[static_cast<size_t>(i)]), 0.0f, 1.0f) * (kScalarLookupSize - 1);
+        const float x =
+            std::clamp(normalised(source.data[static_cast<size_t>(i)]), 0.0f, 1.0f) * (kScalarLookupSize - 1);
         const int t = std::min(static_cast<int>(x), kScalarLookupSize - 2);
         const float f = x - static_cast<float>(t);
         const float* a = &table[static_cast<size_t>(t) * 3];

@@ -30,8 +30,10 @@ Result<CubeBlock> quantize_cubes(const CubeSet& s) {
   for (size_t i = 0; i < texels; ++i) {
     const float* t = s.texels.data() + i * size_t(s.channels);
     uint8_t* o = b.rgba.data() + i * 4;
-    if (s.channels == 3) o[0] = to8(t[0]), o[1] = to8(t[1]), o[2] = to8(t[2]);
-    else o[0] = o[1] = o[2] = to8((t[0] - lo) / span);
+    if (s.channels == 3)
+      o[0] = to8(t[0]), o[1] = to8(t[1]), o[2] = to8(t[2]);
+    else
+      o[0] = o[1] = o[2] = to8((t[0] - lo) / span);
     o[3] = 255;
   }
   return b;
@@ -58,8 +60,9 @@ Result<std::vector<uint8_t>> assemble_atlas(std::span<const CubeBlock* const> bl
     const CubeBlock& b = *blocks[m];
     if (b.colours != k) return make_error(Errc::invalid_argument, "atlas: cube sets have different colour counts");
     if (b.cube_size <= 0 || b.cube_size + 2 * gutter > slot_size)
-      return make_error(Errc::invalid_argument, text::cat("atlas: set ", m, " has cubes of ", b.cube_size,
-                                                          " texels and a gutter of ", gutter, ", slot size is ", slot_size));
+      return make_error(Errc::invalid_argument,
+                        text::cat("atlas: set ", m, " has cubes of ", b.cube_size, " texels and a gutter of ", gutter,
+                                  ", slot size is ", slot_size));
     if (b.rgba.size() != size_t(b.cube_size) * b.cube_size * b.cube_size * cubes * 4)
       return make_error(Errc::invalid_argument, text::cat("atlas: set ", m, " is inconsistent"));
   }
@@ -80,7 +83,8 @@ Result<std::vector<uint8_t>> assemble_atlas(std::span<const CubeBlock* const> bl
             const TexelSource src = gutters(int(i), {x, y, z});
             const size_t from = size_t(src.cube) * C * C * C + (size_t(src.texel[2]) * C + size_t(src.texel[1])) * C +
                                 size_t(src.texel[0]);
-            const size_t to = ((size_t(s.z) + size_t(z + G)) * dims[1] + s.y + size_t(y + G)) * dims[0] + s.x + size_t(x + G);
+            const size_t to =
+                ((size_t(s.z) + size_t(z + G)) * dims[1] + s.y + size_t(y + G)) * dims[0] + s.x + size_t(x + G);
             std::memcpy(atlas.data() + to * 4, b.rgba.data() + from * 4, 4);
           }
     }

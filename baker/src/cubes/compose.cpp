@@ -106,7 +106,8 @@ Status compose_into(const CubeSet& set, const Tiling& tiling, std::array<int64_t
           const uint32_t cx = uint32_t(x / C);
           const int lx = int(x % C);
           const int64_t run = std::min<int64_t>(C - lx, X - x);
-          const float* src = set.texels.data() + (size_t(tiling.at(cx, cy, cz)) * cv + size_t((lz * C + ly) * C + lx)) * ch;
+          const float* src =
+              set.texels.data() + (size_t(tiling.at(cx, cy, cz)) * cv + size_t((lz * C + ly) * C + lx)) * ch;
           std::memcpy(row + size_t(x) * ch, src, size_t(run) * ch * sizeof(float));
           x += run;
         }

@@ -8,26 +8,26 @@
 
 namespace limner::cubes_detail {
 
-using Block = std::vector<float>;                        // C^3 voxels, channels interleaved, x fastest
+using Block = std::vector<float>;  // C^3 voxels, channels interleaved, x fastest
 using Origin = std::array<int64_t, 3>;
-using FaceVolumes = std::array<std::vector<Block>, 3>;   // [axis][colour]
+using FaceVolumes = std::array<std::vector<Block>, 3>;  // [axis][colour]
 
 // Geometry of the constrained regions, in voxels (see docs/cubes.md). Forced regions are as thin
 // as continuity allows: a cube's face layer comes from its face volume, the voxels next to an edge
 // line from the edge volume, the voxels next to a corner from the corner volume. Everything
 // between a forced region and what surrounds it is a graph cut inside a bounded region.
 struct Geometry {
-  int C = 0, h = 0;      // cube size; a face plane sits between layers h-1 and h of a face volume
-  float band = 3;        // deepest reach of a face volume below its face layer (centre of the cut)
-  float free_half = 1.5f;  // half width of the free region around that reach
-  float ap = 0;          // its in-plane semi-axis, from the face centre
+  int C = 0, h = 0;            // cube size; a face plane sits between layers h-1 and h of a face volume
+  float band = 3;              // deepest reach of a face volume below its face layer (centre of the cut)
+  float free_half = 1.5f;      // half width of the free region around that reach
+  float ap = 0;                // its in-plane semi-axis, from the face centre
   float edge_core_min = 1.6f;  // smallest and largest radius of the forced edge core: it varies
   float edge_core = 2.2f;      // along the line, so the cut around it has no fixed distance
-  float edge_r = 2.5f;   // width of the free shell around the edge core, where a face volume's edge cut runs
-  float corner_r = 3;    // radius around a corner within which an edge volume's corner cut runs
-  float reach_cost = 0;  // unary cost per voxel pasted outside a forced region (absolute units)
-  int fuse_iterations = 200;  // conjugate-gradient steps of the seam fusion (0 = no fusion)
-  int fuse_reach = 1;         // voxels on either side of a seam that the fusion may change
+  float edge_r = 2.5f;         // width of the free shell around the edge core, where a face volume's edge cut runs
+  float corner_r = 3;          // radius around a corner within which an edge volume's corner cut runs
+  float reach_cost = 0;        // unary cost per voxel pasted outside a forced region (absolute units)
+  int fuse_iterations = 200;   // conjugate-gradient steps of the seam fusion (0 = no fusion)
+  int fuse_reach = 1;          // voxels on either side of a seam that the fusion may change
 };
 
 struct CutStats {
@@ -43,8 +43,8 @@ double neighbour_mean(const Volume& sample);
 Geometry make_geometry(const CubeSynthesisOptions& options, double neighbour_mean);
 CutStats apply_corner_volume(Block& edge, int direction, const Block& corner, int channels, const Geometry& g,
                              bool gradient_normalised);
-CutStats apply_edge_volumes(Block& face, int axis, const std::array<Block, 3>& edges, int channels,
-                            const Geometry& g, bool gradient_normalised, uint64_t seed);
+CutStats apply_edge_volumes(Block& face, int axis, const std::array<Block, 3>& edges, int channels, const Geometry& g,
+                            bool gradient_normalised, uint64_t seed);
 // What quilting one cube needs, per face axis: the patch (its two face volumes, each on its own
 // half), the per-voxel constraint (face layers, half-ellipsoids);
 // `scored` lists the voxels (voxel * 3 + axis) on which candidate base blocks are compared.
@@ -53,8 +53,7 @@ struct CubePlan {
   std::array<std::vector<uint8_t>, 3> constraint;
   std::vector<uint32_t> scored;
 };
-CubePlan plan_cube(const pack::CubeFaces& faces, const FaceVolumes& fv, int channels, const Geometry& g,
-                   uint64_t seed);
+CubePlan plan_cube(const pack::CubeFaces& faces, const FaceVolumes& fv, int channels, const Geometry& g, uint64_t seed);
 double block_mismatch(const Block& cube, const CubePlan& plan, int channels);
 CutStats quilt_cube(Block& cube, const CubePlan& plan, int channels, const Geometry& g, bool gradient_normalised);
 double block_activity(const Block& block, int C, int channels);

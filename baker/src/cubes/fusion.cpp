@@ -96,7 +96,8 @@ void fuse_seams(Block& out, int C, int ch, const std::vector<const Block*>& sour
       for (size_t v = 0; v < n; ++v) p[v] = r[v] + beta * p[v];
     }
     for (size_t v = 0; v < n; ++v)
-      if (!fixed[v]) out[v * size_t(ch) + size_t(k)] = ch == 3 ? float(std::fmin(1.0, std::fmax(0.0, x[v]))) : float(x[v]);
+      if (!fixed[v])
+        out[v * size_t(ch) + size_t(k)] = ch == 3 ? float(std::fmin(1.0, std::fmax(0.0, x[v]))) : float(x[v]);
   }
 }
 

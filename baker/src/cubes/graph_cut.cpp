@@ -2,8 +2,8 @@
 // over the free voxels only; constrained neighbours become terminal links.
 // GCC 12 reports false maybe-uninitialized warnings inside Boost.Graph's edge iterators.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
 
 #include <cmath>
 #include <vector>
@@ -44,8 +44,7 @@ void for_each_neighbour_pair(const std::array<int, 3>& dims, const size_t stride
 }  // namespace
 
 CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::array<int, 3> dims, int channels,
-                    std::span<const uint8_t> constraint, bool gradient_normalised,
-                    float b_cost) {
+                    std::span<const uint8_t> constraint, bool gradient_normalised, float b_cost) {
   const size_t n = size_t(dims[0]) * dims[1] * dims[2];
   CutResult result;
   result.take_b.assign(n, 0);
@@ -193,7 +192,8 @@ CutResult graph_cut(std::span<const float> a, std::span<const float> b, std::arr
 
   for (size_t v = 0; v < n; ++v) {
     const uint8_t k = constraint[v];
-    if (k == kCutTakeB) result.take_b[v] = 1;
+    if (k == kCutTakeB)
+      result.take_b[v] = 1;
     else if (k == kCutFree)
       result.take_b[v] = colour[size_t(node[v])] == boost::black_color ? 0 : 1;  // black = source tree
   }

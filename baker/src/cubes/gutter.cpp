@@ -42,7 +42,8 @@ GutterTable::GutterTable(int C, int colours) : C_(C) {
   const int probe[3] = {-1, 0, C};
   for (int i = 0; i < count; ++i)
     for (int d = 0; d < 27; ++d)
-      beyond_[size_t(i) * 27 + size_t(d)] = gutter_source(i, {probe[d % 3], probe[d / 3 % 3], probe[d / 9]}, C, colours).cube;
+      beyond_[size_t(i) * 27 + size_t(d)] =
+          gutter_source(i, {probe[d % 3], probe[d / 3 % 3], probe[d / 9]}, C, colours).cube;
 }
 
 TexelSource GutterTable::operator()(int cube, std::array<int, 3> t) const {

@@ -59,8 +59,7 @@ TextureProbe probe_texture(const Volume& v, int C) {
   TextureProbe r;
   const int64_t d[3] = {v.grid.dims[0], v.grid.dims[1], v.grid.dims[2]};
   const int ch = v.channels;
-  if (C <= 0 || d[0] < 2 || d[1] < 2 || d[2] < 2 || v.data.size() < size_t(v.grid.voxel_count()) * size_t(ch))
-    return r;
+  if (C <= 0 || d[0] < 2 || d[1] < 2 || d[2] < 2 || v.data.size() < size_t(v.grid.voxel_count()) * size_t(ch)) return r;
   r.face.assign(size_t(C), 0.0);
   r.edge.assign(size_t(C), 0.0);
   const int64_t stride[3] = {1, d[0], d[0] * d[1]};
@@ -85,7 +84,8 @@ TextureProbe probe_texture(const Volume& v, int C) {
             if (near && !on) continue;
             const size_t s = size_t(x + y * stride[1] + z * stride[2]), t = s + size_t(stride[a]);
             double diff = 0;
-            for (int k = 0; k < ch; ++k) diff += std::fabs(double(v.data[t * ch + size_t(k)]) - v.data[s * ch + size_t(k)]);
+            for (int k = 0; k < ch; ++k)
+              diff += std::fabs(double(v.data[t * ch + size_t(k)]) - v.data[s * ch + size_t(k)]);
             const int cat = near ? 1 : on ? 0 : 2;
             sum[cat] += diff;
             ++count[cat];
@@ -133,7 +133,8 @@ double interior_correlation(const CubeSet& set) {
       double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
       const auto& a = inner[size_t(i)];
       const auto& b = inner[size_t(j)];
-      for (size_t v = 0; v < a.size(); ++v) sa += a[v], sb += b[v], saa += a[v] * a[v], sbb += b[v] * b[v], sab += a[v] * b[v];
+      for (size_t v = 0; v < a.size(); ++v)
+        sa += a[v], sb += b[v], saa += a[v] * a[v], sbb += b[v] * b[v], sab += a[v] * b[v];
       total += pearson_sums(double(a.size()), sa, sb, saa, sbb, sab);
       ++pairs;
     }
@@ -152,7 +153,8 @@ double mean_neighbour_difference(const Volume& v) {
       for (int64_t y = 0; y < d[1] - (a == 1); ++y)
         for (int64_t x = 0; x < d[0] - (a == 0); ++x) {
           const size_t s = size_t(x + y * stride[1] + z * stride[2]), t = s + size_t(stride[a]);
-          for (int k = 0; k < ch; ++k) sum += std::fabs(double(v.data[t * ch + size_t(k)]) - v.data[s * ch + size_t(k)]);
+          for (int k = 0; k < ch; ++k)
+            sum += std::fabs(double(v.data[t * ch + size_t(k)]) - v.data[s * ch + size_t(k)]);
           ++n;
         }
   return n ? sum / double(n) : 0.0;

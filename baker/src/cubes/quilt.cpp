@@ -125,7 +125,8 @@ CutStats paste(Block& dst, const Block& patch, const std::vector<uint8_t>& const
 
 // Rewrites both ends of edge volume `e` (line direction d) from the corner volume: the 2x2x2
 // voxels at each corner are forced, a cut inside a ball around the corner joins them.
-CutStats apply_corner_volume(Block& e, int d, const Block& corner, int ch, const Geometry& g, bool gradient_normalised) {
+CutStats apply_corner_volume(Block& e, int d, const Block& corner, int ch, const Geometry& g,
+                             bool gradient_normalised) {
   const int C = g.C;
   const size_t n = size_t(C) * C * C;
   std::vector<uint8_t> constraint(n);
@@ -196,20 +197,26 @@ CutStats apply_edge_volumes(Block& f, int axis, const std::array<Block, 3>& edge
           const float* src = edges[size_t(d)].data() + vidx(C, e[0], e[1], e[2]) * ch;
           std::copy(src, src + ch, patch.data() + v * ch);
           const float r = line_distance(p, b);
-          const float core = g.edge_core_min + (g.edge_core - g.edge_core_min) * field[p[b] >= C - g.h ? 1 : 0][size_t(p[d])];
+          const float core =
+              g.edge_core_min + (g.edge_core - g.edge_core_min) * field[p[b] >= C - g.h ? 1 : 0][size_t(p[d])];
           uint8_t k;
-          if (r < 1.0f) k = kCutTakeB, fixed[v] = 1;
-          else if (done >= 0 && line_distance(p, 3 - axis - done) < 1.0f) k = kCutKeepA;
-          else k = r < core ? kCutTakeB : r < core + g.edge_r ? kCutFree : kCutKeepA;
+          if (r < 1.0f)
+            k = kCutTakeB, fixed[v] = 1;
+          else if (done >= 0 && line_distance(p, 3 - axis - done) < 1.0f)
+            k = kCutKeepA;
+          else
+            k = r < core ? kCutTakeB : r < core + g.edge_r ? kCutFree : kCutKeepA;
           constraint[v] = k;
         }
-    const CutStats s = paste(f, patch, constraint, g.reach_cost, ch, C, gradient_normalised, source, uint8_t(done < 0 ? 1 : 2));
+    const CutStats s =
+        paste(f, patch, constraint, g.reach_cost, ch, C, gradient_normalised, source, uint8_t(done < 0 ? 1 : 2));
     stats.cost += s.cost;
     stats.pairs += s.pairs;
     ++stats.cuts;
     done = d;
   }
-  if (g.fuse_iterations > 0) fuse_seams(f, C, ch, {&original, &patches[0], &patches[1]}, source, fixed, g.fuse_iterations, g.fuse_reach);
+  if (g.fuse_iterations > 0)
+    fuse_seams(f, C, ch, {&original, &patches[0], &patches[1]}, source, fixed, g.fuse_iterations, g.fuse_reach);
   return stats;
 }
 
@@ -265,9 +272,12 @@ CubePlan plan_cube(const pack::CubeFaces& faces, const FaceVolumes& fv, int ch, 
           std::copy(src, src + ch, patch.data() + v * ch);
           const int depth = hi ? C - 1 - p[a] : p[a];  // 0 = the face layer
           uint8_t k;
-          if (depth == 0) k = kCutTakeB;
-          else if ((a > 0 && face_layer(p, 0)) || (a > 1 && face_layer(p, 1))) k = kCutKeepA;   // done: keep
-          else if ((a < 1 && face_layer(p, 1)) || (a < 2 && face_layer(p, 2))) k = kCutIgnore;  // rewritten later
+          if (depth == 0)
+            k = kCutTakeB;
+          else if ((a > 0 && face_layer(p, 0)) || (a > 1 && face_layer(p, 1)))
+            k = kCutKeepA;  // done: keep
+          else if ((a < 1 && face_layer(p, 1)) || (a < 2 && face_layer(p, 2)))
+            k = kCutIgnore;  // rewritten later
           else {
             // Half-ellipsoid around the face centre, its depth modulated by the random field:
             // inside its core the face volume is kept, around the core the cut is free.
@@ -325,8 +335,8 @@ CutStats quilt_cube(Block& cube, const CubePlan& plan, int ch, const Geometry& g
       for (int y = 0; y < C; ++y)
         for (int x = 0; x < C; ++x)
           fixed[vidx(C, x, y, z)] = x == 0 || y == 0 || z == 0 || x == C - 1 || y == C - 1 || z == C - 1;
-    fuse_seams(cube, C, ch, {&base, &plan.patch[0], &plan.patch[1], &plan.patch[2]}, source, fixed,
-               g.fuse_iterations, g.fuse_reach);
+    fuse_seams(cube, C, ch, {&base, &plan.patch[0], &plan.patch[1], &plan.patch[2]}, source, fixed, g.fuse_iterations,
+               g.fuse_reach);
   }
   return stats;
 }

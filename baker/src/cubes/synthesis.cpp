@@ -31,8 +31,7 @@ Result<EdgeMode> parse_edge_mode(std::string_view name) {
   if (name == "volumes") return EdgeMode::volumes;
   if (name == "factor") return EdgeMode::factor;
   if (name == "none") return EdgeMode::none;
-  return make_error(Errc::invalid_argument,
-                    "--edges must be volumes, factor or none, got '" + std::string(name) + "'");
+  return make_error(Errc::invalid_argument, "--edges must be volumes, factor or none, got '" + std::string(name) + "'");
 }
 
 using namespace cubes_detail;
@@ -287,7 +286,8 @@ Result<CubeSet> synthesize_cubes(const Volume& sample, const CubeSynthesisOption
       BlockPicker tpicker(sample, C);
       for (const Origin& org : torigins) tpicker.take(org);
       const auto tc = std::chrono::steady_clock::now();
-      CubesOutcome outcome = synthesize_all(sample, tfv, o, g, nat, derive_seed(o.seed, 200 + uint64_t(trial)), tpicker);
+      CubesOutcome outcome =
+          synthesize_all(sample, tfv, o, g, nat, derive_seed(o.seed, 200 + uint64_t(trial)), tpicker);
       rep.seconds_cubes += seconds_since(tc);
       rep.attempts += outcome.attempts;
       rep.graph_cuts += outcome.cuts;
@@ -348,7 +348,8 @@ Result<CubeSet> synthesize_cubes(const Volume& sample, const CubeSynthesisOption
   sample_range(sample, set);
   const size_t per = size_t(C) * C * C * ch;
   set.texels.resize(per * best.cubes.size());
-  for (size_t i = 0; i < best.cubes.size(); ++i) std::copy(best.cubes[i].begin(), best.cubes[i].end(), set.texels.begin() + ptrdiff_t(i * per));
+  for (size_t i = 0; i < best.cubes.size(); ++i)
+    std::copy(best.cubes[i].begin(), best.cubes[i].end(), set.texels.begin() + ptrdiff_t(i * per));
   if (o.sharpen > 0) {
     const auto ts = std::chrono::steady_clock::now();
     sharpen_cubes(set, o.sharpen);

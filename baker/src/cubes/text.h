@@ -12,10 +12,8 @@ inline void append(std::string& s, std::string_view v) { s.append(v.data(), v.si
 inline void append(std::string& s, const char* v) { s.append(v); }
 inline void append(std::string& s, const std::string& v) { s.append(v); }
 template <class T>
-  requires std::is_arithmetic_v<T>
-inline void append(std::string& s, T v) {
-  s.append(std::to_string(v));
-}
+requires std::is_arithmetic_v<T>
+inline void append(std::string& s, T v) { s.append(std::to_string(v)); }
 
 template <class... A>
 std::string cat(const A&... parts) {

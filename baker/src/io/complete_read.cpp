@@ -63,7 +63,8 @@ Result<GzipExtent> gzip_extent(const std::string& path, uint64_t offset) {
       e.ended = false;
       continue;
     }
-    if (rc != Z_OK && rc != Z_BUF_ERROR) return file_error(path, std::string("corrupt gzip stream: ") + (z.msg ? z.msg : "zlib error"));
+    if (rc != Z_OK && rc != Z_BUF_ERROR)
+      return file_error(path, std::string("corrupt gzip stream: ") + (z.msg ? z.msg : "zlib error"));
   }
   return e;
 }
@@ -71,7 +72,8 @@ Result<GzipExtent> gzip_extent(const std::string& path, uint64_t offset) {
 Status check_gzip_holds(const std::string& path, uint64_t offset, uint64_t expected, const std::string& what) {
   auto e = gzip_extent(path, offset);
   if (!e.ok()) return e.error();
-  if (e->bytes < expected) return truncated_error(path, e->bytes, expected, what + (what.empty() ? "" : ", ") + "decompressed");
+  if (e->bytes < expected)
+    return truncated_error(path, e->bytes, expected, what + (what.empty() ? "" : ", ") + "decompressed");
   if (!e->ended)
     return file_error(path, "truncated gzip stream: all " + std::to_string(expected) +
                                 " bytes decompressed, but the stream has no end (its trailer is missing)");
@@ -95,7 +97,9 @@ class BoundedReader {
     return bool(in_);
   }
   template <class T>
-  bool value(T& v) { return read(&v, sizeof v); }
+  bool value(T& v) {
+    return read(&v, sizeof v);
+  }
   bool skip_string() {  // u32 length + bytes, as OpenVDB writes names and metadata values
     uint32_t n = 0;
     if (!value(n)) return false;
@@ -159,7 +163,9 @@ Status check_vdb_holds(const std::string& path) {
 namespace limner::io {
 namespace {
 
-uint32_t be32(const unsigned char* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
+uint32_t be32(const unsigned char* p) {
+  return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3];
+}
 
 // PNG: chunks (length, type, data, CRC) from byte 8 up to IEND, each wholly inside the file.
 Status check_png(const std::string& path, const std::vector<unsigned char>& b) {
@@ -177,16 +183,22 @@ Status check_png(const std::string& path, const std::vector<unsigned char>& b) {
 // JPEG: marker segments with their lengths, entropy-coded data after each SOS, up to EOI.
 Status check_jpeg(const std::string& path, const std::vector<unsigned char>& b) {
   auto no_end = [&] {
-    return file_error(path, "truncated: got " + std::to_string(b.size()) +
-                                " bytes, the JPEG ends before its end-of-image marker");
+    return file_error(
+        path, "truncated: got " + std::to_string(b.size()) + " bytes, the JPEG ends before its end-of-image marker");
   };
   uint64_t at = 2;
   while (at + 2 <= b.size()) {
     if (b[at] != 0xFF) return {};  // not a layout this check knows: left to the decoder
     const unsigned char marker = b[at + 1];
-    if (marker == 0xD9) return {};                                     // EOI
-    if (marker == 0xFF) { ++at; continue; }                            // fill byte
-    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) { at += 2; continue; }  // no length
+    if (marker == 0xD9) return {};  // EOI
+    if (marker == 0xFF) {
+      ++at;
+      continue;
+    }  // fill byte
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) {
+      at += 2;
+      continue;
+    }  // no length
     if (at + 4 > b.size()) return no_end();
     const uint64_t end = at + 2 + (uint64_t(b[at + 2]) << 8 | b[at + 3]);
     if (end > b.size()) return truncated_error(path, b.size(), end, "JPEG segment");

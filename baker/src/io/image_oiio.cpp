@@ -34,8 +34,7 @@ Result<Decoded> decode(const std::string& path) {
     const int nch = spec.nchannels;
     if (spec.width <= 0 || spec.height <= 0 || nch <= 0) return file_error(path, "image has no pixels");
     if (spec.depth > 1) return file_error(path, "3D images are not supported as examples");
-    if (static_cast<int64_t>(spec.width) * spec.height > (int64_t(1) << 31))
-      return file_error(path, "image too large");
+    if (static_cast<int64_t>(spec.width) * spec.height > (int64_t(1) << 31)) return file_error(path, "image too large");
     std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * nch);
     if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, pixels.data())) {
       std::string why = in->geterror();

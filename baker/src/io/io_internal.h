@@ -16,8 +16,8 @@ namespace limner::io {
 struct RawVoxels {
   VolumeGrid grid;
   VoxelType type = VoxelType::u8;
-  int channels = 1;            // 3 only for rgb8
-  std::vector<uint8_t> bytes;  // voxel_count * channels * voxel_type_size(type), native endian
+  int channels = 1;                 // 3 only for rgb8
+  std::vector<uint8_t> bytes;       // voxel_count * channels * voxel_type_size(type), native endian
   double slope = 1.0, inter = 0.0;  // physical = slope * stored + inter (NIfTI scl_*)
 };
 

@@ -15,17 +15,20 @@ namespace io {
 
 size_t voxel_type_size(VoxelType t) {
   switch (t) {
-    case VoxelType::u8: case VoxelType::i8: case VoxelType::rgb8: return 1;
-    case VoxelType::u16: case VoxelType::i16: return 2;
-    case VoxelType::u32: case VoxelType::i32: case VoxelType::f32: return 4;
+    case VoxelType::u8:
+    case VoxelType::i8:
+    case VoxelType::rgb8: return 1;
+    case VoxelType::u16:
+    case VoxelType::i16: return 2;
+    case VoxelType::u32:
+    case VoxelType::i32:
+    case VoxelType::f32: return 4;
     case VoxelType::f64: return 8;
   }
   return 1;
 }
 
-std::string file_name(const std::string& path) {
-  return std::filesystem::path(path).filename().string();
-}
+std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   if (suffix.size() > s.size()) return false;
@@ -53,8 +56,8 @@ std::string temporary_path_for(const std::string& path) {
   const size_t dot = name.find('.');
   const std::string stem = dot == std::string::npos ? name : name.substr(0, dot);
   const std::string extensions = dot == std::string::npos ? "" : name.substr(dot);
-  const std::string tmp_name = "." + stem + ".tmp" + std::to_string(getpid()) + "-" +
-                               std::to_string(counter.fetch_add(1)) + extensions;
+  const std::string tmp_name =
+      "." + stem + ".tmp" + std::to_string(getpid()) + "-" + std::to_string(counter.fetch_add(1)) + extensions;
   return (p.parent_path() / tmp_name).string();
 }
 
@@ -71,8 +74,9 @@ Status commit_temporary(const std::string& temporary, const std::string& path) {
 Status check_dims(const std::string& path, const std::array<int64_t, 3>& dims) {
   int64_t count = 1;
   for (int64_t d : dims) {
-    if (d <= 0) return file_error(path, "dims must be positive (got " + std::to_string(dims[0]) + "x" +
-                                            std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + ")");
+    if (d <= 0)
+      return file_error(path, "dims must be positive (got " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) +
+                                  "x" + std::to_string(dims[2]) + ")");
     if (count > std::numeric_limits<int64_t>::max() / 16 / d) return file_error(path, "dims too large");
     count *= d;
   }
@@ -157,7 +161,8 @@ Result<LabelVolume> read_labels(const std::string& path) {
   if (io::ends_with(path, ".vdb")) return io::file_error(path, "labels cannot be read from OpenVDB float grids");
   auto raw = io::read_raw_any(path);
   if (!raw) return std::move(raw).error();
-  if (raw->channels != 1) return io::file_error(path, "labels must be scalar, not " + std::string(voxel_type_name(raw->type)));
+  if (raw->channels != 1)
+    return io::file_error(path, "labels must be scalar, not " + std::string(voxel_type_name(raw->type)));
   LabelVolume labels;
   labels.grid = raw->grid;
   const size_t count = static_cast<size_t>(raw->grid.voxel_count());
@@ -182,14 +187,14 @@ Result<LabelVolume> read_labels(const std::string& path) {
   return labels;
 }
 
-Status check_same_grid(const VolumeGrid& a, const std::string& a_name, const VolumeGrid& b,
-                       const std::string& b_name) {
+Status check_same_grid(const VolumeGrid& a, const std::string& a_name, const VolumeGrid& b, const std::string& b_name) {
   auto dims_text = [](const VolumeGrid& g) {
     return std::to_string(g.dims[0]) + "x" + std::to_string(g.dims[1]) + "x" + std::to_string(g.dims[2]);
   };
   const std::string an = io::file_name(a_name), bn = io::file_name(b_name);
   if (a.dims != b.dims)
-    return make_error(Errc::bad_input, "grids differ: " + an + " is " + dims_text(a) + " voxels but " + bn + " is " + dims_text(b));
+    return make_error(Errc::bad_input,
+                      "grids differ: " + an + " is " + dims_text(a) + " voxels but " + bn + " is " + dims_text(b));
   for (int c = 0; c < 3; ++c) {
     const float tol = 1e-3f * std::max(std::abs(a.spacing[c]), std::abs(b.spacing[c])) + 1e-5f;
     if (std::abs(a.spacing[c] - b.spacing[c]) > tol)

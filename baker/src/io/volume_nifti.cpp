@@ -33,8 +33,8 @@ Result<VoxelType> voxel_type_of(const std::string& path, int datatype) {
     default: break;
   }
   const char* name = nifti_datatype_string(datatype);
-  return file_error(path, std::string("unsupported NIfTI datatype '") + (name ? name : "?") + "' (" +
-                              std::to_string(datatype) + ")");
+  return file_error(
+      path, std::string("unsupported NIfTI datatype '") + (name ? name : "?") + "' (" + std::to_string(datatype) + ")");
 }
 
 void set_affine(nifti_image* nim, const VolumeGrid& grid) {
@@ -66,12 +66,12 @@ Status write_nifti_image(const std::string& path, const VolumeGrid& grid, int da
   const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(parent, ec) || access(parent.c_str(), W_OK) != 0)
-    return make_error(Errc::io_error, file_name(path) + ": cannot write (directory " + parent.string() +
-                                          " missing or not writable)");
+    return make_error(Errc::io_error,
+                      file_name(path) + ": cannot write (directory " + parent.string() + " missing or not writable)");
   nifti_set_debug_level(0);
   return write_atomically(path, [&](const std::string& temporary) -> Status {
-    int dims[8] = {3, static_cast<int>(grid.dims[0]), static_cast<int>(grid.dims[1]), static_cast<int>(grid.dims[2]),
-                   1, 1, 1, 1};
+    int dims[8] = {
+        3, static_cast<int>(grid.dims[0]), static_cast<int>(grid.dims[1]), static_cast<int>(grid.dims[2]), 1, 1, 1, 1};
     NiftiPtr nim(nifti_make_new_nim(dims, datatype, 1));
     if (!nim || !nim->data) return make_error(Errc::out_of_memory, file_name(path) + ": cannot allocate NIfTI image");
     nim->dx = nim->pixdim[1] = grid.spacing[0];
@@ -108,8 +108,8 @@ Result<RawVoxels> read_nifti(const std::string& path) {
   if (nifti_image_load(nim.get()) != 0 || !nim->data) return file_error(path, "NIfTI voxel data cannot be read");
   for (int d = 4; d <= 7; ++d)
     if (d <= nim->dim[0] && nim->dim[d] > 1)
-      return file_error(path, "only 3D volumes are supported (dim[" + std::to_string(d) + "] = " +
-                                  std::to_string(nim->dim[d]) + ")");
+      return file_error(
+          path, "only 3D volumes are supported (dim[" + std::to_string(d) + "] = " + std::to_string(nim->dim[d]) + ")");
   auto type = voxel_type_of(path, nim->datatype);
   if (!type) return std::move(type).error();
   RawVoxels raw;
@@ -130,8 +130,7 @@ Result<RawVoxels> read_nifti(const std::string& path) {
   for (int c = 0; c < 3; ++c) raw.grid.spacing[c] = (pix[c] > 0 && std::isfinite(pix[c])) ? std::abs(pix[c]) : 1.0f;
   const mat44* m = nim->sform_code > 0 ? &nim->sto_xyz : nim->qform_code > 0 ? &nim->qto_xyz : nullptr;
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c)
-      raw.grid.affine[r][c] = m ? m->m[r][c] : (r == c ? raw.grid.spacing[c] : 0.0);
+    for (int c = 0; c < 4; ++c) raw.grid.affine[r][c] = m ? m->m[r][c] : (r == c ? raw.grid.spacing[c] : 0.0);
   return raw;
 }
 

@@ -3,8 +3,8 @@
 // convention) so affines from NRRD and NIfTI files compare directly.
 #include <teem/nrrd.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

@@ -22,18 +22,18 @@ Result<std::string> find_sidecar(const std::string& raw_path) {
   std::filesystem::path p(raw_path);
   const std::string replaced = p.replace_extension(".json").string();
   if (std::filesystem::exists(replaced, ec)) return replaced;
-  return file_error(raw_path, "raw volume needs a JSON sidecar (" + file_name(beside) + " or " +
-                                  file_name(replaced) + ") giving dims and type");
+  return file_error(raw_path, "raw volume needs a JSON sidecar (" + file_name(beside) + " or " + file_name(replaced) +
+                                  ") giving dims and type");
 }
 
 Result<VoxelType> parse_type(const std::string& sidecar, const std::string& name) {
   static const std::pair<const char*, VoxelType> kTypes[] = {
-      {"uint8", VoxelType::u8},   {"int8", VoxelType::i8},   {"uint16", VoxelType::u16},
-      {"int16", VoxelType::i16},  {"uint32", VoxelType::u32}, {"int32", VoxelType::i32},
-      {"float32", VoxelType::f32}, {"float64", VoxelType::f64}};
+      {"uint8", VoxelType::u8},   {"int8", VoxelType::i8},   {"uint16", VoxelType::u16},  {"int16", VoxelType::i16},
+      {"uint32", VoxelType::u32}, {"int32", VoxelType::i32}, {"float32", VoxelType::f32}, {"float64", VoxelType::f64}};
   for (const auto& [n, t] : kTypes)
     if (name == n) return t;
-  return file_error(sidecar, "unsupported type '" + name + "' (expected uint8, int8, uint16, int16, uint32, int32, float32 or float64)");
+  return file_error(sidecar, "unsupported type '" + name +
+                                 "' (expected uint8, int8, uint16, int16, uint32, int32, float32 or float64)");
 }
 
 void swap_bytes(std::vector<uint8_t>& bytes, size_t width) {
@@ -84,7 +84,8 @@ Result<RawVoxels> read_raw_sidecar(const std::string& path) {
   }
   uint64_t header_bytes = 0;
   if (j.contains("header_bytes")) {
-    if (!j["header_bytes"].is_number_unsigned()) return file_error(*sidecar, "'header_bytes' must be a non-negative integer");
+    if (!j["header_bytes"].is_number_unsigned())
+      return file_error(*sidecar, "'header_bytes' must be a non-negative integer");
     header_bytes = j["header_bytes"].get<uint64_t>();
   }
   for (int r = 0; r < 3; ++r) {

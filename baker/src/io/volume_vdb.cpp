@@ -87,8 +87,9 @@ Status write_vdb(const std::string& path, const Volume& volume) {
       const openvdb::Mat4d m(a[0][0], a[1][0], a[2][0], 0.0, a[0][1], a[1][1], a[2][1], 0.0, a[0][2], a[1][2], a[2][2],
                              0.0, a[0][3], a[1][3], a[2][3], 1.0);
       grid->setTransform(openvdb::math::Transform::createLinearTransform(m));
-      grid->insertMeta("limner_dims", openvdb::Vec3IMetadata(openvdb::Vec3i(
-                                          int(volume.grid.dims[0]), int(volume.grid.dims[1]), int(volume.grid.dims[2]))));
+      grid->insertMeta("limner_dims",
+                       openvdb::Vec3IMetadata(openvdb::Vec3i(int(volume.grid.dims[0]), int(volume.grid.dims[1]),
+                                                             int(volume.grid.dims[2]))));
       auto accessor = grid->getAccessor();
       for (int64_t z = 0; z < volume.grid.dims[2]; ++z)
         for (int64_t y = 0; y < volume.grid.dims[1]; ++y)

@@ -4,11 +4,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <unistd.h>
 
 #include "limner/pack.h"
 #include "limner/pipeline.h"
@@ -22,8 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using detail::Inputs;
-using detail::ObjectWork;
 using detail::object_tag;
+using detail::ObjectWork;
 using detail::PackedObject;
 
 Error cancelled() { return make_error(Errc::cancelled, "bake interrupted; no pack was written"); }
@@ -40,7 +40,8 @@ struct StageClock {
 };
 
 // The cube set an object takes from another pack (cubes_from), with the message for each refusal.
-Result<CubeBlock> cubes_from(const Recipe& recipe, size_t i, std::map<std::string, std::map<std::string, PackedObject>>& packs) {
+Result<CubeBlock> cubes_from(const Recipe& recipe, size_t i,
+                             std::map<std::string, std::map<std::string, PackedObject>>& packs) {
   const ObjectSpec& o = recipe.objects[i];
   auto it = packs.find(o.cubes_from_pack);
   if (it == packs.end()) {
@@ -53,13 +54,15 @@ Result<CubeBlock> cubes_from(const Recipe& recipe, size_t i, std::map<std::strin
     std::string names;
     for (const auto& [name, po] : it->second)
       if (po.params.flags & pack::kObjectHasCubes) names += (names.empty() ? "" : ", ") + name;
-    return make_error(Errc::not_found, object_tag(recipe, i) + ".cubes_from: " + o.cubes_from_pack + " has no object \"" +
-                                           o.cubes_from_name + "\" with cubes (it has: " + names + ")");
+    return make_error(Errc::not_found, object_tag(recipe, i) + ".cubes_from: " + o.cubes_from_pack +
+                                           " has no object \"" + o.cubes_from_name + "\" with cubes (it has: " + names +
+                                           ")");
   }
   if (src->second.cubes.colours != recipe.settings.colours)
     return make_error(Errc::bad_input, object_tag(recipe, i) + ".cubes_from: \"" + o.cubes_from_name + "\" has " +
-                                           std::to_string(src->second.cubes.colours) + " colours per axis; this pack's " +
-                                           "tiling (settings.colours) has " + std::to_string(recipe.settings.colours));
+                                           std::to_string(src->second.cubes.colours) +
+                                           " colours per axis; this pack's " + "tiling (settings.colours) has " +
+                                           std::to_string(recipe.settings.colours));
   return src->second.cubes;
 }
 
@@ -72,8 +75,10 @@ Result<std::vector<bool>> plan_objects(const Recipe& recipe, const BakeOptions& 
   const std::string reuse_path = !options.reuse.empty() ? options.reuse : out_exists ? options.out : "";
   if (!reuse_path.empty()) {
     auto prev = detail::read_packed_objects(reuse_path);
-    if (prev.ok()) previous = std::move(*prev);
-    else if (!options.reuse.empty()) return make_error(prev.error().code, "--reuse: " + prev.error().message);
+    if (prev.ok())
+      previous = std::move(*prev);
+    else if (!options.reuse.empty())
+      return make_error(prev.error().code, "--reuse: " + prev.error().message);
     else if (!options.quiet)
       std::fprintf(stderr, "bake: not reusing %s: %s\n", reuse_path.c_str(), prev.error().message.c_str());
   }
@@ -120,17 +125,20 @@ Status bake_objects(const Recipe& recipe, const BakeOptions& options, const Inpu
     Progress bar("cubes", to_bake, options.progress && !options.quiet && isatty(2) != 0);
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     arena.execute([&] {
-      tbb::parallel_for(size_t(0), n, [&](size_t i) {
-        if (!needs_bake[i]) return;
-        if (is_cancelled()) {
-          errors[i] = cancelled();
-          return;
-        }
-        const auto t = SteadyClock::now();
-        if (auto s = detail::bake_object(recipe, i, in, work[i]); !s.ok()) errors[i] = s.error();
-        work[i].report.seconds = seconds_since(t);
-        bar.advance(1);
-      }, tbb::simple_partitioner());
+      tbb::parallel_for(
+          size_t(0), n,
+          [&](size_t i) {
+            if (!needs_bake[i]) return;
+            if (is_cancelled()) {
+              errors[i] = cancelled();
+              return;
+            }
+            const auto t = SteadyClock::now();
+            if (auto s = detail::bake_object(recipe, i, in, work[i]); !s.ok()) errors[i] = s.error();
+            work[i].report.seconds = seconds_since(t);
+            bar.advance(1);
+          },
+          tbb::simple_partitioner());
     });
   }
   if (is_cancelled()) return cancelled();

@@ -16,7 +16,8 @@ Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, 
   t.cell_voxels = effective_render_scale(recipe.objects[0], in.volume.grid, work[0].default_render_scale);
   t.slot = 1;
   for (size_t i = 0; i < work.size(); ++i) {
-    t.cell_voxels = std::min(t.cell_voxels, effective_render_scale(recipe.objects[i], in.volume.grid, work[i].default_render_scale));
+    t.cell_voxels = std::min(t.cell_voxels,
+                             effective_render_scale(recipe.objects[i], in.volume.grid, work[i].default_render_scale));
     t.slot = std::max(t.slot, work[i].cubes.cube_size + 2 * kAtlasGutter);
   }
   // The finest object's cells cover the volume, turned (SPEC.md "Texture lookup"): cell axis i
@@ -25,7 +26,8 @@ Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, 
   t.oblique = kBakeObliqueTiling;
   for (size_t a = 0; a < 3; ++a) {
     double span = 0;
-    for (size_t j = 0; j < 3; ++j) span += std::abs(pack::oblique_tiling(int(a), int(j))) * double(in.volume.grid.dims[j]);
+    for (size_t j = 0; j < 3; ++j)
+      span += std::abs(pack::oblique_tiling(int(a), int(j))) * double(in.volume.grid.dims[j]);
     t.dims[a] = uint32_t(std::ceil(span / double(t.cell_voxels))) + 1;
   }
   t.seed = derive_seed(recipe.settings.seed, 0x7111);
@@ -54,7 +56,8 @@ std::vector<float> opacity_ramp(const ObjectSpec& o, std::span<const float> regi
     const float w = 0.1f * (o.value_hi - o.value_lo);
     for (int i = 0; i < entries; ++i) {
       const float v = entry_value(i);
-      tf[size_t(i)] = o.opacity * smooth(o.value_lo - w, o.value_lo + w, v) * (1 - smooth(o.value_hi - w, o.value_hi + w, v));
+      tf[size_t(i)] =
+          o.opacity * smooth(o.value_lo - w, o.value_lo + w, v) * (1 - smooth(o.value_hi - w, o.value_hi + w, v));
     }
     return tf;
   }

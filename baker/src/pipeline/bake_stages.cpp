@@ -60,11 +60,10 @@ Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
   const ObjectSpec& o = recipe.objects[index];
   if (!o.cubes_from_pack.empty()) return {};
   // A solid from the example needs no box of the scan; "auto" then takes the solid.
-  const bool may_use_solid = o.example && (o.sample.source == SampleSpec::Source::example ||
-                                           o.sample.source == SampleSpec::Source::automatic);
+  const bool may_use_solid =
+      o.example && (o.sample.source == SampleSpec::Source::example || o.sample.source == SampleSpec::Source::automatic);
   const Volume& sv = sample_volume_of(recipe, index, in);
-  const std::string file =
-      fs::path(o.sample.volume.empty() ? recipe.volume : o.sample.volume).filename().string();
+  const std::string file = fs::path(o.sample.volume.empty() ? recipe.volume : o.sample.volume).filename().string();
   const auto& d = sv.grid.dims;
   const std::string dims = std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
   const int64_t C = o.cube_size;
@@ -72,34 +71,31 @@ Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
   if (o.sample.kind == SampleSpec::Kind::label) {
     const LabelVolume* labels = sample_labels(recipe, index, in);
     if (!labels)
-      return make_error(Errc::bad_input, tag + ".sample.label: " + file +
-                                             " has no labels here; give \"labels\" beside \"volume\"");
+      return make_error(Errc::bad_input,
+                        tag + ".sample.label: " + file + " has no labels here; give \"labels\" beside \"volume\"");
     if (std::find(labels->labels.begin(), labels->labels.end(), o.sample.label) == labels->labels.end())
-      return make_error(
-          Errc::bad_input,
-          tag + ".sample.label: label " + std::to_string(o.sample.label) + " is absent from " +
-              fs::path(o.sample.labels.empty() ? recipe.labels : o.sample.labels).filename().string());
+      return make_error(Errc::bad_input,
+                        tag + ".sample.label: label " + std::to_string(o.sample.label) + " is absent from " +
+                            fs::path(o.sample.labels.empty() ? recipe.labels : o.sample.labels).filename().string());
   }
   if (o.sample.kind == SampleSpec::Kind::box) {
     const Box& b = o.sample.box;
     for (size_t a = 0; a < 3; ++a)
       if (b.origin[a] + b.size[a] > d[a])
-        return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(b) + " exceeds " + file + " (" +
-                                               dims + " voxels) along " + "xyz"[a]);
+        return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(b) + " exceeds " + file + " (" + dims +
+                                               " voxels) along " + "xyz"[a]);
     for (size_t a = 0; a < 3; ++a)
       if (b.size[a] < 2 * C)
-        return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(b) +
-                                               " is smaller than two cubes (" + std::to_string(2 * C) +
-                                               " voxels) along " + "xyz"[a]);
+        return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(b) + " is smaller than two cubes (" +
+                                               std::to_string(2 * C) + " voxels) along " + "xyz"[a]);
     return {};
   }
   for (size_t a = 0; a < 3; ++a)
     if (d[a] < 2 * C && !may_use_solid)
-      return make_error(Errc::bad_input, tag + ": the sample volume " + file + " is " + dims +
-                                             " voxels, smaller than two cubes (" + std::to_string(2 * C) +
-                                             " voxels) along " + "xyz"[a] + "; lower cube_size to at most " +
-                                             std::to_string(std::max<int64_t>(1, d[a] / 2)) +
-                                             " or give a larger sample volume");
+      return make_error(Errc::bad_input,
+                        tag + ": the sample volume " + file + " is " + dims + " voxels, smaller than two cubes (" +
+                            std::to_string(2 * C) + " voxels) along " + "xyz"[a] + "; lower cube_size to at most " +
+                            std::to_string(std::max<int64_t>(1, d[a] / 2)) + " or give a larger sample volume");
   return {};
 }
 
@@ -140,7 +136,8 @@ Status load_inputs(const Recipe& recipe, Inputs& in) {
     for (size_t i = 0; i < recipe.objects.size(); ++i)
       for (int32_t l : recipe.objects[i].labels)
         if (l > max_label || !seen[size_t(l)])
-          problems.push_back(object_tag(recipe, i) + ": label " + std::to_string(l) + " is absent from " + recipe.labels);
+          problems.push_back(object_tag(recipe, i) + ": label " + std::to_string(l) + " is absent from " +
+                             recipe.labels);
   }
   for (size_t i = 0; i < recipe.objects.size(); ++i) {
     const ObjectSpec& o = recipe.objects[i];
@@ -241,8 +238,8 @@ std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inp
 
 // The auto sample: the whole volume searched for the box whose features best match the example
 // (or, without one, the object's own region), preferring the region (sample_select.cpp).
-SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo,
-                           float hi, const Image* example) {
+SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo, float hi,
+                           const Image* example) {
   const ObjectSpec& o = recipe.objects[index];
   SampleCells& shared = *in.sample_cells.at(o.sample.volume.empty() ? recipe.volume : o.sample.volume);
   tbb::collaborative_call_once(shared.once, [&] {
@@ -284,7 +281,8 @@ Result<Image> load_example_full(const ExampleSpec& e) {
     c.width = w, c.height = h;
     c.rgb.resize(size_t(w) * size_t(h) * 3);
     for (int r = 0; r < h; ++r)
-      std::copy_n(img->rgb.begin() + (ptrdiff_t(y + r) * img->width + x) * 3, size_t(w) * 3, c.rgb.begin() + ptrdiff_t(r) * w * 3);
+      std::copy_n(img->rgb.begin() + (ptrdiff_t(y + r) * img->width + x) * 3, size_t(w) * 3,
+                  c.rgb.begin() + ptrdiff_t(r) * w * 3);
     return c;
   }
   if (!e.mask.empty()) {
@@ -311,8 +309,10 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
     if (!full.ok()) return make_error(full.error().code, tag + ".example: " + full.error().message);
     if (o.sample.source != SampleSpec::Source::scan) {
       auto we = working_example(*full, *o.example, in.volume.grid);
-      if (we.ok()) working = std::move(*we);
-      else working_error = we.error().message;
+      if (we.ok())
+        working = std::move(*we);
+      else
+        working_error = we.error().message;
     }
     example = shrink_example(std::move(*full), recipe.settings.example_pixels);  // subsampled: keeps the colour sigmas
   }
@@ -339,8 +339,9 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   w.report.texture_contrast = scan_contrast(recipe, index, in, sv, sample);
   auto source = choose_texture_source(o, sample, w.report.texture_contrast, example.has_value(), working.has_value());
   if (!source.ok()) return make_error(source.error().code, tag + ".sample: " + source.error().message + working_error);
-  w.report.texture_source = *source == SampleSpec::Source::example ? "example"
-                            : *source == SampleSpec::Source::guided ? "guided" : "scan";
+  w.report.texture_source = *source == SampleSpec::Source::example  ? "example"
+                            : *source == SampleSpec::Source::guided ? "guided"
+                                                                    : "scan";
   if (*source != SampleSpec::Source::scan) {
     const uint64_t seed = derive_seed(recipe.settings.seed, xxhash64(o.name.data(), o.name.size()) ^ 0x501D);
     if (auto st = make_solid_sample(*source, *working, *example, recipe, o, in.volume.grid, seed, sample, w); !st.ok())

@@ -9,7 +9,8 @@ namespace limner::detail {
 namespace {
 
 // Drops the overrides of objects the recipe no longer has; true if any was dropped.
-bool drop_missing_objects(views::NamedView& v, const std::set<std::string>& objects, std::vector<std::string>& warnings) {
+bool drop_missing_objects(views::NamedView& v, const std::set<std::string>& objects,
+                          std::vector<std::string>& warnings) {
   const size_t before = v.objects.size();
   std::erase_if(v.objects, [&](const views::ObjectOverride& o) {
     if (objects.count(o.name)) return false;
@@ -35,8 +36,8 @@ Result<CarriedViews> carry_views(const Recipe& recipe, const std::string& previo
       if (prev_entry) {
         auto old = views::read_views(*prev);
         if (!old.ok())
-          return make_error(old.error().code, previous_pack + ": its views cannot be carried into the new pack: " +
-                                                  old.error().message);
+          return make_error(old.error().code,
+                            previous_pack + ": its views cannot be carried into the new pack: " + old.error().message);
         set = std::move(*old);
       }
     }
@@ -48,8 +49,10 @@ Result<CarriedViews> carry_views(const Recipe& recipe, const std::string& previo
   for (const views::NamedView& rv : recipe.views) {
     views::NamedView v = rv;
     drop_missing_objects(v, objects, out.warnings);
-    if (views::NamedView* old = set.find(v.name)) *old = std::move(v);
-    else set.views.push_back(std::move(v));
+    if (views::NamedView* old = set.find(v.name))
+      *old = std::move(v);
+    else
+      set.views.push_back(std::move(v));
   }
   if (prev_entry && !changed) {  // the previous section, byte for byte
     auto stored = prev->stored_view(*prev_entry);

@@ -89,15 +89,20 @@ Status PackAssembler::add_volume() {
   report_.volume_bytes = ev.bytes.size();
   const VolumeGrid& g = parts_.in.volume.grid;
   stored_volume_bytes_ = ev.bytes;
-  stored_volume_ = StoredVolume{{uint32_t(g.dims[0]), uint32_t(g.dims[1]), uint32_t(g.dims[2])}, g.spacing, ev.element_type,
-                                ev.min, ev.max, stored_volume_bytes_};
+  stored_volume_ = StoredVolume{{uint32_t(g.dims[0]), uint32_t(g.dims[1]), uint32_t(g.dims[2])},
+                                g.spacing,
+                                ev.element_type,
+                                ev.min,
+                                ev.max,
+                                stored_volume_bytes_};
   return add(pack::kKindVolume, s, ev.bytes, pack::kCodecNone);  // uncompressed: uploaded in place
 }
 
 Status PackAssembler::add_gpu_ready() {
   const auto t = SteadyClock::now();
   const std::vector<uint8_t> labels(parts_.in.object_of_voxel.begin(), parts_.in.object_of_voxel.end());
-  if (Status st = add_gpu_sections(writer_, stored_volume_, labels, parts_.recipe.settings.compression); !st.ok()) return st;
+  if (Status st = add_gpu_sections(writer_, stored_volume_, labels, parts_.recipe.settings.compression); !st.ok())
+    return st;
   stage_done_("gpu sections", t);
   return {};
 }
@@ -119,12 +124,14 @@ Status PackAssembler::add_boundary() {
   const std::vector<uint8_t> objects(in.object_of_voxel.begin(), in.object_of_voxel.end());
   const auto& d = in.volume.grid.dims;
   const BoundaryFieldOptions options;
-  const BoundaryFieldResult field = make_boundary_field({uint32_t(d[0]), uint32_t(d[1]), uint32_t(d[2])}, objects, options);
+  const BoundaryFieldResult field =
+      make_boundary_field({uint32_t(d[0]), uint32_t(d[1]), uint32_t(d[2])}, objects, options);
   SectionShape s = volume_shape(pack::kElemU8, 2);
   s.value_range[0] = 0;
   s.value_range[1] = float(*std::max_element(objects.begin(), objects.end()));
   s.params[pack::kBoundarySigmaMilli] = uint32_t(std::lround(options.sigma * 1000));
-  if (Status st = add(pack::kKindBoundary, s, std::as_bytes(std::span(field.texels)), parts_.recipe.settings.compression);
+  if (Status st =
+          add(pack::kKindBoundary, s, std::as_bytes(std::span(field.texels)), parts_.recipe.settings.compression);
       !st.ok())
     return st;
   stage_done_("outline", t);
@@ -204,12 +211,16 @@ json object_meta(const ObjectSpec& o, const ObjectWork& w, size_t index) {
             {"cube_size", w.cubes.cube_size},
             {"region_voxels", r.region_voxels},
             {"seconds", r.seconds},
-            {"seconds_by_step", {{"example", r.example_seconds}, {"select", r.select_seconds},
-                                 {"transfer", r.transfer_seconds}, {"cubes", r.cubes_seconds}}}};
+            {"seconds_by_step",
+             {{"example", r.example_seconds},
+              {"select", r.select_seconds},
+              {"transfer", r.transfer_seconds},
+              {"cubes", r.cubes_seconds}}}};
   if (r.source == "baked") {
     j["sample"] = {{"volume", w.sample_volume},
-                   {"box", {r.sample.origin[0], r.sample.origin[1], r.sample.origin[2], r.sample.size[0],
-                            r.sample.size[1], r.sample.size[2]}}};
+                   {"box",
+                    {r.sample.origin[0], r.sample.origin[1], r.sample.origin[2], r.sample.size[0], r.sample.size[1],
+                     r.sample.size[2]}}};
     j["colour_transfer_clusters"] = w.transfer_clusters;
     j["texture_source"] = r.texture_source;
     j["texture_contrast"] = r.texture_contrast;
@@ -248,7 +259,11 @@ Status PackAssembler::add_meta() {
                     {"affine", in.volume.grid.affine},
                     {"stored_type", voxel_type_name(in.volume.stored_type)}};
   const SharedTiling& t = parts_.tiling;
-  meta["tiling"] = {{"dims", t.dims}, {"colours", t.colours}, {"seed", t.seed}, {"cell_voxels", t.cell_voxels}, {"oblique", t.oblique}};
+  meta["tiling"] = {{"dims", t.dims},
+                    {"colours", t.colours},
+                    {"seed", t.seed},
+                    {"cell_voxels", t.cell_voxels},
+                    {"oblique", t.oblique}};
   json objs = json::array();
   for (size_t i = 0; i < parts_.work.size(); ++i) objs.push_back(object_meta(recipe.objects[i], parts_.work[i], i));
   meta["objects"] = objs;

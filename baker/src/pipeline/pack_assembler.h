@@ -43,12 +43,12 @@ class PackAssembler {
   Status add_volume();     // SVOL: the scalar volume, uploaded in place
   Status add_gpu_ready();  // LABL, GRAD, BRCK: what the GPU takes, so a player derives nothing
   Status add_mask();       // MASK: one OpenVDB level set per object (segmented recipes)
-  Status add_boundary();  // BNDY: the smooth-outline field (segmented, <= 255 objects)
-  Status add_tiling();    // TILE: the shared Wang tiling
-  Status add_atlas();     // ATLS: every object's cube set with its gutters
-  Status add_objects();   // OBJS: one ObjectParams record per object
-  Status add_opacity();   // OTFN: one opacity table per object
-  Status add_views();     // VIEW: the previous pack's named views and the recipe's
+  Status add_boundary();   // BNDY: the smooth-outline field (segmented, <= 255 objects)
+  Status add_tiling();     // TILE: the shared Wang tiling
+  Status add_atlas();      // ATLS: every object's cube set with its gutters
+  Status add_objects();    // OBJS: one ObjectParams record per object
+  Status add_opacity();    // OTFN: one opacity table per object
+  Status add_views();      // VIEW: the previous pack's named views and the recipe's
 
   Status add(uint32_t kind, const SectionShape& shape, std::span<const std::byte> bytes, pack::Codec codec) {
     return writer_.add(kind, 0, shape, bytes, codec);

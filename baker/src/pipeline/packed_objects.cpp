@@ -30,7 +30,8 @@ Result<std::map<std::string, PackedObject>> read_packed_objects(const std::strin
       if (!atlas) return make_error(Errc::corrupt, path + ": object \"" + name + "\" has cubes but there is no ATLS");
       auto block = extract_atlas_set(atlas->texels(), atlas->dims, int(atlas->slot_size), int(atlas->colours),
                                      int(po.params.atlas_set), int(po.params.cube_size), int(atlas->gutter));
-      if (!block.ok()) return make_error(block.error().code, path + ": object \"" + name + "\": " + block.error().message);
+      if (!block.ok())
+        return make_error(block.error().code, path + ": object \"" + name + "\": " + block.error().message);
       po.cubes = std::move(*block);
     }
     out.emplace(name, std::move(po));

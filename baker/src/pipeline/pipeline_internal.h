@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <map>
 #include <memory>
-#include <span>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,10 +42,10 @@ struct SampleCells {
 // Everything loaded once and shared read-only by the object tasks.
 struct Inputs {
   Volume volume;
-  LabelVolume labels;                       // empty labels = unsegmented
-  std::vector<uint16_t> object_of_voxel;    // 0 = background, i + 1 = object i (segmented)
+  LabelVolume labels;                     // empty labels = unsegmented
+  std::vector<uint16_t> object_of_voxel;  // 0 = background, i + 1 = object i (segmented)
   std::map<std::string, uint64_t> file_hashes;
-  std::map<std::string, Volume> other_volumes;        // sample volumes other than the recipe's
+  std::map<std::string, Volume> other_volumes;  // sample volumes other than the recipe's
   std::map<std::string, LabelVolume> other_labels;
   std::map<std::string, std::unique_ptr<SampleCells>> sample_cells;  // by sample volume path (auto objects)
   float vmin = 0, vmax = 0;
@@ -74,8 +74,8 @@ Result<Image> load_example(const ExampleSpec& e, int max_pixels);
 std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv);
 // `auto` sample selection of object `index` over its sample volume `sv` (values normalised by
 // [lo, hi]); `example` null = match the object's own region.
-SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo,
-                           float hi, const Image* example);
+SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo, float hi,
+                           const Image* example);
 // Example, sample selection, colour transfer and cube synthesis of object `index`.
 Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w);
 
@@ -92,7 +92,7 @@ Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spe
 // (its l channel) on that sample's grid, whose sides must be multiples of 4.
 Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t seed, const Volume* guided_by,
                              SolidReport& report);
-int64_t solid_side(int cube_size);     // 4 cubes, within 32..128
+int64_t solid_side(int cube_size);       // 4 cubes, within 32..128
 Volume crop_for_solid(const Volume& v);  // the corner box whose sides are multiples of 4, at most 128
 float mean_spacing(const VolumeGrid& g);
 // texture_contrast of the object's region in its sample volume (1 for colour volumes).
@@ -125,8 +125,8 @@ struct SharedTiling {
   bool oblique = false;            // the lattice is turned (TILE params[4], SPEC.md "Texture lookup")
   float cell_voxels = 1;           // that scale: volume voxels per cell edge
   uint64_t seed = 0;
-  int colours = 2;                 // the recipe's settings.colours, shared by every cube set
-  int slot = 1;                    // atlas slot edge: the largest cube plus its gutters
+  int colours = 2;  // the recipe's settings.colours, shared by every cube set
+  int slot = 1;     // atlas slot edge: the largest cube plus its gutters
   std::vector<uint8_t> cells;
 };
 Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, std::span<const ObjectWork> work);
@@ -137,8 +137,8 @@ Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, 
 struct CarriedViews {
   std::optional<pack::SectionEntry> stored_entry;  // copy this section as stored
   std::vector<std::byte> stored_bytes;
-  std::string json;                               // else write this (empty: no VIEW section)
-  std::vector<std::string> warnings;              // objects a view names that the bake removed
+  std::string json;                   // else write this (empty: no VIEW section)
+  std::vector<std::string> warnings;  // objects a view names that the bake removed
 };
 Result<CarriedViews> carry_views(const Recipe& recipe, const std::string& previous_pack);
 

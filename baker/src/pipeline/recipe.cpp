@@ -1,7 +1,7 @@
 // Recipe parsing and validation: every problem is collected with its JSON path, so the author
 // fixes them all in one go, before any heavy work starts.
-#include "limner/pack_format.h"
 #include "limner/recipe.h"
+#include "limner/pack_format.h"
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
@@ -83,7 +83,8 @@ class Checker {
   }
 
   bool int_array(const json& v, const std::string& path, size_t n, std::vector<int64_t>& out) {
-    if (!v.is_array() || v.size() != n) return problem(path, "expected an array of " + std::to_string(n) + " integers"), false;
+    if (!v.is_array() || v.size() != n)
+      return problem(path, "expected an array of " + std::to_string(n) + " integers"), false;
     out.clear();
     bool ok = true;
     for (size_t i = 0; i < n; ++i) {
@@ -102,9 +103,12 @@ class Checker {
 void parse_sample(Checker& c, const json& v, const std::string& path, ObjectSpec& o, bool segmented) {
   if (v.is_string()) {
     const std::string s = v.get<std::string>();
-    if (s == "example") o.sample.source = SampleSpec::Source::example;
-    else if (s == "scan") o.sample.source = SampleSpec::Source::scan;
-    else if (s != "auto") c.problem(path, "expected \"auto\", \"scan\", \"example\" or an object, got " + v.dump());
+    if (s == "example")
+      o.sample.source = SampleSpec::Source::example;
+    else if (s == "scan")
+      o.sample.source = SampleSpec::Source::scan;
+    else if (s != "auto")
+      c.problem(path, "expected \"auto\", \"scan\", \"example\" or an object, got " + v.dump());
     o.sample.kind = SampleSpec::Kind::automatic;
     return;
   }
@@ -113,8 +117,10 @@ void parse_sample(Checker& c, const json& v, const std::string& path, ObjectSpec
   // A box, a label or another volume names the scan's sample.
   if (v.contains("label") || v.contains("box") || v.contains("volume")) o.sample.source = SampleSpec::Source::scan;
   if (v.contains("guided")) {
-    if (!v["guided"].is_boolean()) c.problem(path + ".guided", "expected true or false");
-    else if (v["guided"].get<bool>()) o.sample.source = SampleSpec::Source::guided;
+    if (!v["guided"].is_boolean())
+      c.problem(path + ".guided", "expected true or false");
+    else if (v["guided"].get<bool>())
+      o.sample.source = SampleSpec::Source::guided;
   }
   if (v.contains("volume")) c.file(v["volume"], path + ".volume", o.sample.volume);
   if (v.contains("labels")) c.file(v["labels"], path + ".labels", o.sample.labels);
@@ -124,7 +130,8 @@ void parse_sample(Checker& c, const json& v, const std::string& path, ObjectSpec
     o.sample.kind = SampleSpec::Kind::label;
     int64_t l = 0;
     if (c.integer(v["label"], path + ".label", 1, INT32_MAX, l)) o.sample.label = int32_t(l);
-    if (!segmented && o.sample.labels.empty()) c.problem(path + ".label", "needs a label volume (recipe \"labels\" or sample \"labels\")");
+    if (!segmented && o.sample.labels.empty())
+      c.problem(path + ".label", "needs a label volume (recipe \"labels\" or sample \"labels\")");
   } else if (v.contains("box")) {
     o.sample.kind = SampleSpec::Kind::box;
     std::vector<int64_t> b;
@@ -150,8 +157,10 @@ void parse_example(Checker& c, const json& v, const std::string& path, ObjectSpe
   if (!v.is_object()) return c.problem(path, "expected an image path or an object {\"image\": ...}");
   c.known_keys(v, path, {"image", "crop", "mask", "pixel_mm"});
   if (v.contains("pixel_mm")) c.number(v["pixel_mm"], path + ".pixel_mm", 1e-4f, 1e3f, e.pixel_mm);
-  if (!v.contains("image")) c.problem(path + ".image", "missing");
-  else c.file(v["image"], path + ".image", e.image);
+  if (!v.contains("image"))
+    c.problem(path + ".image", "missing");
+  else
+    c.file(v["image"], path + ".image", e.image);
   if (v.contains("crop")) {
     std::vector<int64_t> b;
     if (c.int_array(v["crop"], path + ".crop", 4, b)) {
@@ -168,9 +177,10 @@ void parse_example(Checker& c, const json& v, const std::string& path, ObjectSpe
 void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec& o, bool segmented) {
   if (!v.is_object()) return c.problem(path, "expected an object");
   c.known_keys(v, path,
-               {"name", "label", "labels", "value_range", "sample", "example", "cube_size", "render_scale",
-                "ambient", "diffuse", "silhouette", "opacity", "visible", "cubes_from", "comment"});
-  if (!v.contains("name")) c.problem(path + ".name", "missing");
+               {"name", "label", "labels", "value_range", "sample", "example", "cube_size", "render_scale", "ambient",
+                "diffuse", "silhouette", "opacity", "visible", "cubes_from", "comment"});
+  if (!v.contains("name"))
+    c.problem(path + ".name", "missing");
   else if (c.string(v["name"], path + ".name", o.name) && o.name.size() >= sizeof(pack::ObjectParams::name))
     c.problem(path + ".name", "longer than " + std::to_string(sizeof(pack::ObjectParams::name) - 1) + " bytes");
 
@@ -182,18 +192,21 @@ void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec
   }
   if (v.contains("labels")) {
     const json& ls = v["labels"];
-    if (!ls.is_array() || ls.empty()) c.problem(path + ".labels", "expected a non-empty array of labels");
+    if (!ls.is_array() || ls.empty())
+      c.problem(path + ".labels", "expected a non-empty array of labels");
     else
       for (size_t i = 0; i < ls.size(); ++i) {
         int64_t l = 0;
-        if (c.integer(ls[i], path + ".labels[" + std::to_string(i) + "]", 1, INT32_MAX, l)) o.labels.push_back(int32_t(l));
+        if (c.integer(ls[i], path + ".labels[" + std::to_string(i) + "]", 1, INT32_MAX, l))
+          o.labels.push_back(int32_t(l));
       }
   }
   if ((v.contains("label") || v.contains("labels")) && !segmented)
     c.problem(path + (v.contains("label") ? ".label" : ".labels"), "the recipe has no \"labels\" volume");
   if (v.contains("value_range")) {
     const json& r = v["value_range"];
-    if (!r.is_array() || r.size() != 2) c.problem(path + ".value_range", "expected [lo, hi]");
+    if (!r.is_array() || r.size() != 2)
+      c.problem(path + ".value_range", "expected [lo, hi]");
     else if (c.number(r[0], path + ".value_range[0]", -3e38f, 3e38f, o.value_lo) &&
              c.number(r[1], path + ".value_range[1]", -3e38f, 3e38f, o.value_hi) && !(o.value_lo < o.value_hi))
       c.problem(path + ".value_range", "lo must be below hi");
@@ -227,8 +240,10 @@ void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec
   if (v.contains("diffuse")) c.number(v["diffuse"], path + ".diffuse", 0.f, 1.f, o.diffuse);
   if (v.contains("opacity")) c.number(v["opacity"], path + ".opacity", 0.f, 1.f, o.opacity);
   if (v.contains("visible")) {
-    if (!v["visible"].is_boolean()) c.problem(path + ".visible", "expected true or false");
-    else o.visible = v["visible"].get<bool>();
+    if (!v["visible"].is_boolean())
+      c.problem(path + ".visible", "expected true or false");
+    else
+      o.visible = v["visible"].get<bool>();
   }
   if (v.contains("silhouette")) {
     const json& s = v["silhouette"];
@@ -240,9 +255,11 @@ void parse_object(Checker& c, const json& v, const std::string& path, ObjectSpec
       const char* key = s.contains("colour") ? "colour" : "color";
       if (s.contains(key)) {
         const json& rgb = s[key];
-        if (!rgb.is_array() || rgb.size() != 3) c.problem(sp + "." + key, "expected [r, g, b] in [0, 1]");
+        if (!rgb.is_array() || rgb.size() != 3)
+          c.problem(sp + "." + key, "expected [r, g, b] in [0, 1]");
         else
-          for (int i = 0; i < 3; ++i) c.number(rgb[i], sp + "." + key + "[" + std::to_string(i) + "]", 0.f, 1.f, o.silhouette_rgb[i]);
+          for (int i = 0; i < 3; ++i)
+            c.number(rgb[i], sp + "." + key + "[" + std::to_string(i) + "]", 0.f, 1.f, o.silhouette_rgb[i]);
       }
       if (s.contains("strength")) c.number(s["strength"], sp + ".strength", 0.f, 1.f, o.silhouette_strength);
     }
@@ -267,17 +284,19 @@ void choose_colours(Checker& c, const json& root, Recipe& r) {
     r.settings.colours = depth(3) <= pack::kPortable3DTextureSize ? 3 : 2;
   } else if (depth(r.settings.colours) > pack::kPortable3DTextureSize) {
     c.problem("settings.colours", std::to_string(r.settings.colours) + " colours give " +
-                                      std::to_string(pack::cube_count(uint32_t(r.settings.colours))) + " cubes per object: " +
-                                      std::to_string(r.objects.size()) + " objects need an atlas " +
-                                      std::to_string(depth(r.settings.colours)) + " texels deep, over the " +
-                                      std::to_string(pack::kPortable3DTextureSize) + " players take; use fewer colours");
+                                      std::to_string(pack::cube_count(uint32_t(r.settings.colours))) +
+                                      " cubes per object: " + std::to_string(r.objects.size()) +
+                                      " objects need an atlas " + std::to_string(depth(r.settings.colours)) +
+                                      " texels deep, over the " + std::to_string(pack::kPortable3DTextureSize) +
+                                      " players take; use fewer colours");
   }
 }
 
 void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
   if (!v.is_object()) return c.problem("settings", "expected an object");
-  c.known_keys(v, "settings", {"seed", "edges", "threshold", "compression", "max_clusters", "example_pixels", "colours",
-                               "opacity_entries"});
+  c.known_keys(
+      v, "settings",
+      {"seed", "edges", "threshold", "compression", "max_clusters", "example_pixels", "colours", "opacity_entries"});
   int64_t colours = 0;
   if (v.contains("colours") && c.integer(v["colours"], "settings.colours", 2, 4, colours)) s.colours = int(colours);
   int64_t count = 0;
@@ -295,7 +314,8 @@ void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
     if (c.string(v["edges"], "settings.edges", e)) {
       if (e != "volumes" && e != "factor" && e != "none")
         c.problem("settings.edges", "expected \"volumes\", \"factor\" or \"none\", got \"" + e + "\"");
-      else s.edges = e;
+      else
+        s.edges = e;
     }
   }
   if (v.contains("threshold") && c.number(v["threshold"], "settings.threshold", 0.f, 1.f, s.threshold) &&
@@ -304,9 +324,12 @@ void parse_settings(Checker& c, const json& v, RecipeSettings& s) {
   if (v.contains("compression")) {
     std::string e;
     if (c.string(v["compression"], "settings.compression", e)) {
-      if (e == "none") s.compression = pack::kCodecNone;
-      else if (e == "zstd") s.compression = pack::kCodecZstd;
-      else c.problem("settings.compression", "expected \"none\" or \"zstd\", got \"" + e + "\"");
+      if (e == "none")
+        s.compression = pack::kCodecNone;
+      else if (e == "zstd")
+        s.compression = pack::kCodecZstd;
+      else
+        c.problem("settings.compression", "expected \"none\" or \"zstd\", got \"" + e + "\"");
     }
   }
 }
@@ -327,7 +350,8 @@ void parse_views(Checker& c, const json& v, Recipe& r) {
   for (size_t i = 0; i < r.views.size(); ++i)
     for (size_t k = 0; k < r.views[i].objects.size(); ++k) {
       const std::string& name = r.views[i].objects[k].name;
-      const bool known = std::any_of(r.objects.begin(), r.objects.end(), [&](const ObjectSpec& o) { return o.name == name; });
+      const bool known =
+          std::any_of(r.objects.begin(), r.objects.end(), [&](const ObjectSpec& o) { return o.name == name; });
       if (!known)
         c.problem("views[" + std::to_string(i) + "].objects[" + std::to_string(k) + "].name",
                   "\"" + name + "\" is not an object of this recipe");
@@ -345,18 +369,23 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
   Recipe r;
   if (!root.is_object()) return make_error(Errc::bad_input, origin + ": expected a JSON object at the top");
   c.known_keys(root, "", {"volume", "labels", "objects", "settings", "comment", "grouping", "views"});
-  if (!root.contains("volume")) c.problem("volume", "missing");
-  else c.file(root["volume"], "volume", r.volume);
+  if (!root.contains("volume"))
+    c.problem("volume", "missing");
+  else
+    c.file(root["volume"], "volume", r.volume);
   const bool segmented = root.contains("labels");
   if (segmented) c.file(root["labels"], "labels", r.labels);
   if (root.contains("settings")) parse_settings(c, root["settings"], r.settings);
 
-  if (!root.contains("objects")) c.problem("objects", "missing");
-  else if (!root["objects"].is_array() || root["objects"].empty()) c.problem("objects", "expected a non-empty array");
+  if (!root.contains("objects"))
+    c.problem("objects", "missing");
+  else if (!root["objects"].is_array() || root["objects"].empty())
+    c.problem("objects", "expected a non-empty array");
   else {
     const json& objs = root["objects"];
     r.objects.resize(objs.size());
-    for (size_t i = 0; i < objs.size(); ++i) parse_object(c, objs[i], "objects[" + std::to_string(i) + "]", r.objects[i], segmented);
+    for (size_t i = 0; i < objs.size(); ++i)
+      parse_object(c, objs[i], "objects[" + std::to_string(i) + "]", r.objects[i], segmented);
     std::set<std::string> names;
     std::set<int32_t> labels;
     for (size_t i = 0; i < r.objects.size(); ++i) {
@@ -367,8 +396,8 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
         if (!labels.insert(l).second) c.problem(p, "label " + std::to_string(l) + " belongs to an earlier object");
     }
     if (r.objects.size() > pack::kMaxObjects)
-      c.problem("objects", std::to_string(r.objects.size()) + " objects, more than the " + std::to_string(pack::kMaxObjects) +
-                               " a pack holds");
+      c.problem("objects", std::to_string(r.objects.size()) + " objects, more than the " +
+                               std::to_string(pack::kMaxObjects) + " a pack holds");
   }
 
   if (root.contains("views")) parse_views(c, root["views"], r);
@@ -379,8 +408,11 @@ Result<Recipe> parse_recipe(std::string_view json_text, const std::string& base_
     for (const auto& p : c.problems()) msg += "\n  " + p;
     return make_error(Errc::bad_input, msg);
   }
-  json settings = {{"seed", r.settings.seed}, {"edges", r.settings.edges}, {"threshold", r.settings.threshold},
-                   {"max_clusters", r.settings.max_clusters}, {"example_pixels", r.settings.example_pixels},
+  json settings = {{"seed", r.settings.seed},
+                   {"edges", r.settings.edges},
+                   {"threshold", r.settings.threshold},
+                   {"max_clusters", r.settings.max_clusters},
+                   {"example_pixels", r.settings.example_pixels},
                    {"colours", r.settings.colours},
                    {"compression", r.settings.compression == pack::kCodecZstd ? "zstd" : "none"}};
   r.settings_json = settings.dump();

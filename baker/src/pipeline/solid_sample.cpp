@@ -11,8 +11,8 @@
 namespace limner::detail {
 namespace {
 
-constexpr double kFeaturePixels = 4;   // working scale: the example's correlation length, in pixels
-constexpr int kMaxWorkingSide = 256;   // the working example's longer side at most
+constexpr double kFeaturePixels = 4;  // working scale: the example's correlation length, in pixels
+constexpr int kMaxWorkingSide = 256;  // the working example's longer side at most
 constexpr int kSolidLevels = 3;
 constexpr int kNeighbourhood = 7;
 constexpr int kMinWorkingSide = 2 * kNeighbourhood << (kSolidLevels - 1);
@@ -43,7 +43,8 @@ double correlation_length(const Image& im) {
       const int dx = axis == 0 ? lag : 0, dy = axis == 1 ? lag : 0;
       for (int r = 0; r + dy < im.height; r += 2)
         for (int c = 0; c + dx < im.width; ++c) {
-          sum += (y[size_t(r) * size_t(im.width) + size_t(c)] - mean) * (y[size_t(r + dy) * size_t(im.width) + size_t(c + dx)] - mean);
+          sum += (y[size_t(r) * size_t(im.width) + size_t(c)] - mean) *
+                 (y[size_t(r + dy) * size_t(im.width) + size_t(c + dx)] - mean);
           ++count;
         }
       if (sum / double(std::max<int64_t>(1, count)) / variance < 0.5) {
@@ -82,7 +83,8 @@ std::vector<float> example_guide(const Image& im) {
       float s = 0;
       int n = 0;
       for (int j = std::max(0, y - 1); j <= std::min(im.height - 1, y + 1); ++j)
-        for (int i = std::max(0, x - 1); i <= std::min(im.width - 1, x + 1); ++i) s += l[size_t(j) * size_t(im.width) + size_t(i)], ++n;
+        for (int i = std::max(0, x - 1); i <= std::min(im.width - 1, x + 1); ++i)
+          s += l[size_t(j) * size_t(im.width) + size_t(i)], ++n;
       out[size_t(y) * size_t(im.width) + size_t(x)] = s / float(n);
     }
   return out;
@@ -91,7 +93,8 @@ std::vector<float> example_guide(const Image& im) {
 std::vector<float> solid_guide(const Volume& rgb) {
   const auto d = rgb.grid.dims;
   std::vector<float> l(size_t(rgb.grid.voxel_count())), out(l.size());
-  for (size_t v = 0; v < l.size(); ++v) l[v] = rgb_to_lab({rgb.data[3 * v], rgb.data[3 * v + 1], rgb.data[3 * v + 2]})[0];
+  for (size_t v = 0; v < l.size(); ++v)
+    l[v] = rgb_to_lab({rgb.data[3 * v], rgb.data[3 * v + 1], rgb.data[3 * v + 2]})[0];
   for (int64_t z = 0; z < d[2]; ++z)
     for (int64_t y = 0; y < d[1]; ++y)
       for (int64_t x = 0; x < d[0]; ++x) {
@@ -99,7 +102,8 @@ std::vector<float> solid_guide(const Volume& rgb) {
         for (int k = -1; k <= 1; ++k)
           for (int j = -1; j <= 1; ++j)
             for (int i = -1; i <= 1; ++i)  // periodic, as the solid
-              s += l[size_t(((x + i + d[0]) % d[0]) + d[0] * (((y + j + d[1]) % d[1]) + d[1] * ((z + k + d[2]) % d[2])))];
+              s += l[size_t(((x + i + d[0]) % d[0]) +
+                            d[0] * (((y + j + d[1]) % d[1]) + d[1] * ((z + k + d[2]) % d[2])))];
         out[size_t(x + d[0] * (y + d[1] * z))] = s / 27.0f;
       }
   return out;
@@ -158,8 +162,9 @@ int pixel_mm_factor(const ExampleSpec& e, const VolumeGrid& grid) {
 float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid, float default_scale) {
   if (o.render_scale > 0) return o.render_scale;
   if (o.example && o.example->pixel_mm > 0)  // one working pixel (factor x pixel_mm) per texel
-    return std::clamp(float(o.cube_size) * float(pixel_mm_factor(*o.example, grid)) * o.example->pixel_mm /
-                          mean_spacing(grid), 0.25f, 64.0f);
+    return std::clamp(
+        float(o.cube_size) * float(pixel_mm_factor(*o.example, grid)) * o.example->pixel_mm / mean_spacing(grid), 0.25f,
+        64.0f);
   if (default_scale > 0) return default_scale;
   return float(o.cube_size) / 2;  // a texel is half a voxel
 }
@@ -171,14 +176,16 @@ float solid_render_scale(int cube_size) { return std::max(0.25f, float(cube_size
 Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spec, const VolumeGrid& grid) {
   WorkingExample w;
   w.correlation_length = correlation_length(full);
-  int f = spec.pixel_mm > 0 ? pixel_mm_factor(spec, grid) : std::max(1, int(std::lround(w.correlation_length / kFeaturePixels)));
+  int f = spec.pixel_mm > 0 ? pixel_mm_factor(spec, grid)
+                            : std::max(1, int(std::lround(w.correlation_length / kFeaturePixels)));
   f = std::max(f, (std::max(full.width, full.height) + kMaxWorkingSide - 1) / kMaxWorkingSide);
   f = std::max(1, std::min(f, std::min(full.width, full.height) / kMinWorkingSide));
   w.factor = f;
   w.image = box_shrink(full, f);
   if (std::min(w.image.width, w.image.height) < kMinWorkingSide)
-    return make_error(Errc::bad_input, "the example (" + std::to_string(full.width) + "x" + std::to_string(full.height) +
-                                           " pixels) is smaller than " + std::to_string(kMinWorkingSide) +
+    return make_error(Errc::bad_input, "the example (" + std::to_string(full.width) + "x" +
+                                           std::to_string(full.height) + " pixels) is smaller than " +
+                                           std::to_string(kMinWorkingSide) +
                                            " pixels on a side, too small for a solid texture");
   return w;
 }

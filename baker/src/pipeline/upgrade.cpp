@@ -81,8 +81,12 @@ Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::
     if (!stored) return std::move(stored).error();
     if (auto st = writer.add_stored(e, *stored); !st) return std::move(st).error();
   }
-  StoredVolume v{dims, {svol->spacing[0], svol->spacing[1], svol->spacing[2]}, svol->element_type,
-                 svol->value_range[0], svol->value_range[1], volume->bytes()};
+  StoredVolume v{dims,
+                 {svol->spacing[0], svol->spacing[1], svol->spacing[2]},
+                 svol->element_type,
+                 svol->value_range[0],
+                 svol->value_range[1],
+                 volume->bytes()};
   if (auto st = add_gpu_sections(writer, v, labels, codec); !st) return std::move(st).error();
   std::vector<std::byte> out = writer.finish_memory();
   // Re-validate before anything reaches the disk: a bad upgrade must not replace a good pack.

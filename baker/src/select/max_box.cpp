@@ -77,8 +77,8 @@ std::vector<Box> slab_boxes(const MaskView& mask, std::array<int64_t, 3> min_sid
     for (int64_t z1 = z0; z1 < D; ++z1) {
       int64_t ones = 0;
       for (int64_t y = 0; y < H; ++y) {
-        const uint8_t* src = mask.inside.data() + ((bb.origin[2] + z1) * mask.dims[1] + bb.origin[1] + y) * mask.dims[0] +
-                             bb.origin[0];
+        const uint8_t* src =
+            mask.inside.data() + ((bb.origin[2] + z1) * mask.dims[1] + bb.origin[1] + y) * mask.dims[0] + bb.origin[0];
         uint8_t* dst = proj.data() + y * W;
         for (int64_t x = 0; x < W; ++x) {
           dst[x] = uint8_t(dst[x] & (src[x] != 0));
@@ -101,7 +101,8 @@ std::vector<Box> slab_boxes(const MaskView& mask, std::array<int64_t, 3> min_sid
       }
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const Box& a, const Box& b) { return a.voxel_count() > b.voxel_count(); });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Box& a, const Box& b) { return a.voxel_count() > b.voxel_count(); });
   return out;
 }
 

@@ -66,9 +66,7 @@ void table_sum(const std::vector<double>& t, const Cells& c, size_t fields, cons
   }
 }
 
-int64_t cell_span(int64_t c0, int64_t c1, int64_t step, int64_t dim) {
-  return std::min(c1 * step, dim) - c0 * step;
-}
+int64_t cell_span(int64_t c0, int64_t c1, int64_t step, int64_t dim) { return std::min(c1 * step, dim) - c0 * step; }
 
 // Per cell: region voxels, and the cell's voxels again if the region comes within `reach` cells.
 std::vector<double> region_table(const VolumeCells& vc, std::span<const uint8_t> region, int64_t reach) {
@@ -97,12 +95,11 @@ std::vector<double> region_table(const VolumeCells& vc, std::span<const uint8_t>
       for (int64_t i = 0; i < c[0]; ++i) {
         const Cells lo{std::max<int64_t>(0, i - reach), std::max<int64_t>(0, j - reach),
                        std::max<int64_t>(0, k - reach)};
-        const Cells hi{std::min(c[0], i + reach + 1), std::min(c[1], j + reach + 1),
-                       std::min(c[2], k + reach + 1)};
+        const Cells hi{std::min(c[0], i + reach + 1), std::min(c[1], j + reach + 1), std::min(c[2], k + reach + 1)};
         double near = 0;
         table_sum(occupied, c, 1, lo, hi, &near);
-        const double voxels = double(cell_span(i, i + 1, vc.step, X) * cell_span(j, j + 1, vc.step, Y) *
-                                     cell_span(k, k + 1, vc.step, Z));
+        const double voxels =
+            double(cell_span(i, i + 1, vc.step, X) * cell_span(j, j + 1, vc.step, Y) * cell_span(k, k + 1, vc.step, Z));
         double* dst = &t[table_at(c, 2, i + 1, j + 1, k + 1)];
         dst[0] = count[size_t((k * c[1] + j) * c[0] + i)];
         dst[1] = near > 0.5 ? voxels : 0.0;
@@ -114,9 +111,7 @@ std::vector<double> region_table(const VolumeCells& vc, std::span<const uint8_t>
 // Box shapes in cells: every combination of sides 4C, 3C and 2C, each clipped to the volume.
 std::vector<Cells> box_shapes(const VolumeCells& vc, int64_t C) {
   std::vector<Cells> shapes;
-  auto cells_of = [&](int64_t side, size_t axis) {
-    return std::min((side + vc.step - 1) / vc.step, vc.cells[axis]);
-  };
+  auto cells_of = [&](int64_t side, size_t axis) { return std::min((side + vc.step - 1) / vc.step, vc.cells[axis]); };
   for (int64_t sx : {4 * C, 3 * C, 2 * C})
     for (int64_t sy : {4 * C, 3 * C, 2 * C})
       for (int64_t sz : {4 * C, 3 * C, 2 * C}) {
@@ -140,8 +135,7 @@ double tolerated(double best, const SampleSearch& o, int pass) {
 }
 
 // Box [c0, c1) of cells in voxels, with its inside and near fractions.
-SampleChoice candidate(const VolumeCells& vc, const std::vector<double>& reg, const Cells& c0,
-                       const Cells& c1) {
+SampleChoice candidate(const VolumeCells& vc, const std::vector<double>& reg, const Cells& c0, const Cells& c1) {
   SampleChoice s;
   for (size_t a = 0; a < 3; ++a) {
     s.box.origin[a] = c0[a] * vc.step;
@@ -156,8 +150,8 @@ SampleChoice candidate(const VolumeCells& vc, const std::vector<double>& reg, co
 
 // The pass's winner (size 0 if no box qualifies): the largest box within the tolerance of the
 // pass's best score. Pass 1 takes only boxes mostly inside the region.
-SampleChoice best_of_pass(const VolumeCells& vc, const std::vector<double>& reg,
-                          const TextureFeatures& target, const SampleSearch& o, int pass, int64_t& scored) {
+SampleChoice best_of_pass(const VolumeCells& vc, const std::vector<double>& reg, const TextureFeatures& target,
+                          const SampleSearch& o, int pass, int64_t& scored) {
   const int64_t C = o.cube_size, stride = std::max<int64_t>(1, (C + vc.step) / (2 * vc.step));
   std::vector<SampleChoice> kept;  // those that can still come within the size tolerance
   double best = 1e300;
@@ -210,8 +204,7 @@ VolumeCells build_volume_cells(FeatureField field, int64_t step) {
         for (int64_t y = j * step; y < std::min(Y, (j + 1) * step); ++y)
           for (int64_t i = 0; i < c[0]; ++i)
             field.accumulate_row(i * step, std::min(X, (i + 1) * step), y, z, row[size_t(i)]);
-      for (int64_t i = 0; i < c[0]; ++i)
-        to_fields(row[size_t(i)], &vc.table[table_at(c, kF, i + 1, j + 1, k + 1)]);
+      for (int64_t i = 0; i < c[0]; ++i) to_fields(row[size_t(i)], &vc.table[table_at(c, kF, i + 1, j + 1, k + 1)]);
     }
   });
   integrate(vc.table, c, kF);
@@ -225,8 +218,8 @@ FeatureSums VolumeCells::box_sums(std::array<int64_t, 3> c0, std::array<int64_t,
   return from_fields(f);
 }
 
-SampleChoice search_sample(const VolumeCells& vc, std::span<const uint8_t> region,
-                           const TextureFeatures& target, const SampleSearch& options) {
+SampleChoice search_sample(const VolumeCells& vc, std::span<const uint8_t> region, const TextureFeatures& target,
+                           const SampleSearch& options) {
   for (size_t a = 0; a < 3; ++a)
     if (vc.field.dims[a] < 2 * options.cube_size) return SampleChoice{};
   const std::vector<double> reg = region_table(vc, region, (options.cube_size + vc.step - 1) / vc.step);

@@ -35,8 +35,7 @@ TextureFeatures FeatureSums::features() const {
   f.gradient = gradient / count;
   f.contrast = contrast / count;
   for (size_t i = 0; i < histogram.size(); ++i) f.histogram[i] = histogram[i] / count;
-  for (size_t i = 0; i < gradient_histogram.size(); ++i)
-    f.gradient_histogram[i] = gradient_histogram[i] / count;
+  for (size_t i = 0; i < gradient_histogram.size(); ++i) f.gradient_histogram[i] = gradient_histogram[i] / count;
   return f;
 }
 
@@ -104,8 +103,7 @@ TextureFeatures features_of_image(const Image& image) {
     for (int64_t x = 0; x < W; ++x) {
       if (!inside(x, y)) continue;
       const double v = at(x, y);
-      const double dx = inside(x + 1, y) ? at(x + 1, y) - v : 0.0,
-                   dy = inside(x, y + 1) ? at(x, y + 1) - v : 0.0;
+      const double dx = inside(x + 1, y) ? at(x + 1, y) - v : 0.0, dy = inside(x, y + 1) ? at(x, y + 1) - v : 0.0;
       double c = 0;
       int lags = 0;
       if (inside(x + kLag, y)) c += std::abs(at(x + kLag, y) - v), ++lags;
@@ -121,8 +119,7 @@ double feature_distance(const TextureFeatures& a, const TextureFeatures& b) {
   for (size_t i = 0; i < a.gradient_histogram.size(); ++i)
     hg += std::abs(a.gradient_histogram[i] - b.gradient_histogram[i]);
   const double intensity = std::abs(a.mean - b.mean) + std::abs(a.sigma - b.sigma) + 0.5 * hv;
-  const double spatial =
-      0.5 * hg + 2 * std::abs(a.gradient - b.gradient) + 2 * std::abs(a.contrast - b.contrast);
+  const double spatial = 0.5 * hg + 2 * std::abs(a.gradient - b.gradient) + 2 * std::abs(a.contrast - b.contrast);
   return intensity + spatial;
 }
 

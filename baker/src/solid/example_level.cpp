@@ -40,8 +40,8 @@ std::vector<uint8_t> half_mask(const std::vector<uint8_t>& mask, int width, int 
   auto at = [&](int x, int y) { return mask[size_t(y) * size_t(width) + size_t(x)] != 0; };
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      out[size_t(y) * size_t(w) + size_t(x)] = at(2 * x, 2 * y) && at(2 * x + 1, 2 * y) && at(2 * x, 2 * y + 1) &&
-                                               at(2 * x + 1, 2 * y + 1);
+      out[size_t(y) * size_t(w) + size_t(x)] =
+          at(2 * x, 2 * y) && at(2 * x + 1, 2 * y) && at(2 * x, 2 * y + 1) && at(2 * x + 1, 2 * y + 1);
   return out;
 }
 
@@ -84,7 +84,8 @@ void find_centres(ExampleLevel& e, const std::vector<uint8_t>& mask) {
 float guide_scale_for(const ExampleLevel& e, std::span<const float> vectors, int pca_dims, float weight) {
   double colour = 0;
   for (size_t k = 0; k < e.centres.size(); ++k)
-    for (int d = 0; d < pca_dims; ++d) colour += double(vectors[k * size_t(e.dims) + size_t(d)]) * vectors[k * size_t(e.dims) + size_t(d)];
+    for (int d = 0; d < pca_dims; ++d)
+      colour += double(vectors[k * size_t(e.dims) + size_t(d)]) * vectors[k * size_t(e.dims) + size_t(d)];
   colour /= double(e.centres.size());
   double m = 0, m2 = 0;
   for (uint32_t c : e.centres) m += e.guide.values[c], m2 += double(e.guide.values[c]) * e.guide.values[c];
@@ -112,7 +113,8 @@ std::unique_ptr<ExampleLevel> make_example_level(LevelInput in, int neighbourhoo
   std::vector<float> raw(count * size_t(raw_dims));
   tbb::parallel_for(size_t(0), count, [&](size_t k) {
     const int x = int(e->centres[k] % uint32_t(W)), y = int(e->centres[k] / uint32_t(W));
-    gather_neighbourhood(n, [&](int i, int j) { return e->colour.at(x + i, y + j); }, raw.data() + k * size_t(raw_dims));
+    gather_neighbourhood(
+        n, [&](int i, int j) { return e->colour.at(x + i, y + j); }, raw.data() + k * size_t(raw_dims));
   });
   e->projection = fit_projection(raw, raw_dims, pca_dims);
   const int D = e->projection.output_dims, guided = e->guide.width ? 1 : 0;
@@ -123,11 +125,13 @@ std::unique_ptr<ExampleLevel> make_example_level(LevelInput in, int neighbourhoo
   });
   if (guided) {
     e->guide_scale = guide_scale_for(*e, e->vectors, D, guide_weight);
-    for (size_t k = 0; k < count; ++k) e->vectors[k * size_t(e->dims) + size_t(D)] = e->guide_scale * e->guide.values[e->centres[k]];
+    for (size_t k = 0; k < count; ++k)
+      e->vectors[k * size_t(e->dims) + size_t(D)] = e->guide_scale * e->guide.values[e->centres[k]];
   }
   const int T = e->tree_dims();
   std::vector<float> tree_points(count * size_t(T));
-  for (size_t k = 0; k < count; ++k) e->tree_vector(e->vectors.data() + k * size_t(e->dims), tree_points.data() + k * size_t(T));
+  for (size_t k = 0; k < count; ++k)
+    e->tree_vector(e->vectors.data() + k * size_t(e->dims), tree_points.data() + k * size_t(T));
   e->tree = std::make_unique<NearestIndex>(tree_points, T);
   // k-coherence: each centre's most similar centres (itself first), found through the tree.
   e->coherent.assign(count * size_t(kCoherentSet), 0);

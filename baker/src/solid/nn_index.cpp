@@ -13,9 +13,12 @@ struct FlatPoints {
   size_t kdtree_get_point_count() const { return values.size() / size_t(dims); }
   float kdtree_get_pt(size_t index, size_t d) const { return values[index * size_t(dims) + d]; }
   template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
 };
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, FlatPoints>, FlatPoints, -1, uint32_t>;
+using Tree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, FlatPoints>, FlatPoints, -1, uint32_t>;
 }  // namespace
 
 struct NearestIndex::Tree {

@@ -15,7 +15,9 @@ namespace limner::solid {
 struct Plane {
   int width = 0, height = 0, channels = 0;
   std::vector<float> values;
-  const float* at(int x, int y) const { return values.data() + (size_t(y) * size_t(width) + size_t(x)) * size_t(channels); }
+  const float* at(int x, int y) const {
+    return values.data() + (size_t(y) * size_t(width) + size_t(x)) * size_t(channels);
+  }
 };
 
 // A periodic volume level: `channels` floats per voxel, x fastest.
@@ -35,8 +37,8 @@ struct Grid {
 // first), so that project() keeps most of the neighbourhood's variance in few numbers.
 struct Projection {
   int input_dims = 0, output_dims = 0;
-  std::vector<float> mean;  // input_dims
-  std::vector<float> axes;  // output_dims x input_dims, row-major
+  std::vector<float> mean;   // input_dims
+  std::vector<float> axes;   // output_dims x input_dims, row-major
   double kept_variance = 0;  // share of the total variance the axes keep
   void project(const float* in, float* out) const;
 };
@@ -67,7 +69,8 @@ namespace limner::solid {
 
 inline constexpr int kColour = 3;  // channels matched and written
 inline constexpr int kHistogramBins = 16;
-inline constexpr int kTreeDims = 8;   // leading PCA dimensions the k-d tree indexes (k-d trees lose their edge beyond ~10)
+inline constexpr int kTreeDims =
+    8;  // leading PCA dimensions the k-d tree indexes (k-d trees lose their edge beyond ~10)
 inline constexpr int kCoherentSet = 8;  // similar neighbourhoods kept per example neighbourhood (k-coherence)
 
 using ColourHistogram = std::array<float, kColour * kHistogramBins>;
@@ -77,17 +80,17 @@ ColourHistogram colour_histogram(const float* values, size_t count, int stride);
 // One pyramid level of the example: its valid neighbourhood centres with their reduced vectors,
 // a k-d tree over their leading dimensions, and each centre's most similar other centres.
 struct ExampleLevel {
-  Plane colour;                   // kColour channels
-  Plane guide;                    // 1 channel, or empty
+  Plane colour;  // kColour channels
+  Plane guide;   // 1 channel, or empty
   int neighbourhood = 7;
-  std::vector<uint32_t> centres;  // pixel index (y * width + x) of every searched neighbourhood
+  std::vector<uint32_t> centres;         // pixel index (y * width + x) of every searched neighbourhood
   std::vector<int32_t> centre_of_pixel;  // per pixel: index into centres, -1 = none
   Projection projection;
-  int dims = 0;                   // of each vector: PCA dimensions (+ 1 for the guide)
-  std::vector<float> vectors;     // centres x dims
-  float guide_scale = 0;          // multiplies the guide value in the last dimension
-  std::unique_ptr<NearestIndex> tree;   // over the first kTreeDims PCA dimensions (+ guide)
-  std::vector<uint32_t> coherent;       // centres x kCoherentSet centre indices, nearest first
+  int dims = 0;                        // of each vector: PCA dimensions (+ 1 for the guide)
+  std::vector<float> vectors;          // centres x dims
+  float guide_scale = 0;               // multiplies the guide value in the last dimension
+  std::unique_ptr<NearestIndex> tree;  // over the first kTreeDims PCA dimensions (+ guide)
+  std::vector<uint32_t> coherent;      // centres x kCoherentSet centre indices, nearest first
   ColourHistogram histogram{};
   int tree_dims() const;
   // The tree's part of a full vector.

@@ -28,7 +28,8 @@ struct Matches {
   std::array<std::vector<uint32_t>, 3> centre;  // index into ExampleLevel::centres
   std::array<std::vector<float>, 3> distance2;
   void reset(int64_t voxels) {
-    for (int a = 0; a < 3; ++a) centre[size_t(a)].assign(size_t(voxels), 0), distance2[size_t(a)].assign(size_t(voxels), 0);
+    for (int a = 0; a < 3; ++a)
+      centre[size_t(a)].assign(size_t(voxels), 0), distance2[size_t(a)].assign(size_t(voxels), 0);
   }
 };
 
@@ -78,7 +79,8 @@ double search(const SearchInput& in, Matches& m, int64_t& searches) {
             q[kU[a]] += i, q[kW[a]] += j;
             return s.wrap_index(q[0], q[1], q[2]);
           };
-          gather_neighbourhood(n, [&](int i, int j) { return s.values.data() + size_t(voxel(i, j)) * kColour; }, raw.data());
+          gather_neighbourhood(
+              n, [&](int i, int j) { return s.values.data() + size_t(voxel(i, j)) * kColour; }, raw.data());
           e.make_vector(raw.data(), in.guide ? in.guide->values[size_t(voxel(0, 0))] : 0.0f, query.data());
           float best_d = INFINITY;
           uint32_t best = 0;
@@ -161,15 +163,18 @@ void optimise(const ExampleLevel& e, Grid& s, const Matches& m, const SolidOptio
           for (int j = -h; j <= h; ++j)
             for (int i = -h; i <= h; ++i) {
               int64_t c[3] = {x, y, z};
-              c[kU[a]] = wrap(c[kU[a]] - i, s.dims[size_t(kU[a])]), c[kW[a]] = wrap(c[kW[a]] - j, s.dims[size_t(kW[a])]);
+              c[kU[a]] = wrap(c[kU[a]] - i, s.dims[size_t(kU[a])]),
+              c[kW[a]] = wrap(c[kW[a]] - j, s.dims[size_t(kW[a])]);
               if (!on_sparse_grid(a, c)) continue;
               const size_t cv = size_t(s.wrap_index(c[0], c[1], c[2]));
               const uint32_t pixel = e.centres[m.centre[size_t(a)][cv]];
               const float* colour = e.colour.at(int(pixel % uint32_t(W)) + i, int(pixel / uint32_t(W)) + j);
               float penalty = 0;
               for (int ch = 0; ch < kColour; ++ch)
-                penalty += excess[size_t(ch * kHistogramBins + std::clamp(int(colour[ch] * kHistogramBins), 0, kHistogramBins - 1))];
-              const double w = std::pow(m.distance2[size_t(a)][cv] + 1e-6f, exponent) / (1.0 + o.histogram_weight * penalty);
+                penalty += excess[size_t(ch * kHistogramBins +
+                                         std::clamp(int(colour[ch] * kHistogramBins), 0, kHistogramBins - 1))];
+              const double w =
+                  std::pow(m.distance2[size_t(a)][cv] + 1e-6f, exponent) / (1.0 + o.histogram_weight * penalty);
               for (int ch = 0; ch < kColour; ++ch) sum[ch] += w * colour[ch];
               weight += w;
               candidates[candidate_count++] = colour;
@@ -208,7 +213,8 @@ void match_histograms(const ExampleLevel& e, Grid& s) {
       return s.values[size_t(a) * kColour + size_t(ch)] < s.values[size_t(b) * kColour + size_t(ch)];
     });
     for (size_t r = 0; r < count; ++r)
-      s.values[size_t(order[r]) * kColour + size_t(ch)] = target[std::min(pixels - 1, (r * pixels + pixels / 2) / count)];
+      s.values[size_t(order[r]) * kColour + size_t(ch)] =
+          target[std::min(pixels - 1, (r * pixels + pixels / 2) / count)];
   }
 }
 
@@ -223,8 +229,10 @@ Status check_options(const Image& example, const SolidOptions& o) {
     if (o.size[a] % coarse != 0 || o.size[a] / coarse < o.neighbourhood)
       return make_error(Errc::invalid_argument, "solid: size " + std::to_string(o.size[a]) + " along " + "xyz"[a] +
                                                     " does not halve " + std::to_string(o.levels - 1) +
-                                                    " times into at least " + std::to_string(o.neighbourhood) + " voxels");
-  if ((example.width >> (o.levels - 1)) < 2 * o.neighbourhood || (example.height >> (o.levels - 1)) < 2 * o.neighbourhood)
+                                                    " times into at least " + std::to_string(o.neighbourhood) +
+                                                    " voxels");
+  if ((example.width >> (o.levels - 1)) < 2 * o.neighbourhood ||
+      (example.height >> (o.levels - 1)) < 2 * o.neighbourhood)
     return make_error(Errc::bad_input, "solid: the example (" + std::to_string(example.width) + "x" +
                                            std::to_string(example.height) + " pixels) is too small for " +
                                            std::to_string(o.levels) + " levels of " + std::to_string(o.neighbourhood) +
@@ -232,7 +240,8 @@ Status check_options(const Image& example, const SolidOptions& o) {
   const bool guided = !o.example_guide.empty() || !o.solid_guide.empty();
   if (guided && (o.example_guide.size() != size_t(example.width) * size_t(example.height) ||
                  o.solid_guide.size() != size_t(o.size[0] * o.size[1] * o.size[2])))
-    return make_error(Errc::invalid_argument, "solid: a guide has the wrong size (one value per example pixel and per voxel)");
+    return make_error(Errc::invalid_argument,
+                      "solid: a guide has the wrong size (one value per example pixel and per voxel)");
   return {};
 }
 
@@ -300,7 +309,8 @@ Result<Volume> synthesize_solid(const Image& example, const SolidOptions& o, Sol
   for (int l = o.levels - 1; l >= 0; --l) {
     const auto level_start = SteadyClock::now();
     std::string error;
-    auto e = make_example_level(std::move(pyramids.example[size_t(l)]), o.neighbourhood, o.pca_dims, o.guide_weight, error);
+    auto e =
+        make_example_level(std::move(pyramids.example[size_t(l)]), o.neighbourhood, o.pca_dims, o.guide_weight, error);
     if (!e) return make_error(Errc::bad_input, "solid: " + error);
     const Grid* guide = guided ? &pyramids.solid_guide[size_t(l)] : nullptr;
     const bool coarsest = l == o.levels - 1;

@@ -39,7 +39,8 @@ Result<Tiling> make_tiling(std::array<uint32_t, 3> dims, uint32_t colours, uint6
 }
 
 Status validate_tiling(const Tiling& t) {
-  if (t.dims[0] == 0 || t.dims[1] == 0 || t.dims[2] == 0) return make_error(Errc::invalid_argument, "tiling has a zero dim");
+  if (t.dims[0] == 0 || t.dims[1] == 0 || t.dims[2] == 0)
+    return make_error(Errc::invalid_argument, "tiling has a zero dim");
   if (t.colours < 2 || t.colours > 16)
     return make_error(Errc::invalid_argument, text::cat("tiling colours ", t.colours, " outside [2, 16]"));
   if (t.cells.size() != t.cell_count())
@@ -55,11 +56,14 @@ Status validate_tiling(const Tiling& t) {
                             text::cat("tiling cell ", where(x, y, z), " holds cube ", i, " of a ", n, "-cube set"));
         const pack::CubeFaces f = pack::cube_faces(i, k);
         if (x > 0 && t.at(x - 1, y, z) < n && pack::cube_faces(t.at(x - 1, y, z), k).pos_x != f.neg_x)
-          return make_error(Errc::corrupt, text::cat("tiling cell ", where(x, y, z), ": -x face does not match its neighbour"));
+          return make_error(Errc::corrupt,
+                            text::cat("tiling cell ", where(x, y, z), ": -x face does not match its neighbour"));
         if (y > 0 && t.at(x, y - 1, z) < n && pack::cube_faces(t.at(x, y - 1, z), k).pos_y != f.neg_y)
-          return make_error(Errc::corrupt, text::cat("tiling cell ", where(x, y, z), ": -y face does not match its neighbour"));
+          return make_error(Errc::corrupt,
+                            text::cat("tiling cell ", where(x, y, z), ": -y face does not match its neighbour"));
         if (z > 0 && t.at(x, y, z - 1) < n && pack::cube_faces(t.at(x, y, z - 1), k).pos_z != f.neg_z)
-          return make_error(Errc::corrupt, text::cat("tiling cell ", where(x, y, z), ": -z face does not match its neighbour"));
+          return make_error(Errc::corrupt,
+                            text::cat("tiling cell ", where(x, y, z), ": -z face does not match its neighbour"));
       }
   return {};
 }

@@ -7,14 +7,14 @@
 namespace limner {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;       // bad input (volume, image, recipe), not found, any other failure
-inline constexpr int kExitUsage = 2;         // bad command line: unknown option, bad option value
-inline constexpr int kExitUnreadable = 3;    // a file cannot be opened, read or written (io_error)
-inline constexpr int kExitMalformed = 4;     // not a pack, truncated, corrupt, checksum mismatch
-inline constexpr int kExitUnsupported = 5;   // newer format version or unknown required feature
+inline constexpr int kExitFailure = 1;      // bad input (volume, image, recipe), not found, any other failure
+inline constexpr int kExitUsage = 2;        // bad command line: unknown option, bad option value
+inline constexpr int kExitUnreadable = 3;   // a file cannot be opened, read or written (io_error)
+inline constexpr int kExitMalformed = 4;    // not a pack, truncated, corrupt, checksum mismatch
+inline constexpr int kExitUnsupported = 5;  // newer format version or unknown required feature
 inline constexpr int kExitOutOfMemory = 6;
-inline constexpr int kExitGraphics = 7;      // no OpenGL/EGL context, or a shader failed (gl_error)
-inline constexpr int kExitCancelled = 130;   // interrupted (Ctrl-C): 128 + SIGINT, as shells report it
+inline constexpr int kExitGraphics = 7;     // no OpenGL/EGL context, or a shader failed (gl_error)
+inline constexpr int kExitCancelled = 130;  // interrupted (Ctrl-C): 128 + SIGINT, as shells report it
 
 constexpr int exit_code(Errc e) noexcept {
   switch (e) {

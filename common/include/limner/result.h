@@ -20,11 +20,11 @@ enum class Errc : int32_t {
   unsupported_version = 6,  // newer major version
   unsupported_feature = 7,  // a required feature bit this reader does not know
   out_of_memory = 8,
-  invalid_argument = 9,     // a caller passed something unusable (bad option, bad shape)
-  not_found = 10,           // a requested section, object or label does not exist
-  bad_input = 11,           // an input file (volume, image, recipe) is unusable; message says why
-  gl_error = 12,            // GL/EGL context or shader failure (runtime)
-  cancelled = 13,           // interrupted (Ctrl-C)
+  invalid_argument = 9,  // a caller passed something unusable (bad option, bad shape)
+  not_found = 10,        // a requested section, object or label does not exist
+  bad_input = 11,        // an input file (volume, image, recipe) is unusable; message says why
+  gl_error = 12,         // GL/EGL context or shader failure (runtime)
+  cancelled = 13,        // interrupted (Ctrl-C)
 };
 
 const char* errc_name(Errc e) noexcept;

@@ -26,7 +26,8 @@ class TempFile {
   const std::string& temp_path() const { return temp_path_; }
 
  private:
-  TempFile(std::string target, std::string temp, int fd) : target_(std::move(target)), temp_path_(std::move(temp)), fd_(fd) {}
+  TempFile(std::string target, std::string temp, int fd)
+      : target_(std::move(target)), temp_path_(std::move(temp)), fd_(fd) {}
   void discard();
   std::string target_;
   std::string temp_path_;

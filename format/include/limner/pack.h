@@ -77,7 +77,7 @@ class PackReader {
   uint16_t version_minor() const;
   const pack::FileHeader& header() const;
   std::span<const pack::SectionEntry> sections() const;  // known and unknown kinds, in table order
-  const std::string& path() const;                        // empty for open_memory
+  const std::string& path() const;                       // empty for open_memory
 
   // First section of `kind` with `id`, or nullptr.
   const pack::SectionEntry* find(uint32_t kind, uint32_t id = 0) const;
@@ -120,8 +120,8 @@ class PackWriter {
   // byte for byte, after checking the entry's shape and its checksum against the bytes.
   Status add_stored(const pack::SectionEntry& entry, std::span<const std::byte> stored);
 
-  std::vector<std::byte> finish_memory();          // the complete pack
-  Status write_file(const std::string& path);      // atomic
+  std::vector<std::byte> finish_memory();      // the complete pack
+  Status write_file(const std::string& path);  // atomic
 
  private:
   struct Impl;

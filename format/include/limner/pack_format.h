@@ -46,9 +46,9 @@ inline constexpr uint32_t kMaxOpacityTables = 1024;
 
 // Required-feature bits. A reader refuses a pack that requires a bit it does not know.
 enum Feature : uint64_t {
-  kFeatureZstd = 1ull << 0,         // some section uses codec zstd
-  kFeatureAtlasGutter = 1ull << 1,  // (1.1) ATLS slots hold each cube with a gutter of its tiling neighbours' texels
-  kFeatureObjectMasks = 1ull << 2,  // (1.2) MASK holds one FloatGrid level set per object, not an Int32Grid
+  kFeatureZstd = 1ull << 0,           // some section uses codec zstd
+  kFeatureAtlasGutter = 1ull << 1,    // (1.1) ATLS slots hold each cube with a gutter of its tiling neighbours' texels
+  kFeatureObjectMasks = 1ull << 2,    // (1.2) MASK holds one FloatGrid level set per object, not an Int32Grid
   kFeatureObliqueTiling = 1ull << 3,  // (1.2) the tiling's lattice is turned by kObliqueTiling (TILE params[4] = 1)
 };
 inline constexpr uint64_t kKnownFeatures =
@@ -60,17 +60,19 @@ constexpr uint32_t fourcc(char a, char b, char c, char d) {
 
 // ---- Section kinds ----
 enum SectionKind : uint32_t {
-  kKindMeta = fourcc('M', 'E', 'T', 'A'),     // UTF-8 JSON: provenance, recipe, input hashes, timings
-  kKindVolume = fourcc('S', 'V', 'O', 'L'),   // scalar volume: u8/u16/f32, dims x,y,z (x fastest), spacing
-  kKindMask = fourcc('M', 'A', 'S', 'K'),     // object masks: OpenVDB grid stream (.vdb bytes), one level set per object
-  kKindTiling = fourcc('T', 'I', 'L', 'E'),   // cube tiling: u8 or u16 cube index per cell, dims tx,ty,tz
-  kKindAtlas = fourcc('A', 'T', 'L', 'S'),    // cube atlas: RGBA8, dims 4S x 4S x (M * L * S)
+  kKindMeta = fourcc('M', 'E', 'T', 'A'),    // UTF-8 JSON: provenance, recipe, input hashes, timings
+  kKindVolume = fourcc('S', 'V', 'O', 'L'),  // scalar volume: u8/u16/f32, dims x,y,z (x fastest), spacing
+  kKindMask = fourcc('M', 'A', 'S', 'K'),    // object masks: OpenVDB grid stream (.vdb bytes), one level set per object
+  kKindTiling = fourcc('T', 'I', 'L', 'E'),  // cube tiling: u8 or u16 cube index per cell, dims tx,ty,tz
+  kKindAtlas = fourcc('A', 'T', 'L', 'S'),   // cube atlas: RGBA8, dims 4S x 4S x (M * L * S)
   kKindObjects = fourcc('O', 'B', 'J', 'S'),  // array of ObjectParams, dims[0] = count
-  kKindOpacity = fourcc('O', 'T', 'F', 'N'),  // opacity transfer functions: f32, dims (entries, objects[, gradient bins])
+  kKindOpacity =
+      fourcc('O', 'T', 'F', 'N'),  // opacity transfer functions: f32, dims (entries, objects[, gradient bins])
   // 1.2, GPU-ready: what the runtime uploads as it is stored (SPEC.md "LABL", "GRAD", "BRCK").
-  kKindLabels = fourcc('L', 'A', 'B', 'L'),     // u8 per voxel: OBJS index + 1, 0 = none (R8UI texture)
-  kKindGradients = fourcc('G', 'R', 'A', 'D'),  // RGBA8 per voxel: unit gradient * 0.5 + 0.5, |gradient| (RGBA8 texture)
-  kKindBricks = fourcc('B', 'R', 'C', 'K'),     // empty-space bricks: value range and objects present per brick
+  kKindLabels = fourcc('L', 'A', 'B', 'L'),  // u8 per voxel: OBJS index + 1, 0 = none (R8UI texture)
+  kKindGradients =
+      fourcc('G', 'R', 'A', 'D'),            // RGBA8 per voxel: unit gradient * 0.5 + 0.5, |gradient| (RGBA8 texture)
+  kKindBricks = fourcc('B', 'R', 'C', 'K'),  // empty-space bricks: value range and objects present per brick
   // 1.2, optional: named views as UTF-8 JSON (SPEC.md "VIEW"; parsed by limner/view_section.h).
   kKindViews = fourcc('V', 'I', 'E', 'W'),
 };
@@ -97,8 +99,11 @@ enum ElementType : uint8_t {
 constexpr uint32_t element_size(uint8_t t) {
   switch (t) {
     case kElemU8: return 1;
-    case kElemU16: case kElemI16: return 2;
-    case kElemU32: case kElemI32: case kElemF32: return 4;
+    case kElemU16:
+    case kElemI16: return 2;
+    case kElemU32:
+    case kElemI32:
+    case kElemF32: return 4;
     default: return 0;
   }
 }
@@ -138,23 +143,23 @@ static_assert(offsetof(FileHeader, header_checksum) == 120);
 
 // ---- Section table entry ----
 struct SectionEntry {
-  uint32_t kind;          // @0, 4: SectionKind FourCC
-  uint32_t id;            // @4, 4: distinguishes sections of one kind (0 for singletons)
-  uint8_t codec;          // @8, 1: Codec
-  uint8_t element_type;   // @9, 1: ElementType of the raw (decoded) payload
-  uint8_t channels;       // @10, 1: components per element (RGBA8 atlas: 4)
-  uint8_t rank;           // @11, 1: number of used dims (1..4)
-  uint32_t flags;         // @12, 4: reserved, 0
-  uint64_t offset;        // @16, 8: from file start, multiple of 64
-  uint64_t stored_size;   // @24, 8: bytes in the file
-  uint64_t raw_size;      // @32, 8: bytes after decoding (== stored_size for codec none)
-  uint64_t checksum;      // @40, 8: xxHash64 (seed 0) of the stored bytes
-  uint32_t dims[4];       // @48, 16: unused dims are 1
-  float spacing[3];       // @64, 12: voxel size in mm (volume, mask, tiling cell = 1 voxel of the tiling grid)
-  uint32_t reserved0;     // @76, 4: 0
-  float value_range[2];   // @80, 8: min/max of the represented values (volume: data range)
-  uint32_t params[6];     // @88, 24: kind-specific, see SPEC.md (atlas: slot size, sets, colours per axis, ...)
-  uint64_t reserved[2];   // @112, 16: 0
+  uint32_t kind;         // @0, 4: SectionKind FourCC
+  uint32_t id;           // @4, 4: distinguishes sections of one kind (0 for singletons)
+  uint8_t codec;         // @8, 1: Codec
+  uint8_t element_type;  // @9, 1: ElementType of the raw (decoded) payload
+  uint8_t channels;      // @10, 1: components per element (RGBA8 atlas: 4)
+  uint8_t rank;          // @11, 1: number of used dims (1..4)
+  uint32_t flags;        // @12, 4: reserved, 0
+  uint64_t offset;       // @16, 8: from file start, multiple of 64
+  uint64_t stored_size;  // @24, 8: bytes in the file
+  uint64_t raw_size;     // @32, 8: bytes after decoding (== stored_size for codec none)
+  uint64_t checksum;     // @40, 8: xxHash64 (seed 0) of the stored bytes
+  uint32_t dims[4];      // @48, 16: unused dims are 1
+  float spacing[3];      // @64, 12: voxel size in mm (volume, mask, tiling cell = 1 voxel of the tiling grid)
+  uint32_t reserved0;    // @76, 4: 0
+  float value_range[2];  // @80, 8: min/max of the represented values (volume: data range)
+  uint32_t params[6];    // @88, 24: kind-specific, see SPEC.md (atlas: slot size, sets, colours per axis, ...)
+  uint64_t reserved[2];  // @112, 16: 0
 };
 static_assert(sizeof(SectionEntry) == 128);
 static_assert(offsetof(SectionEntry, kind) == 0);
@@ -203,22 +208,22 @@ enum ObjectFlags : uint32_t {
 };
 
 struct ObjectParams {
-  uint32_t label;             // @0, 4: mask label (0 = background, never an object)
-  uint32_t flags;             // @4, 4: ObjectFlags
-  char name[48];              // @8, 48: UTF-8, NUL-terminated and NUL-padded
-  float value_min, value_max; // @56, @60, 4 each: for kObjectByValueRange (in volume value units)
-  float render_scale;         // @64, 4: voxels per cube edge when the tiling is applied (paper 5.2)
-  float ambient;              // @68, 4: lighting parameter 1: ambient weight
-  float diffuse;              // @72, 4: lighting parameter 2: diffuse weight
-  float opacity;              // @76, 4: default opacity multiplier
-  float silhouette_rgb[3];    // @80, 12: silhouette colour, linear 0..1
-  float silhouette_strength;  // @92, 4: 0 = none
-  uint32_t atlas_set;         // @96, 4: which cube set in the atlas
-  uint32_t cube_size;         // @100, 4: C of this set (<= atlas slot size)
-  uint32_t opacity_tf;        // @104, 4: index of the transfer function in the OTFN section
-  uint32_t texture_source;    // @108, 4: 0 baked, 1 cubes_from another pack, 2 flat colour
-  uint64_t input_hash;        // @112, 8: hash of the inputs + settings that produced the cubes (rebake reuse)
-  uint8_t reserved[40];       // @120, 40: 0; pads the record to 160 bytes
+  uint32_t label;              // @0, 4: mask label (0 = background, never an object)
+  uint32_t flags;              // @4, 4: ObjectFlags
+  char name[48];               // @8, 48: UTF-8, NUL-terminated and NUL-padded
+  float value_min, value_max;  // @56, @60, 4 each: for kObjectByValueRange (in volume value units)
+  float render_scale;          // @64, 4: voxels per cube edge when the tiling is applied (paper 5.2)
+  float ambient;               // @68, 4: lighting parameter 1: ambient weight
+  float diffuse;               // @72, 4: lighting parameter 2: diffuse weight
+  float opacity;               // @76, 4: default opacity multiplier
+  float silhouette_rgb[3];     // @80, 12: silhouette colour, linear 0..1
+  float silhouette_strength;   // @92, 4: 0 = none
+  uint32_t atlas_set;          // @96, 4: which cube set in the atlas
+  uint32_t cube_size;          // @100, 4: C of this set (<= atlas slot size)
+  uint32_t opacity_tf;         // @104, 4: index of the transfer function in the OTFN section
+  uint32_t texture_source;     // @108, 4: 0 baked, 1 cubes_from another pack, 2 flat colour
+  uint64_t input_hash;         // @112, 8: hash of the inputs + settings that produced the cubes (rebake reuse)
+  uint8_t reserved[40];        // @120, 40: 0; pads the record to 160 bytes
 };
 static_assert(sizeof(ObjectParams) == 160);
 static_assert(offsetof(ObjectParams, label) == 0);
@@ -257,8 +262,8 @@ constexpr CubeFaces cube_faces(uint32_t index, uint32_t colours = 2) {
   const uint32_t j = index % k;
   const uint32_t in = index / k;
   const uint32_t a = in % k, b = (in / k) % k, c = in / (k * k);
-  return CubeFaces{uint8_t(a), uint8_t((b + j) % k), uint8_t(b), uint8_t((c + j) % k),
-                   uint8_t(c), uint8_t((a + j) % k)};
+  return CubeFaces{uint8_t(a),           uint8_t((b + j) % k), uint8_t(b),
+                   uint8_t((c + j) % k), uint8_t(c),           uint8_t((a + j) % k)};
 }
 
 // The cube whose -x,-y,-z faces are (a,b,c), choice j.
@@ -284,11 +289,11 @@ inline constexpr uint32_t kKindBoundary = fourcc('B', 'N', 'D', 'Y');
 inline constexpr uint8_t kBoundaryMixed = 0x80;       // the cell from this voxel to +1 on each axis holds two objects
 inline constexpr uint8_t kBoundaryMarginMask = 0x7F;  // margin, 1..127 (0 is invalid)
 static_assert((kBoundaryMixed & kBoundaryMarginMask) == 0 && (kBoundaryMixed | kBoundaryMarginMask) == 0xFF);
-enum BoundaryParam { kBoundarySigmaMilli = 0 };       // params[0]: the smoothing sigma in 1/1000 voxel (informational)
+enum BoundaryParam { kBoundarySigmaMilli = 0 };  // params[0]: the smoothing sigma in 1/1000 voxel (informational)
 
 struct BoundaryTexel {
-  uint8_t object;         // @0, 1: OBJS index + 1, 0 = none
-  uint8_t margin_mixed;   // @1, 1: kBoundaryMixed | margin
+  uint8_t object;        // @0, 1: OBJS index + 1, 0 = none
+  uint8_t margin_mixed;  // @1, 1: kBoundaryMixed | margin
 };
 static_assert(sizeof(BoundaryTexel) == 2);
 static_assert(offsetof(BoundaryTexel, object) == 0);

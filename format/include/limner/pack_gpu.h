@@ -33,10 +33,10 @@ struct GradientsView {
 // BRCK, decoded into flat arrays (a few hundred KiB at most, so it is copied out of the payload).
 struct BrickGrid {
   uint32_t brick = pack::kDefaultBrickSize;
-  std::array<uint32_t, 3> dims{};     // brick grid: ceil(volume dims / brick)
+  std::array<uint32_t, 3> dims{};        // brick grid: ceil(volume dims / brick)
   std::vector<pack::BrickRange> ranges;  // per brick, x fastest
-  std::vector<uint32_t> offsets;      // count + 1: brick i holds objects[offsets[i], offsets[i+1])
-  std::vector<uint8_t> objects;       // OBJS index + 1, strictly ascending per brick
+  std::vector<uint32_t> offsets;         // count + 1: brick i holds objects[offsets[i], offsets[i+1])
+  std::vector<uint8_t> objects;          // OBJS index + 1, strictly ascending per brick
   size_t count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
 };
 

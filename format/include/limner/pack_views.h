@@ -30,12 +30,14 @@ struct VolumeView {
   uint8_t element_type = pack::kElemU8;   // u8, u16 or f32
   float value_min = 0, value_max = 0;     // value_range: finite, min <= max
   SectionData data;                       // voxel_count() elements of element_type, x fastest
-  pack::SectionEntry entry{};  // the table entry it was read from (for messages)
+  pack::SectionEntry entry{};             // the table entry it was read from (for messages)
 
   size_t voxel_count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
   std::span<const std::byte> bytes() const { return data.bytes(); }
   template <class T>
-  std::span<const T> values() const { return data.as<T>(); }  // T matches element_type
+  std::span<const T> values() const {
+    return data.as<T>();
+  }  // T matches element_type
 };
 Result<VolumeView> read_volume(const PackReader& reader, ViewOptions options = {});
 // Validation only: every voxel lies in [value_min, value_max] (f32: and is finite).
@@ -69,7 +71,7 @@ Result<ObjectTable> read_objects(const PackReader& reader, ViewOptions options =
 struct AtlasView {
   uint32_t slot_size = 0, set_count = 0, colours = 0, layers_per_set = 0, gutter = 0;
   std::array<uint32_t, 3> dims{};
-  SectionData data;  // 4 bytes per texel, x fastest
+  SectionData data;            // 4 bytes per texel, x fastest
   pack::SectionEntry entry{};  // the table entry it was read from (for messages)
 
   std::span<const uint8_t> texels() const { return data.as<uint8_t>(); }
@@ -106,7 +108,8 @@ struct OpacityView {
 
   std::span<const float> values() const { return data.as<float>(); }  // n + N * (g + G * t)
 };
-Result<OpacityView> read_opacity(const PackReader& reader, const ObjectTable* objects = nullptr, ViewOptions options = {});
+Result<OpacityView> read_opacity(const PackReader& reader, const ObjectTable* objects = nullptr,
+                                 ViewOptions options = {});
 
 // BNDY: u8 x 2 per voxel with the SVOL dims; value_range = (0, max object) with max <= the OBJS
 // count; every object byte <= max and every margin 1..127. (The mixed flags are validation's:

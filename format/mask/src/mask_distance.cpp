@@ -131,7 +131,8 @@ ObjectBand object_band(std::array<int64_t, 3> dims, std::span<const uint16_t> ob
       const int64_t vy = band.lo[1] + y;
       if (vy < 0 || vy >= dims[1]) continue;
       for (int64_t x = std::max<int64_t>(0, -band.lo[0]); x < b.n[0] && band.lo[0] + x < dims[0]; ++x)
-        member[size_t(b.index(x, y, z))] = object_of_voxel[size_t((vz * dims[1] + vy) * dims[0] + band.lo[0] + x)] == id;
+        member[size_t(b.index(x, y, z))] =
+            object_of_voxel[size_t((vz * dims[1] + vy) * dims[0] + band.lo[0] + x)] == id;
     }
   });
   std::vector<float> inside(n), outside(n), tmp(n);
@@ -139,8 +140,8 @@ ObjectBand object_band(std::array<int64_t, 3> dims, std::span<const uint16_t> ob
   squared_distance(b, member, 1, cost, outside, tmp);  // the others: to the nearest member
   band.distance.swap(inside);
   for (size_t i = 0; i < n; ++i)
-    band.distance[i] = member[i] ? -std::min(std::sqrt(band.distance[i]), half_width)
-                                 : std::min(std::sqrt(outside[i]), half_width);
+    band.distance[i] =
+        member[i] ? -std::min(std::sqrt(band.distance[i]), half_width) : std::min(std::sqrt(outside[i]), half_width);
   return band;
 }
 

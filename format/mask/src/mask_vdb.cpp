@@ -61,8 +61,10 @@ openvdb::FloatGrid::Ptr level_set(const mask::ObjectBand& band, std::array<int64
         const openvdb::Coord c(int(band.lo[0] + x), int(band.lo[1] + y), int(band.lo[2] + z));
         if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= dims[0] || c.y() >= dims[1] || c.z() >= dims[2]) continue;
         const float d = band.distance[i];
-        if (d <= -half_width) acc.setValueOff(c, -half_width);  // deep inside
-        else if (d < half_width) acc.setValueOn(c, d);          // the narrow band
+        if (d <= -half_width)
+          acc.setValueOff(c, -half_width);  // deep inside
+        else if (d < half_width)
+          acc.setValueOn(c, d);  // the narrow band
       }
   grid->tree().prune();  // tolerance 0: only constant nodes become tiles, so every sign stays
   return grid;
@@ -70,7 +72,8 @@ openvdb::FloatGrid::Ptr level_set(const mask::ObjectBand& band, std::array<int64
 
 }  // namespace
 
-Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims, std::span<const uint16_t> object_of_voxel,
+Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims,
+                                                   std::span<const uint16_t> object_of_voxel,
                                                    std::span<const MaskObject> objects, std::array<float, 3> spacing) {
   if (dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0 || object_of_voxel.size() != size_t(dims[0] * dims[1] * dims[2]))
     return make_error(Errc::invalid_argument, "object masks: the object per voxel does not match the dims");
@@ -78,7 +81,8 @@ Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims, 
     return make_error(Errc::invalid_argument, "object masks: dims or object count too large");
   for (float h : spacing)
     if (!(h > 0) || !std::isfinite(h))
-      return make_error(Errc::invalid_argument, "object masks: spacing " + std::to_string(h) + " is not finite and > 0");
+      return make_error(Errc::invalid_argument,
+                        "object masks: spacing " + std::to_string(h) + " is not finite and > 0");
   for (const MaskObject& o : objects)
     if (o.label > uint32_t(INT32_MAX))
       return make_error(Errc::invalid_argument, "object masks: label " + std::to_string(o.label) + " exceeds int32");
@@ -133,7 +137,8 @@ Reason mark_inside(const openvdb::FloatGrid& grid, uint16_t object, std::array<i
     if (v >= 0 && !it.isValueOn()) continue;
     openvdb::CoordBBox box;
     it.getBoundingBox(box);
-    if (outside(box, dims)) return (v < 0 ? "inside voxel " : "active voxel ") + at(box.min()) + " is outside the volume";
+    if (outside(box, dims))
+      return (v < 0 ? "inside voxel " : "active voxel ") + at(box.min()) + " is outside the volume";
     if (v >= 0) continue;
     for (auto c = box.begin(); c; ++c) {
       uint16_t& o = out[size_t((int64_t((*c).z()) * dims[1] + (*c).y()) * dims[0] + (*c).x())];
@@ -161,8 +166,9 @@ Result<std::vector<uint16_t>> decode_object_masks(std::span<const std::byte> vdb
       const std::string where = "MASK grid \"" + base->getName() + "\": ";
       auto grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
       if (!grid)
-        return make_error(Errc::corrupt, where + "a " + base->type() + " grid, not a FloatGrid" +
-                                             (base->getName() == "labels" ? " (a 1.0/1.1 mask: limner-bake upgrade)" : ""));
+        return make_error(Errc::corrupt,
+                          where + "a " + base->type() + " grid, not a FloatGrid" +
+                              (base->getName() == "labels" ? " (a 1.0/1.1 mask: limner-bake upgrade)" : ""));
       if (grid->getGridClass() != openvdb::GRID_LEVEL_SET)
         return make_error(Errc::corrupt, where + "class " + openvdb::GridBase::gridClassToString(grid->getGridClass()) +
                                              ", not level set");
@@ -171,8 +177,10 @@ Result<std::vector<uint16_t>> decode_object_masks(std::span<const std::byte> vdb
       size_t o = 0;
       while (o < objects.size() && int64_t(objects[o].label) != int64_t(label->value())) ++o;
       if (o == objects.size())
-        return make_error(Errc::corrupt, where + kLabelMeta + " " + std::to_string(label->value()) + " is no object's label");
-      if (seen[o]) return make_error(Errc::corrupt, where + "a second grid for label " + std::to_string(label->value()));
+        return make_error(Errc::corrupt,
+                          where + kLabelMeta + " " + std::to_string(label->value()) + " is no object's label");
+      if (seen[o])
+        return make_error(Errc::corrupt, where + "a second grid for label " + std::to_string(label->value()));
       seen[o] = true;
       if (auto why = mark_inside(*grid, uint16_t(o + 1), dims, out)) return make_error(Errc::corrupt, where + *why);
     }

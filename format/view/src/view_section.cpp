@@ -177,7 +177,8 @@ NamedView parse_named(const Json& j, const std::string& path) {
   if (std::string p = name_problem(v.name); !p.empty()) refuse(path + ".name", p);
   if (!j.contains("mode") || !j["mode"].is_string()) refuse(path + ".mode", "must be \"slice\" or \"volume\"");
   const std::string mode = j["mode"].get<std::string>();
-  if (mode != "slice" && mode != "volume") refuse(path + ".mode", "must be \"slice\" or \"volume\", not \"" + mode + "\"");
+  if (mode != "slice" && mode != "volume")
+    refuse(path + ".mode", "must be \"slice\" or \"volume\", not \"" + mode + "\"");
   v.slice = mode == "slice";
   if (j.contains("camera") && j.contains("orbit")) refuse(path, "has both camera and orbit; give one");
   if (j.contains("camera")) v.camera = parse_camera(j["camera"], path + ".camera");
@@ -187,17 +188,20 @@ NamedView parse_named(const Json& j, const std::string& path) {
   if (j.contains("clip_planes")) {
     const Json& c = j["clip_planes"];
     if (!c.is_array() || c.size() > 4) refuse(path + ".clip_planes", "must be an array of at most 4 planes");
-    for (size_t i = 0; i < c.size(); ++i) v.clip_planes.push_back(parse_plane(c[i], path + ".clip_planes[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < c.size(); ++i)
+      v.clip_planes.push_back(parse_plane(c[i], path + ".clip_planes[" + std::to_string(i) + "]"));
   }
   if (j.contains("ellipsoid")) v.ellipsoid = parse_ellipsoid(j["ellipsoid"], path + ".ellipsoid");
   if (j.contains("objects")) {
     const Json& o = j["objects"];
-    if (!o.is_array() || o.size() > pack::kMaxObjects) refuse(path + ".objects", "must be an array of at most 255 objects");
+    if (!o.is_array() || o.size() > pack::kMaxObjects)
+      refuse(path + ".objects", "must be an array of at most 255 objects");
     std::set<std::string> seen;
     for (size_t i = 0; i < o.size(); ++i) {
       const std::string at = path + ".objects[" + std::to_string(i) + "]";
       v.objects.push_back(parse_object(o[i], at));
-      if (!seen.insert(v.objects.back().name).second) refuse(at + ".name", "names object '" + v.objects.back().name + "' twice");
+      if (!seen.insert(v.objects.back().name).second)
+        refuse(at + ".name", "names object '" + v.objects.back().name + "' twice");
     }
   }
   if (j.contains("light")) {
@@ -238,17 +242,23 @@ Json plane_json(const Plane& p) { return Json{{"point", vec(p.point)}, {"normal"
 
 Json view_json(const NamedView& v) {
   Json j{{"name", v.name}, {"mode", v.slice ? "slice" : "volume"}};
-  if (v.camera) j["camera"] = Json{{"eye", vec(v.camera->eye)}, {"target", vec(v.camera->target)}, {"up", vec(v.camera->up)}, {"fov", v.camera->fov}};
+  if (v.camera)
+    j["camera"] = Json{{"eye", vec(v.camera->eye)},
+                       {"target", vec(v.camera->target)},
+                       {"up", vec(v.camera->up)},
+                       {"fov", v.camera->fov}};
   if (v.orbit) j["orbit"] = Json{{"yaw", v.orbit->yaw}, {"pitch", v.orbit->pitch}, {"distance", v.orbit->distance}};
   if (v.plane) j["plane"] = plane_json(*v.plane);
   if (v.slice_view)
-    j["slice"] = Json{{"pan", vec(v.slice_view->pan, 2)}, {"zoom", v.slice_view->zoom}, {"rotation", v.slice_view->rotation}};
+    j["slice"] =
+        Json{{"pan", vec(v.slice_view->pan, 2)}, {"zoom", v.slice_view->zoom}, {"rotation", v.slice_view->rotation}};
   if (!v.clip_planes.empty()) {
     j["clip_planes"] = Json::array();
     for (const auto& p : v.clip_planes) j["clip_planes"].push_back(plane_json(p));
   }
   if (v.ellipsoid)
-    j["ellipsoid"] = Json{{"center", vec(v.ellipsoid->center)}, {"radii", vec(v.ellipsoid->radii)}, {"falloff", v.ellipsoid->falloff}};
+    j["ellipsoid"] = Json{
+        {"center", vec(v.ellipsoid->center)}, {"radii", vec(v.ellipsoid->radii)}, {"falloff", v.ellipsoid->falloff}};
   if (!v.objects.empty()) {
     j["objects"] = Json::array();
     for (const auto& o : v.objects) {
@@ -336,7 +346,8 @@ Result<ViewSet> read_views(const PackReader& reader) {
   const auto* e = reader.find(pack::kKindViews);
   if (!e) return ViewSet{};
   if (e->raw_size > pack::kMaxViewSectionBytes)
-    return make_error(Errc::corrupt, "VIEW: " + std::to_string(e->raw_size) + " bytes, more than the 4 MiB a VIEW may hold");
+    return make_error(Errc::corrupt,
+                      "VIEW: " + std::to_string(e->raw_size) + " bytes, more than the 4 MiB a VIEW may hold");
   auto data = reader.read(*e, true);
   if (!data) return std::move(data).error();
   const auto bytes = data->bytes();

@@ -73,8 +73,8 @@ LIMNER_API void limner_pack_close(limner_pack* pack); /* NULL is fine */
 
 typedef struct limner_volume_info {
   uint32_t dims[3];
-  float spacing[3];     /* mm per voxel */
-  float value_range[2]; /* data min / max */
+  float spacing[3];      /* mm per voxel */
+  float value_range[2];  /* data min / max */
   uint32_t element_type; /* 1 u8, 2 u16, 6 f32 (limner::pack::ElementType) */
   int has_mask;          /* 1: segmented (MASK section); 0: objects select by value range */
 } limner_volume_info;
@@ -82,8 +82,8 @@ LIMNER_API limner_status limner_pack_volume_info(const limner_pack* pack, limner
 
 typedef struct limner_object_info {
   char name[48];
-  uint32_t label;      /* mask label */
-  uint32_t flags;      /* limner::pack::ObjectFlags: 1 visible, 2 by value range, 4 has cubes */
+  uint32_t label; /* mask label */
+  uint32_t flags; /* limner::pack::ObjectFlags: 1 visible, 2 by value range, 4 has cubes */
   float value_min, value_max;
   uint32_t atlas_set, cube_size, opacity_tf;
 } limner_object_info;
@@ -105,7 +105,7 @@ typedef struct limner_renderer_options {
 /* Uploads the pack to GL on the current context (verifying section checksums). The pack may be
  * closed afterwards. options may be NULL. Refuses a context older than OpenGL 3.3. */
 LIMNER_API limner_status limner_renderer_create(const limner_pack* pack, const limner_renderer_options* options,
-                                     limner_renderer** out_renderer);
+                                                limner_renderer** out_renderer);
 LIMNER_API void limner_renderer_destroy(limner_renderer* renderer); /* with its context current; NULL is fine */
 
 typedef enum limner_mode { LIMNER_MODE_SLICE = 0, LIMNER_MODE_VOLUME = 1 } limner_mode;
@@ -123,7 +123,7 @@ LIMNER_API limner_status limner_get_camera(const limner_renderer* renderer, limn
 /* Orbit around the volume centre: yaw about +z and pitch above the xy plane (degrees), distance
  * in multiples of the distance that frames the whole volume (0 = 1). */
 LIMNER_API limner_status limner_set_orbit(limner_renderer* renderer, float yaw_degrees, float pitch_degrees,
-                               float distance_scale);
+                                          float distance_scale);
 
 /* Slice plane (world space). The normal need not be unit length. */
 LIMNER_API limner_status limner_set_plane(limner_renderer* renderer, const float point[3], const float normal[3]);
@@ -134,7 +134,7 @@ LIMNER_API limner_status limner_get_plane(const limner_renderer* renderer, float
 /* Slice view: the plane seen face on, zoom 1 frames the whole volume; pan in mm along the image
  * axes; rotation of the image about the plane normal in degrees. */
 LIMNER_API limner_status limner_set_slice_view(limner_renderer* renderer, float pan_x, float pan_y, float zoom,
-                                    float rotation_degrees);
+                                               float rotation_degrees);
 
 LIMNER_API limner_status limner_set_sample_distance(limner_renderer* renderer, float voxels);
 /* Direction towards the light. view_relative 1: in camera space (x right, y up, z towards the
@@ -146,65 +146,66 @@ LIMNER_API limner_status limner_set_background(limner_renderer* renderer, const 
 /* Per-object parameters (paper 5.2: render scale, two lighting weights, silhouette). */
 typedef struct limner_object_params {
   int visible;
-  float opacity;              /* multiplier of the object's opacity transfer function */
-  float render_scale;         /* voxels per cube edge */
-  float ambient;              /* lighting weight 1 */
-  float diffuse;              /* lighting weight 2 */
-  float silhouette_rgb[3];    /* 0..1 */
-  float silhouette_strength;  /* 0 = none, 1 = full */
-  int cutaway;                /* 1: the cutaway ellipsoid removes this object */
+  float opacity;             /* multiplier of the object's opacity transfer function */
+  float render_scale;        /* voxels per cube edge */
+  float ambient;             /* lighting weight 1 */
+  float diffuse;             /* lighting weight 2 */
+  float silhouette_rgb[3];   /* 0..1 */
+  float silhouette_strength; /* 0 = none, 1 = full */
+  int cutaway;               /* 1: the cutaway ellipsoid removes this object */
 } limner_object_params;
 LIMNER_API uint32_t limner_renderer_object_count(const limner_renderer* renderer);
 LIMNER_API limner_status limner_get_object_params(const limner_renderer* renderer, uint32_t object,
-                                       limner_object_params* out_params);
+                                                  limner_object_params* out_params);
 LIMNER_API limner_status limner_set_object_params(limner_renderer* renderer, uint32_t object,
-                                       const limner_object_params* params);
+                                                  const limner_object_params* params);
 /* Replaces opacity table `table` (entries for normalised values 0..1; for a 2D table,
  * entries x gradient bins, value fastest). count must equal the table's size. */
 LIMNER_API limner_status limner_set_opacity_table(limner_renderer* renderer, uint32_t table, const float* values,
-                                       size_t count);
+                                                  size_t count);
 /* Size of one opacity table: entries and gradient bins (1 for a 1D table), and table count. */
 LIMNER_API limner_status limner_get_opacity_table_shape(const limner_renderer* renderer, uint32_t* entries,
-                                             uint32_t* gradient_bins, uint32_t* tables);
+                                                        uint32_t* gradient_bins, uint32_t* tables);
 
 /* Cutaways (volume mode). Up to 4 clip planes remove everything on the side the normal points
  * to; the ellipsoid removes objects with cutaway = 1 inside it, fading over `falloff` (a fraction
  * of the radii) outside its surface. */
 enum { LIMNER_MAX_CLIP_PLANES = 4 };
 LIMNER_API limner_status limner_set_clip_plane(limner_renderer* renderer, int slot, const float point[3],
-                                    const float normal[3], int enabled);
+                                               const float normal[3], int enabled);
 LIMNER_API limner_status limner_set_cutaway_ellipsoid(limner_renderer* renderer, const float center[3],
-                                           const float radii[3], float falloff, int enabled);
+                                                      const float radii[3], float falloff, int enabled);
 
 /* The view state as the renderer holds it, for saving a view (limner-play views, VIEW sections):
  * setting back what these return reproduces the same frame. */
 LIMNER_API limner_status limner_get_mode(const limner_renderer* renderer, limner_mode* out_mode);
 LIMNER_API limner_status limner_get_slice_view(const limner_renderer* renderer, float* out_pan_x, float* out_pan_y,
-                                    float* out_zoom, float* out_rotation_degrees);
+                                               float* out_zoom, float* out_rotation_degrees);
 LIMNER_API limner_status limner_get_sample_distance(const limner_renderer* renderer, float* out_voxels);
-LIMNER_API limner_status limner_get_light(const limner_renderer* renderer, float out_direction[3], int* out_view_relative);
+LIMNER_API limner_status limner_get_light(const limner_renderer* renderer, float out_direction[3],
+                                          int* out_view_relative);
 LIMNER_API limner_status limner_get_background(const limner_renderer* renderer, float out_rgba[4]);
 LIMNER_API limner_status limner_get_clip_plane(const limner_renderer* renderer, int slot, float out_point[3],
-                                    float out_normal[3], int* out_enabled);
+                                               float out_normal[3], int* out_enabled);
 LIMNER_API limner_status limner_get_cutaway_ellipsoid(const limner_renderer* renderer, float out_center[3],
-                                           float out_radii[3], float* out_falloff, int* out_enabled);
+                                                      float out_radii[3], float* out_falloff, int* out_enabled);
 /* Copies opacity table `table` (as limner_set_opacity_table takes it); count must equal its size. */
 LIMNER_API limner_status limner_get_opacity_table(const limner_renderer* renderer, uint32_t table, float* out_values,
-                                       size_t count);
+                                                  size_t count);
 
 /* Draws one frame of width x height pixels into the bound draw framebuffer (viewport 0,0,w,h). */
 LIMNER_API limner_status limner_render(limner_renderer* renderer, int width, int height);
 
 /* GPU texture memory the renderer allocated, section by section, in bytes. */
 typedef struct limner_memory_report {
-  uint64_t volume;     /* SVOL scalar texture */
-  uint64_t gradients;  /* precomputed gradients */
-  uint64_t labels;     /* MASK densified to object indices, or the BNDY boundary field (2 bytes a voxel) */
-  uint64_t tiling;     /* TILE */
-  uint64_t atlas;      /* ATLS */
-  uint64_t objects;    /* OBJS uniform block */
-  uint64_t opacity;    /* OTFN */
-  uint64_t bricks;     /* empty-space skipping grid + value lookup */
+  uint64_t volume;    /* SVOL scalar texture */
+  uint64_t gradients; /* precomputed gradients */
+  uint64_t labels;    /* MASK densified to object indices, or the BNDY boundary field (2 bytes a voxel) */
+  uint64_t tiling;    /* TILE */
+  uint64_t atlas;     /* ATLS */
+  uint64_t objects;   /* OBJS uniform block */
+  uint64_t opacity;   /* OTFN */
+  uint64_t bricks;    /* empty-space skipping grid + value lookup */
   uint64_t total;
   /* What the textures would take without Wang cubes: one full-resolution RGBA8 3D texture per
    * distinct textured cube set (paper 5.3), and the atlas's share of that. */

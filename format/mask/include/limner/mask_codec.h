@@ -24,13 +24,15 @@ struct MaskObject {
 // The MaskObject of every OBJS record, in order (names up to their NUL).
 inline std::vector<MaskObject> mask_objects(std::span<const pack::ObjectParams> records) {
   std::vector<MaskObject> out;
-  for (const pack::ObjectParams& r : records) out.push_back({std::string(r.name, strnlen(r.name, sizeof r.name)), r.label});
+  for (const pack::ObjectParams& r : records)
+    out.push_back({std::string(r.name, strnlen(r.name, sizeof r.name)), r.label});
   return out;
 }
 // The 1.2 MASK payload: one FloatGrid level set per object that has voxels, in `objects` order.
 // object_of_voxel: per voxel (x fastest) the index into `objects` + 1, 0 = none. Values are signed
 // distances in world units (spacing) to the object's voxel faces, negative exactly at its voxels.
-Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims, std::span<const uint16_t> object_of_voxel,
+Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims,
+                                                   std::span<const uint16_t> object_of_voxel,
                                                    std::span<const MaskObject> objects, std::array<float, 3> spacing);
 // Reads such a stream back to the dense index + 1 per voxel; refuses grids that are not FloatGrid
 // level sets with a known, unique limner_label, values outside `dims`, and overlapping objects.

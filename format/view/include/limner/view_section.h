@@ -51,7 +51,7 @@ struct ObjectOverride {
 
 // Absent (nullopt, empty) fields keep the renderer's defaults.
 struct NamedView {
-  std::string name;  // 1..kMaxViewNameBytes UTF-8 bytes, no control characters, unique
+  std::string name;    // 1..kMaxViewNameBytes UTF-8 bytes, no control characters, unique
   bool slice = false;  // "mode": "slice" or "volume"
   std::optional<Camera> camera;
   std::optional<Orbit> orbit;  // at most one of camera and orbit
@@ -62,7 +62,7 @@ struct NamedView {
   std::vector<ObjectOverride> objects;  // unique names
   std::optional<Light> light;
   std::optional<std::array<float, 4>> background;  // RGBA 0..1
-  std::optional<float> sample_distance;             // voxels, 0.05..8
+  std::optional<float> sample_distance;            // voxels, 0.05..8
 };
 
 struct ViewSet {
