@@ -2,9 +2,10 @@
 #   limner_runtime_core  OBJECT: every runtime source, compiled once with hidden visibility; the
 #                        tests and benches that reach inside (shaders, std140 layout) link it.
 #   limner_runtime       SHARED liblimner_runtime.so.<SOVERSION>: those objects plus limner_format_read,
-#                        exporting only the C API (LIMNER_API in limner.h). What apps embed.
+#                        limner_format (safe saves) and limner_format_view (the VIEW schema, on the
+#                        header-only nlohmann-json), exporting only the C API (LIMNER_API in limner.h).
 #   limner-play          the tool, on the shared library's C API (plus limner_format for `info`).
-# The library depends only on limner_format_read, GL/EGL (GLVND), zstd, xxHash, GLM and libpng; never on
+# The library depends only on format/ (its reader, writer and VIEW schema), GL/EGL (GLVND), zstd, xxHash, GLM and libpng; never on
 # the baker, OpenImageIO, OpenVDB, oneTBB, Boost, blosc, GLFW or Dear ImGui (tests/install checks).
 
 # shaders/*.glsl become string literals in shaders_embedded.h at build time.
@@ -33,7 +34,7 @@ set_target_properties(limner_runtime_core PROPERTIES CXX_VISIBILITY_PRESET hidde
 target_include_directories(limner_runtime_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${LIMNER_GENERATED_INCLUDE}
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(limner_runtime_core PUBLIC limner_format_read OpenGL::OpenGL OpenGL::EGL PNG::PNG glm::glm
+target_link_libraries(limner_runtime_core PUBLIC limner_format_read limner_format limner_format_view OpenGL::OpenGL OpenGL::EGL PNG::PNG glm::glm
                                                  Threads::Threads
                                           PRIVATE limner_warnings limner_renderer_flags)
 # SONAME: before 1.0 a minor release may change the ABI, so the SONAME carries MAJOR.MINOR
@@ -46,7 +47,7 @@ endif()
 set(LIMNER_SOVERSION ${LIMNER_SOVERSION} PARENT_SCOPE)
 add_library(limner_runtime SHARED)
 add_library(Limner::runtime ALIAS limner_runtime)
-target_link_libraries(limner_runtime PRIVATE limner_runtime_core limner_format_read)
+target_link_libraries(limner_runtime PRIVATE limner_runtime_core limner_format limner_format_view limner_format_read)
 target_include_directories(limner_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${LIMNER_GENERATED_INCLUDE}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <memory>
 #include <new>
+#include <optional>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -14,15 +15,6 @@
 #include "limner/pack_views.h"
 #include "renderer.h"
 #include "scene.h"
-
-struct limner_pack {
-  limner::PackReader reader;
-  std::vector<limner::pack::ObjectParams> objects;  // for queries; empty if unreadable
-};
-
-struct limner_renderer {
-  std::unique_ptr<limner::rt::Renderer> impl;
-};
 
 namespace limner::capi {
 namespace {
@@ -57,14 +49,16 @@ limner_status guarded(const char* what, F&& f) {
 // damaged pack is refused as a whole; xxHash64 is cheap beside the upload (docs/runtime.md).
 constexpr limner::ReaderOptions kOpenOptions{.verify_checksums = true};
 
-limner_status finish_open(limner::Result<limner::PackReader> reader, limner_pack** out) {
+limner_status finish_open(limner::Result<limner::PackReader> reader, limner_pack** out,
+                          std::optional<limner::PackFingerprint> opened = std::nullopt) {
   if (!reader) return fail(reader.error());
-  auto pack = std::make_unique<limner_pack>(limner_pack{std::move(reader).value(), {}});
+  auto pack = std::make_unique<limner_pack>(limner_pack{std::move(reader).value(), {}, {}, {}, opened});
   if (pack->reader.find(limner::pack::kKindObjects)) {  // a pack whose objects cannot be read does not open
     auto objects = limner::read_objects(pack->reader);
     if (!objects) return fail(objects.error());
     pack->objects = objects->to_vector();
   }
+  limner::capi::load_views(*pack);
   *out = pack.release();
   return LIMNER_OK;
 }
@@ -108,7 +102,11 @@ const char* limner_last_error(void) { return limner::capi::g_last_error.c_str();
 limner_status limner_pack_open(const char* path, limner_pack** out) {
   LIMNER_NEED(path && out, "limner_pack_open: NULL argument");
   *out = nullptr;
-  return guarded("limner_pack_open", [&] { return finish_open(limner::PackReader::open(path, kOpenOptions), out); });
+  return guarded("limner_pack_open", [&] {
+    auto opened = limner::fingerprint_pack(path);  // first: a change from here on is refused at save
+    if (!opened) return fail(opened.error());
+    return finish_open(limner::PackReader::open(path, kOpenOptions), out, *opened);
+  });
 }
 
 limner_status limner_pack_open_memory(const void* data, size_t size, limner_pack** out) {
@@ -176,7 +174,9 @@ limner_status limner_renderer_create(const limner_pack* pack, const limner_rende
     const limner_renderer_options opts = options ? *options : limner_renderer_options{};
     auto impl = limner::rt::Renderer::create(std::move(scene).value(), opts);
     if (!impl) return fail(impl.error());
-    *out = new limner_renderer{std::move(impl).value()};
+    auto* renderer = new limner_renderer{std::move(impl).value(), {}};
+    renderer->defaults = renderer->impl->params;
+    *out = renderer;
     return LIMNER_OK;
   });
 }

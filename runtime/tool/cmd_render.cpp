@@ -57,7 +57,7 @@ int run(const RenderArgs& a) {
     code = fail_with(st, "cannot load pack");
   } else {
     float yaw = 0, pitch = 0, distance = 1;
-    if (!apply_scene_options(a.scene, a.pack, pack, renderer, yaw, pitch, distance)) code = kExitUsage;
+    if (!apply_scene_options(a.scene, pack, renderer, yaw, pitch, distance)) code = kExitUsage;
     limner_mode mode = LIMNER_MODE_VOLUME;
     limner_get_mode(renderer, &mode);
     const char* mode_name = mode == LIMNER_MODE_SLICE ? "slice" : "volume";

@@ -5,8 +5,9 @@
 #include <string>
 
 #include "limner/exit_codes.h"
+#include "limner/pack.h"
+#include "limner/view_section.h"
 #include "play_common.h"
-#include "view_state.h"
 
 namespace limner::play {
 namespace {
@@ -24,76 +25,74 @@ int fail(const std::string& what, Errc code) {
 }
 int fail(const Error& e) { return fail(e.message, e.code); }
 
+int fail_status(limner_status st) { return fail(limner_last_error(), Errc(int(st))); }
+
+// The pack, opened (its fingerprint first: a change from here on is refused at save), and its
+// views checked readable.
+struct OpenPack {
+  limner_pack* pack = nullptr;
+  ~OpenPack() { limner_pack_close(pack); }
+};
+limner_status open_pack(const ViewsArgs& a, OpenPack& p) {
+  if (limner_status st = limner_pack_open(a.pack.c_str(), &p.pack); st != LIMNER_OK) return st;
+  uint32_t n = 0;
+  return limner_pack_view_count(p.pack, &n);
+}
+
+// Read-only: the schema's own reader, which also gives each view's mode.
 int list(const ViewsArgs& a) {
-  auto pack = open_savable(a.pack);
-  if (!pack) return fail(pack.error());
+  auto reader = PackReader::open(a.pack);
+  if (!reader) return fail(reader.error());
+  auto set = views::read_views(*reader);
+  if (!set) return fail(set.error());
   if (a.json) {
-    std::printf("%s\n", views::to_json(pack->views).c_str());
+    std::printf("%s\n", views::to_json(*set).c_str());
     return 0;
   }
-  for (const auto& v : pack->views.views) std::printf("%s\t%s\n", v.name.c_str(), v.slice ? "slice" : "volume");
+  for (const auto& v : set->views) std::printf("%s\t%s\n", v.name.c_str(), v.slice ? "slice" : "volume");
   return 0;
 }
 
-// The view the options describe, from a renderer on a 1x1 headless context.
-Result<views::NamedView> view_from_options(const ViewsArgs& a) {
-  limner_pack* pack = nullptr;
-  if (limner_status st = limner_pack_open(a.pack.c_str(), &pack); st != LIMNER_OK)
-    return make_error(Errc(int(st)), limner_last_error());
+// The view the options describe, from a renderer on a 1x1 headless context, saved into the pack.
+int add(const ViewsArgs& a) {
+  OpenPack p;
+  if (limner_status st = open_pack(a, p); st != LIMNER_OK) return fail_status(st);
   limner_headless* headless = nullptr;
   limner_renderer* r = nullptr;
-  Result<views::NamedView> out = make_error(Errc::invalid_argument, "bad render options");
+  int code = 0;
   if (limner_status st = limner_headless_create(1, 1, &headless); st != LIMNER_OK) {
-    out = make_error(Errc(int(st)), std::string("no headless OpenGL context: ") + limner_last_error());
-  } else if (limner_status st2 = limner_renderer_create(pack, nullptr, &r); st2 != LIMNER_OK) {
-    out = make_error(Errc(int(st2)), limner_last_error());
+    code = fail(std::string("no headless OpenGL context: ") + limner_last_error(), Errc(int(st)));
+  } else if (limner_status st2 = limner_renderer_create(p.pack, nullptr, &r); st2 != LIMNER_OK) {
+    code = fail_status(st2);
   } else {
-    const auto defaults = object_defaults(r);
     float yaw, pitch, distance;
-    if (apply_scene_options(a.scene, a.pack, pack, r, yaw, pitch, distance))
-      out = capture_view(pack, r, defaults, a.name);
+    if (!apply_scene_options(a.scene, p.pack, r, yaw, pitch, distance))
+      code = kExitUsage;
+    else if (limner_status st3 = limner_save_view(p.pack, r, a.name.c_str()); st3 != LIMNER_OK)
+      code = fail_status(st3);
   }
   limner_renderer_destroy(r);
   limner_headless_destroy(headless);
-  limner_pack_close(pack);
-  return out;
-}
-
-int add(const ViewsArgs& a) {
-  auto pack = open_savable(a.pack);  // the fingerprint comes first: a change from here on is refused
-  if (!pack) return fail(pack.error());
-  if (std::string why = views::check_new_name(pack->views, a.name); !why.empty())
-    return fail(why, Errc::invalid_argument);
-  auto view = view_from_options(a);
-  if (!view) return fail(view.error());
-  views::ViewSet set = pack->views;
-  set.views.push_back(std::move(*view));
-  if (Status s = save_views(*pack, set); !s) return fail(s.error());
-  std::printf("added view '%s' to %s (%zu views)\n", a.name.c_str(), a.pack.c_str(), set.views.size());
+  if (code != 0) return code;
+  uint32_t n = 0;
+  limner_pack_view_count(p.pack, &n);
+  std::printf("added view '%s' to %s (%u views)\n", a.name.c_str(), a.pack.c_str(), n);
   return 0;
 }
 
 int remove(const ViewsArgs& a) {
-  auto pack = open_savable(a.pack);
-  if (!pack) return fail(pack.error());
-  views::ViewSet set = pack->views;
-  const auto before = set.views.size();
-  std::erase_if(set.views, [&](const views::NamedView& v) { return v.name == a.name; });
-  if (set.views.size() == before) return fail(a.pack + ": no view named '" + a.name + "'", Errc::not_found);
-  if (Status s = save_views(*pack, set); !s) return fail(s.error());
+  OpenPack p;
+  if (limner_status st = open_pack(a, p); st != LIMNER_OK) return fail_status(st);
+  if (limner_status st = limner_remove_view(p.pack, a.name.c_str()); st != LIMNER_OK) return fail_status(st);
   std::printf("removed view '%s' from %s\n", a.name.c_str(), a.pack.c_str());
   return 0;
 }
 
 int rename(const ViewsArgs& a) {
-  auto pack = open_savable(a.pack);
-  if (!pack) return fail(pack.error());
-  views::ViewSet set = pack->views;
-  views::NamedView* v = set.find(a.name);
-  if (!v) return fail(a.pack + ": no view named '" + a.name + "'", Errc::not_found);
-  if (std::string why = views::check_new_name(set, a.new_name); !why.empty()) return fail(why, Errc::invalid_argument);
-  v->name = a.new_name;
-  if (Status s = save_views(*pack, set); !s) return fail(s.error());
+  OpenPack p;
+  if (limner_status st = open_pack(a, p); st != LIMNER_OK) return fail_status(st);
+  if (limner_status st = limner_rename_view(p.pack, a.name.c_str(), a.new_name.c_str()); st != LIMNER_OK)
+    return fail_status(st);
   std::printf("renamed view '%s' to '%s' in %s\n", a.name.c_str(), a.new_name.c_str(), a.pack.c_str());
   return 0;
 }

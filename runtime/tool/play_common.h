@@ -32,10 +32,10 @@ struct SceneOptions {
 };
 void add_scene_options(CLI::App& cmd, SceneOptions& o);
 
-// Applies --view NAME (read from the pack at `pack_path`), then every other option given; false
+// Applies --view NAME (limner_apply_view), then every other option given; false
 // with a message (already printed) on a bad value or an unknown view.
-bool apply_scene_options(const SceneOptions& o, const std::string& pack_path, limner_pack* pack,
-                         limner_renderer* renderer, float& yaw, float& pitch, float& distance);
+bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_renderer* renderer, float& yaw, float& pitch,
+                         float& distance);
 
 // The tool's subcommands for named views (cmd_views.cpp).
 void register_views(CLI::App& app, int& exit_code);

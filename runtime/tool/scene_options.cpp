@@ -6,7 +6,6 @@
 
 #include "limner/view_section.h"
 #include "play_common.h"
-#include "view_state.h"
 
 namespace limner::play {
 
@@ -67,31 +66,25 @@ bool check(limner_status st) {
 namespace {
 
 // --view NAME: the view, applied; false (message printed) when the pack has no such view.
-bool apply_named_view(const std::string& name, const std::string& pack_path, limner_pack* pack, limner_renderer* r) {
-  auto reader = PackReader::open(pack_path);
-  if (!reader) return bad(reader.error().message);
-  auto set = views::read_views(*reader);
-  if (!set) return bad(set.error().message);
-  const views::NamedView* view = set->find(name);
-  if (!view) {
-    std::string names;
-    for (const auto& v : set->views) names += (names.empty() ? "" : ", ") + ("'" + v.name + "'");
-    return bad(pack_path + ": no view named '" + name + "' (the pack has " + (names.empty() ? "no views" : names) +
-               ")");
-  }
-  return apply_view(*view, pack, r, object_defaults(r));
+bool apply_named_view(const std::string& name, limner_pack* pack, limner_renderer* r) {
+  uint32_t missing = 0;
+  if (!check(limner_apply_view(r, pack, name.c_str(), &missing))) return false;
+  if (missing > 0)
+    std::fprintf(stderr, "limner-play: warning: view '%s' names %u object(s) the pack no longer has; ignoring them\n",
+                 name.c_str(), missing);
+  return true;
 }
 
 }  // namespace
 
-bool apply_scene_options(const SceneOptions& o, const std::string& pack_path, limner_pack* pack, limner_renderer* r,
-                         float& yaw, float& pitch, float& distance) {
+bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_renderer* r, float& yaw, float& pitch,
+                         float& distance) {
   limner_volume_info vi{};
   if (!check(limner_pack_volume_info(pack, &vi))) return false;
   const float ext[3] = {vi.dims[0] * vi.spacing[0], vi.dims[1] * vi.spacing[1], vi.dims[2] * vi.spacing[2]};
   std::vector<float> v;
   const bool over_view = !o.view.empty();  // then only the options given change the view
-  if (over_view && !apply_named_view(o.view, pack_path, pack, r)) return false;
+  if (over_view && !apply_named_view(o.view, pack, r)) return false;
 
   if (!o.mode.empty() || !over_view)
     if (!check(limner_set_mode(r, o.mode == "slice" ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME))) return false;
@@ -104,7 +97,7 @@ bool apply_scene_options(const SceneOptions& o, const std::string& pack_path, li
   if (over_view) {
     limner_camera cam{};
     if (!check(limner_get_camera(r, &cam))) return false;
-    orbit_of_camera(pack, cam, yaw, pitch, distance);
+    if (!check(limner_camera_orbit(pack, &cam, &yaw, &pitch, &distance))) return false;
   }
   if (!o.camera.empty()) {
     if (!parse_floats(o.camera, v, 2, 3)) return bad("--camera needs YAW,PITCH[,DISTANCE]");

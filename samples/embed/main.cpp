@@ -1,7 +1,9 @@
 // The smallest host application embedding the Limner runtime, turning slowly around the volume:
 // in a GLFW window whose OpenGL 3.3 core context the renderer draws into, or headless on the
 // library's EGL context, printing what the last frame shows (and writing it as PNG with --out).
-//   limner_embed_sample PACK [--frames N] [--headless [--out FRAME.png]]
+// With --view it opens the pack at one of its named views (a lesson saved with `limner-play
+// views` or the viewer) and keeps it still.
+//   limner_embed_sample PACK [--view NAME] [--frames N] [--headless [--out FRAME.png]]
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +24,7 @@ struct Options {
   int frames = 0;  // 0: until the window closes
   bool headless = false;
   const char* out = nullptr;
+  const char* view = nullptr;  // a named view of the pack; null: turn around the volume
 };
 
 bool parse(int argc, char** argv, Options& o) {
@@ -32,6 +35,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.headless = true;
     else if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc)
       o.out = argv[++i];
+    else if (std::strcmp(argv[i], "--view") == 0 && i + 1 < argc)
+      o.view = argv[++i];
     else if (argv[i][0] != '-' && !o.pack)
       o.pack = argv[i];
     else
@@ -40,12 +45,19 @@ bool parse(int argc, char** argv, Options& o) {
   return o.pack != nullptr && o.frames >= 0;
 }
 
-// Pack and renderer on the current context; null (with the reason printed) if either fails.
-limner::RendererHandle open_renderer(const char* path) {
+// Pack and renderer on the current context, at the named view if any; null (with the reason
+// printed) if either fails or the pack has no such view.
+limner::RendererHandle open_renderer(const char* path, const char* view) {
   limner::PackHandle pack = limner::open_pack(path);
   limner::RendererHandle renderer = pack ? limner::make_renderer(pack) : limner::RendererHandle();
+  if (renderer && view && limner_apply_view(renderer.get(), pack.get(), view, nullptr) != LIMNER_OK) renderer.reset();
   if (!renderer) std::fprintf(stderr, "%s: %s\n", path, limner::last_error().c_str());
   return renderer;  // the renderer keeps what it needs; the pack closes here
+}
+
+// Turns slowly around the volume, unless a view holds the camera.
+void turn(const Options& o, limner_renderer* renderer, float degrees) {
+  if (!o.view) limner_set_orbit(renderer, -60.0f + degrees, 25.0f, 1.0f);
 }
 
 int run_headless(const Options& o) {
@@ -57,10 +69,10 @@ int run_headless(const Options& o) {
   }
   std::vector<uint8_t> rgba(size_t(w) * h * 4);
   {
-    limner::RendererHandle renderer = open_renderer(o.pack);
+    limner::RendererHandle renderer = open_renderer(o.pack, o.view);
     if (!renderer) return 1;
     for (int frame = 0; frame < frames; ++frame) {
-      limner_set_orbit(renderer.get(), -60.0f + 10.0f * float(frame), 25.0f, 1.0f);
+      turn(o, renderer.get(), 10.0f * float(frame));
       if (limner_render(renderer.get(), w, h) != LIMNER_OK) {
         std::fprintf(stderr, "render: %s\n", limner::last_error().c_str());
         return 1;
@@ -104,13 +116,13 @@ int run_window(const Options& o) {
   glfwMakeContextCurrent(window);
   int code = 0;
   {
-    limner::RendererHandle renderer = open_renderer(o.pack);
+    limner::RendererHandle renderer = open_renderer(o.pack, o.view);
     if (!renderer) code = 1;
     for (int frame = 0; renderer && !glfwWindowShouldClose(window) && (o.frames == 0 || frame < o.frames); ++frame) {
       glfwPollEvents();
       int w = 0, h = 0;
       glfwGetFramebufferSize(window, &w, &h);
-      limner_set_orbit(renderer.get(), -60.0f + float(glfwGetTime()) * 10.0f, 25.0f, 1.0f);
+      turn(o, renderer.get(), float(glfwGetTime()) * 10.0f);
       if (w > 0 && h > 0 && limner_render(renderer.get(), w, h) != LIMNER_OK) {
         std::fprintf(stderr, "render: %s\n", limner::last_error().c_str());
         code = 1;
@@ -130,7 +142,7 @@ int run_window(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   if (!parse(argc, argv, o)) {
-    std::fprintf(stderr, "usage: %s PACK [--frames N] [--headless [--out FRAME.png]]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s PACK [--view NAME] [--frames N] [--headless [--out FRAME.png]]\n", argv[0]);
     return 2;
   }
 #if LIMNER_EMBED_HAVE_GLFW

@@ -3,7 +3,8 @@
 #      (RPATH $ORIGIN/../lib finds the library)
 #   2. samples/embed, configured and built out of tree with find_package(Limner CONFIG)
 #      (CMAKE_PREFIX_PATH=prefix), renders FIXTURE headless: exit 0, lit pixels, a PNG
-#   3. the same sample exits non-zero on a missing pack
+#   3. a view added with the installed limner-play opens the sample at that view; an unknown view
+#      and a missing pack make it exit non-zero
 #   4. an app on Limner::format (tests/install/format_app) builds and reads the pack
 #   5. a C program builds with `pkg-config --cflags --libs limner` against the prefix
 cmake_minimum_required(VERSION 3.25)
@@ -51,6 +52,22 @@ if(NOT step_output MATCHES "last frame: ([0-9]+) lit pixels, fnv1a64 [0-9a-f]+" 
 endif()
 if(NOT EXISTS ${WORK}/frame.png)
   message(FATAL_ERROR "samples/embed wrote no ${WORK}/frame.png")
+endif()
+step("run samples/embed for one frame" ${WORK}/embed/limner_embed_sample ${WORK}/fixture.limner --headless --frames 1)
+string(REGEX MATCH "fnv1a64 [0-9a-f]+" turning_hash "${step_output}")
+# A named view, saved with the installed tool, opens the sample at that view (limner_apply_view).
+step("add a view with the installed limner-play"
+     ${prefix}/bin/limner-play views ${WORK}/fixture.limner add lesson --camera 200,-35,1.4 --cut x>0.6)
+step("run samples/embed at the view" ${WORK}/embed/limner_embed_sample ${WORK}/fixture.limner --view lesson --headless
+     --frames 1)
+string(REGEX MATCH "fnv1a64 [0-9a-f]+" view_hash "${step_output}")
+if(view_hash STREQUAL "" OR view_hash STREQUAL turning_hash)
+  message(FATAL_ERROR "samples/embed --view lesson drew the frame it draws without it ('${step_output}')")
+endif()
+execute_process(COMMAND ${WORK}/embed/limner_embed_sample ${WORK}/fixture.limner --view nope --headless
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "no view named 'nope' \\(the pack has 'lesson'\\)")
+  message(FATAL_ERROR "samples/embed --view nope: exit ${rc}, '${err}' (expected non-zero naming the views)")
 endif()
 execute_process(COMMAND ${WORK}/embed/limner_embed_sample ${WORK}/missing.limner --headless RESULT_VARIABLE rc
                 ERROR_VARIABLE err)

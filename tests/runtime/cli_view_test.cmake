@@ -18,14 +18,15 @@ foreach(mode volume slice)
   endif()
 endforeach()
 # Progressive refinement: after a scripted orbit of previews, the settled frame is the full
-# frame, byte for byte what `render` writes for the same view (8 frames: yaw 60 + 7 * 45).
+# frame, byte for byte what `render` writes for the same view (8 frames: yaw 60 + 7 * 45). The
+# image is framed beside the panel (340 window pixels at the left): 800 - 340 = 460 wide.
 execute_process(COMMAND ${XVFB_RUN} -a -s "-screen 0 800x600x24 -noreset" ${PLAY} view ${WORK}/fixture.limner
-                        --mode volume --size 320x240 --benchmark 8 --screenshot ${WORK}/settled.png
+                        --mode volume --size 800x400 --benchmark 8 --screenshot ${WORK}/settled.png
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
-if(NOT rc EQUAL 0 OR NOT out MATCHES "view benchmark: 320x240 volume, moving: [0-9.]+ window frames/s")
+if(NOT rc EQUAL 0 OR NOT out MATCHES "view benchmark: 460x400 volume, moving: [0-9.]+ window frames/s")
   message(FATAL_ERROR "view --benchmark failed (${rc}): ${out} ${err}")
 endif()
-execute_process(COMMAND ${PLAY} render ${WORK}/fixture.limner --quiet --mode volume --size 320x240 --camera 375,25
+execute_process(COMMAND ${PLAY} render ${WORK}/fixture.limner --quiet --mode volume --size 460x400 --camera 375,25
                         --out ${WORK}/rendered.png RESULT_VARIABLE rc ERROR_VARIABLE err TIMEOUT 120)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "render failed (${rc}): ${err}")

@@ -193,6 +193,36 @@ LIMNER_API limner_status limner_get_cutaway_ellipsoid(const limner_renderer* ren
 LIMNER_API limner_status limner_get_opacity_table(const limner_renderer* renderer, uint32_t table, float* out_values,
                                                   size_t count);
 
+/* ---- Named views (the VIEW section: lessons saved with `limner-play views` or the viewer) ----
+ * A pack whose VIEW section breaks the schema (format/SPEC.md "VIEW") still opens and renders;
+ * these calls then fail with LIMNER_ERROR_BAD_INPUT, naming the JSON path. */
+LIMNER_API limner_status limner_pack_view_count(const limner_pack* pack, uint32_t* out_count);
+/* The name of view `index` (UTF-8), valid until the pack is closed or saved into. */
+LIMNER_API limner_status limner_pack_view_name(const limner_pack* pack, uint32_t index, const char** out_name);
+/* Sets everything view `name` records: mode, camera (or orbit), plane, slice view, clip planes,
+ * cutaway ellipsoid, light, background, sample distance and object parameters (every object
+ * first back to its parameters when the renderer was created, or last saved by limner_save_look).
+ * Overrides of objects the pack no longer has are skipped and counted in out_missing_objects
+ * (may be NULL). LIMNER_ERROR_NOT_FOUND, naming the pack's views, when it has no such view. */
+LIMNER_API limner_status limner_apply_view(limner_renderer* renderer, const limner_pack* pack, const char* name,
+                                           uint32_t* out_missing_objects);
+/* Saves the renderer's state as a new view `name` (1..63 bytes of UTF-8, not yet a view) into the
+ * pack's file, safely: a new pack beside it, every other section copied byte for byte, validated,
+ * then renamed over the old one; refused when the file changed since it was opened and for packs
+ * opened from memory. The pack then reads the new file. */
+LIMNER_API limner_status limner_save_view(limner_pack* pack, const limner_renderer* renderer, const char* name);
+/* Removes view `name` from the pack's file, saving as limner_save_view does. */
+LIMNER_API limner_status limner_remove_view(limner_pack* pack, const char* name);
+/* Renames view `name` to `new_name` (a name limner_save_view would take), saving likewise. */
+LIMNER_API limner_status limner_rename_view(limner_pack* pack, const char* name, const char* new_name);
+/* Saves the renderer's object parameters and opacity tables into the pack's OBJS and OTFN, as
+ * limner_save_view saves; they become what views reset objects to. */
+LIMNER_API limner_status limner_save_look(limner_pack* pack, limner_renderer* renderer);
+/* The orbit (limner_set_orbit's yaw, pitch and distance scale) of a camera: its direction from
+ * the volume centre and its distance over the one that frames the volume. */
+LIMNER_API limner_status limner_camera_orbit(const limner_pack* pack, const limner_camera* camera, float* out_yaw,
+                                             float* out_pitch, float* out_distance);
+
 /* Draws one frame of width x height pixels into the bound draw framebuffer (viewport 0,0,w,h). */
 LIMNER_API limner_status limner_render(limner_renderer* renderer, int width, int height);
 

@@ -2,20 +2,18 @@
 #include "view_state.h"
 
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 
 #include "limner/pack_views.h"
 
-namespace limner::play {
+namespace limner::rt {
 namespace {
 
 views::Vec3 vec3(const float* v) { return {v[0], v[1], v[2]}; }
 
-bool check(limner_status st) {
-  if (st == LIMNER_OK) return true;
-  std::fprintf(stderr, "limner-play: %s\n", limner_last_error());
-  return false;
+Status check(limner_status st) {
+  if (st == LIMNER_OK) return {};
+  return make_error(Errc(int(st)), limner_last_error());
 }
 
 views::ObjectOverride diff(const std::string& name, const limner_object_params& p, const limner_object_params& d) {
@@ -39,12 +37,6 @@ bool overrides_anything(const views::ObjectOverride& o) {
 }
 
 }  // namespace
-
-std::vector<limner_object_params> object_defaults(const limner_renderer* r) {
-  std::vector<limner_object_params> out(limner_renderer_object_count(r));
-  for (uint32_t i = 0; i < out.size(); ++i) limner_get_object_params(r, i, &out[i]);
-  return out;
-}
 
 views::NamedView capture_view(const limner_pack* pack, const limner_renderer* r,
                               const std::vector<limner_object_params>& defaults, const std::string& name) {
@@ -93,47 +85,48 @@ views::NamedView capture_view(const limner_pack* pack, const limner_renderer* r,
   return v;
 }
 
-bool apply_view(const views::NamedView& v, const limner_pack* pack, limner_renderer* r,
-                const std::vector<limner_object_params>& defaults) {
-  if (!check(limner_set_mode(r, v.slice ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME))) return false;
-  if (!check(limner_set_sample_distance(r, v.sample_distance.value_or(0.5f)))) return false;
+Status apply_view(const views::NamedView& v, const limner_pack* pack, limner_renderer* r,
+                  const std::vector<limner_object_params>& defaults, uint32_t& missing) {
+  missing = 0;
+  if (Status st = check(limner_set_mode(r, v.slice ? LIMNER_MODE_SLICE : LIMNER_MODE_VOLUME)); !st) return st;
+  if (Status st = check(limner_set_sample_distance(r, v.sample_distance.value_or(0.5f))); !st) return st;
   if (v.camera) {
     limner_camera c{};
     for (int i = 0; i < 3; ++i)
       c.eye[i] = v.camera->eye[size_t(i)], c.target[i] = v.camera->target[size_t(i)], c.up[i] = v.camera->up[size_t(i)];
     c.fov_y_degrees = v.camera->fov;
-    if (!check(limner_set_camera(r, &c))) return false;
+    if (Status st = check(limner_set_camera(r, &c)); !st) return st;
   } else {
     const views::Orbit o = v.orbit.value_or(views::Orbit{});
-    if (!check(limner_set_orbit(r, o.yaw, o.pitch, o.distance))) return false;
+    if (Status st = check(limner_set_orbit(r, o.yaw, o.pitch, o.distance)); !st) return st;
   }
   if (v.plane) {
-    if (!check(limner_set_plane(r, v.plane->point.data(), v.plane->normal.data()))) return false;
-  } else if (!check(limner_set_plane_axis(r, 2, 0.5f))) {
-    return false;
+    if (Status st = check(limner_set_plane(r, v.plane->point.data(), v.plane->normal.data())); !st) return st;
+  } else if (Status st = check(limner_set_plane_axis(r, 2, 0.5f)); !st) {
+    return st;
   }
   const views::SliceView s = v.slice_view.value_or(views::SliceView{});
-  if (!check(limner_set_slice_view(r, s.pan[0], s.pan[1], s.zoom, s.rotation))) return false;
+  if (Status st = check(limner_set_slice_view(r, s.pan[0], s.pan[1], s.zoom, s.rotation)); !st) return st;
   for (int slot = 0; slot < LIMNER_MAX_CLIP_PLANES; ++slot) {
     const bool on = size_t(slot) < v.clip_planes.size();
     const views::Plane p = on ? v.clip_planes[size_t(slot)] : views::Plane{};
-    if (!check(limner_set_clip_plane(r, slot, p.point.data(), p.normal.data(), on ? 1 : 0))) return false;
+    if (Status st = check(limner_set_clip_plane(r, slot, p.point.data(), p.normal.data(), on ? 1 : 0)); !st) return st;
   }
   const views::Ellipsoid e = v.ellipsoid.value_or(views::Ellipsoid{});
-  if (!check(limner_set_cutaway_ellipsoid(r, e.center.data(), e.radii.data(), e.falloff, v.ellipsoid ? 1 : 0)))
-    return false;
+  if (Status st =
+          check(limner_set_cutaway_ellipsoid(r, e.center.data(), e.radii.data(), e.falloff, v.ellipsoid ? 1 : 0));
+      !st)
+    return st;
   for (uint32_t i = 0; i < defaults.size(); ++i)
-    if (!check(limner_set_object_params(r, i, &defaults[i]))) return false;
+    if (Status st = check(limner_set_object_params(r, i, &defaults[i])); !st) return st;
   for (const auto& o : v.objects) {
     const int32_t i = limner_pack_find_object(pack, o.name.c_str());
     if (i < 0) {
-      std::fprintf(stderr,
-                   "limner-play: warning: view '%s' names object '%s', which the pack no longer has; ignoring it\n",
-                   v.name.c_str(), o.name.c_str());
+      ++missing;
       continue;
     }
     limner_object_params p{};
-    if (!check(limner_get_object_params(r, uint32_t(i), &p))) return false;
+    if (Status st = check(limner_get_object_params(r, uint32_t(i), &p)); !st) return st;
     if (o.visible) p.visible = *o.visible ? 1 : 0;
     if (o.cutaway) p.cutaway = *o.cutaway ? 1 : 0;
     if (o.opacity) p.opacity = *o.opacity;
@@ -142,10 +135,10 @@ bool apply_view(const views::NamedView& v, const limner_pack* pack, limner_rende
     if (o.diffuse) p.diffuse = *o.diffuse;
     if (o.silhouette_rgb) std::memcpy(p.silhouette_rgb, o.silhouette_rgb->data(), sizeof p.silhouette_rgb);
     if (o.silhouette_strength) p.silhouette_strength = *o.silhouette_strength;
-    if (!check(limner_set_object_params(r, uint32_t(i), &p))) return false;
+    if (Status st = check(limner_set_object_params(r, uint32_t(i), &p)); !st) return st;
   }
   const views::Light light = v.light.value_or(views::Light{});
-  if (!check(limner_set_light(r, light.direction.data(), light.view_relative ? 1 : 0))) return false;
+  if (Status st = check(limner_set_light(r, light.direction.data(), light.view_relative ? 1 : 0)); !st) return st;
   const std::array<float, 4> bg = v.background.value_or(std::array<float, 4>{0, 0, 0, 1});
   return check(limner_set_background(r, bg.data()));
 }
@@ -168,17 +161,7 @@ void orbit_of_camera(const limner_pack* pack, const limner_camera& c, float& yaw
   distance = frame > 0 && len > 0 ? len / frame : 1;
 }
 
-Result<SavablePack> open_savable(const std::string& path) {
-  auto fingerprint = fingerprint_pack(path);  // first: a change after this is refused at save
-  if (!fingerprint) return std::move(fingerprint).error();
-  auto reader = PackReader::open(path);
-  if (!reader) return std::move(reader).error();
-  auto set = views::read_views(*reader);
-  if (!set) return std::move(set).error();
-  return SavablePack{std::move(*reader), *fingerprint, std::move(*set)};
-}
-
-Status save_views(const SavablePack& pack, const views::ViewSet& set) {
+Status save_views(const PackReader& reader, const PackFingerprint& opened, const views::ViewSet& set) {
   const std::string json = views::to_json(set);
   SectionChange c;
   c.kind = pack::kKindViews;
@@ -186,7 +169,7 @@ Status save_views(const SavablePack& pack, const views::ViewSet& set) {
   c.bytes.resize(json.size());
   std::memcpy(c.bytes.data(), json.data(), json.size());
   c.codec = pack::kCodecZstd;
-  return rewrite_pack(pack.reader, pack.opened, std::span(&c, 1));
+  return rewrite_pack(reader, opened, std::span(&c, 1));
 }
 
 namespace {
@@ -246,19 +229,19 @@ Result<SectionChange> opacity_change(const PackReader& reader, const limner_rend
 
 }  // namespace
 
-Status save_look(const SavablePack& pack, const limner_renderer* r) {
+Status save_look(const PackReader& reader, const PackFingerprint& opened, const limner_renderer* r) {
   std::vector<SectionChange> changes;
-  if (pack.reader.find(pack::kKindObjects)) {
-    auto c = objects_change(pack.reader, r);
+  if (reader.find(pack::kKindObjects)) {
+    auto c = objects_change(reader, r);
     if (!c) return std::move(c).error();
     changes.push_back(std::move(*c));
   }
-  if (pack.reader.find(pack::kKindOpacity)) {
-    auto c = opacity_change(pack.reader, r);
+  if (reader.find(pack::kKindOpacity)) {
+    auto c = opacity_change(reader, r);
     if (!c) return std::move(c).error();
     changes.push_back(std::move(*c));
   }
-  return rewrite_pack(pack.reader, pack.opened, changes);
+  return rewrite_pack(reader, opened, changes);
 }
 
-}  // namespace limner::play
+}  // namespace limner::rt
