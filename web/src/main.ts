@@ -156,6 +156,10 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
     if (page.ui) {
       gui = buildPanel(renderer, { changed: changedBriefly, openFile: () => picker.click(), shareLink: () => void shareLink(), setQuality: (q) => { quality = q; requestDraw(); } },
         (m) => showStatus(m));
+      // The image is framed beside the panel's column, not under it (style.css, body.framed).
+      document.body.style.setProperty('--panel-width', `${gui.domElement.offsetWidth}px`);
+      document.body.classList.add('framed');
+      requestDraw();
     }
     document.title = 'limner: ready';
   } catch (e) {

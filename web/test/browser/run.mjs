@@ -416,6 +416,23 @@ try {
     if (!r.ready) fail('with controls', r.title);
     else if (errors.length) fail('with controls', errors.join('; '));
     else pass('with controls', `'${r.title}'`);
+    // The image is framed beside the panel, not under it: the canvas ends where the panel's column
+    // begins, fills the rest of the width, and draws at its own size.
+    if (r.ready) {
+      await page.waitForTimeout(300);
+      const box = await page.evaluate(() => {
+        const c = document.getElementById('view').getBoundingClientRect();
+        const g = document.querySelector('.lil-gui.lil-root').getBoundingClientRect();
+        const canvas = document.getElementById('view');
+        return { cl: c.left, cr: c.right, gl: g.left, gr: g.right, buffer: canvas.width, css: c.width, dpr: devicePixelRatio };
+      });
+      fs.mkdirSync(artifacts, { recursive: true });
+      await page.screenshot({ path: path.join(artifacts, 'framed-beside-panel.png') });
+      const ok = box.cl === 0 && box.cr <= box.gl + 1 && box.gr >= 1024 - 1 && box.cr >= box.gl - 1 &&
+        Math.abs(box.buffer - Math.round(box.css * box.dpr)) <= 1;
+      if (!ok) fail('framed beside the panel', JSON.stringify(box));
+      else pass('framed beside the panel', `canvas 0..${box.cr} px, panel ${box.gl}..${box.gr} px, drawing buffer ${box.buffer} px wide`);
+    }
     await page.close();
   }
 
@@ -590,8 +607,10 @@ try {
         .then(() => true, () => false);
       if (!ok) fail('file picker', `title '${await page.title()}' after choosing ${file}`);
       else {
-        const image = { width: 640, height: 480, data: await webPixels(page) };
-        judge(`file picker: ${file} 640x480 vs native defaults`, image, await native([], [640, 480], path.join(packs, file)), VOLUME);
+        // The canvas is framed beside the panel: compare at the size it draws.
+        const [w, h] = await page.evaluate(() => [document.getElementById('view').width, document.getElementById('view').height]);
+        const image = { width: w, height: h, data: await webPixels(page) };
+        judge(`file picker: ${file} ${w}x${h} vs native defaults`, image, await native([], [w, h], path.join(packs, file)), VOLUME);
       }
     }
     await page.close();
