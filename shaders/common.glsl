@@ -2,16 +2,10 @@
 // the paper's texture lookup (mask -> object, tiling -> cube, cube -> atlas texel).
 // Positions p are in voxel space: voxel i covers [i, i + 1) on each axis.
 
-// std140; mirrored by GpuObject in runtime/src/gpu_layout.h (a test compares the offsets).
-struct ObjectGpu {
-  vec4 silhouette;  // rgb, strength
-  vec4 shading;     // ambient, diffuse, opacity, render scale
-  vec4 extra;       // 1 / render scale, opacity table row coordinate, cube size C, unused
-  ivec4 info;       // flags (1 visible, 2 has cubes, 4 cut by the ellipsoid), atlas set, C, table
-};
-layout(std140) uniform Objects {
-  ObjectGpu objects[256];
-};
+// The "Objects" block (ObjectGpu, objects[]) and its flags (LIMNER_GPU_*) come before this file,
+// from contract.glsl, generated from runtime/src/gpu_layout.h. Per object: silhouette (rgb,
+// strength), shading (ambient, diffuse, opacity, render scale), extra (1 / render scale, opacity
+// table row coordinate, cube size C, unused), info (flags, atlas set, C, opacity table).
 
 uniform sampler3D u_volume;      // scalar; normalised value = texel * u_value_scale_bias.x + .y
 uniform sampler3D u_gradient;    // rgb unit world gradient * 0.5 + 0.5, a = |g| per voxel (0..1)

@@ -28,9 +28,9 @@ void main() {
   vec3 colour = vec3(value);
   float ambient = 0.4;
   float diffuse = 0.6;
-  if (o > 0 && (objects[o - 1].info.x & 1) != 0) {
+  if (o > 0 && (objects[o - 1].info.x & LIMNER_GPU_VISIBLE) != 0) {
     int k = o - 1;
-    if ((objects[k].info.x & 2) != 0) colour = cube_colour(p, objects[k]);
+    if ((objects[k].info.x & LIMNER_GPU_HAS_CUBES) != 0) colour = cube_colour(p, objects[k]);
     ambient = objects[k].shading.x;
     diffuse = objects[k].shading.y;
   }

@@ -208,14 +208,14 @@ void main() {
       ob = objects[cached];
       cube_cell = ivec3(-1);
     }
-    if (o > 0 && (ob.info.x & 1) != 0) {
+    if (o > 0 && (ob.info.x & LIMNER_GPU_VISIBLE) != 0) {
 #if LIMNER_TF_2D
       vec4 g = texture(u_gradient, uvw);  // the 2D table needs the gradient first
 #else
       vec4 g = vec4(0.5, 0.5, 0.5, 0.0);
 #endif
       float alpha = opacity_at(ob, value, g.a);
-      if (u_ellipsoid != 0 && (ob.info.x & 4) != 0) {
+      if (u_ellipsoid != 0 && (ob.info.x & LIMNER_GPU_CUTAWAY) != 0) {
         float e = length(p * u_ellipsoid_scale - u_ellipsoid_offset);
         alpha *= smoothstep(1.0, 1.0 + u_ellipsoid_falloff, e);
       }
@@ -224,7 +224,7 @@ void main() {
 #if !LIMNER_TF_2D
         g = texture(u_gradient, uvw);
 #endif
-        vec3 colour = (ob.info.x & 2) != 0 ? texture_colour(p, ob, cube_cell, cube) : vec3(value);
+        vec3 colour = (ob.info.x & LIMNER_GPU_HAS_CUBES) != 0 ? texture_colour(p, ob, cube_cell, cube) : vec3(value);
         colour = shade(ob, colour, g, r.to_viewer, alpha);
         if (composite(acc, colour, alpha)) break;
       }

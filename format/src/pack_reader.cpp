@@ -17,7 +17,7 @@ namespace limner {
 
 namespace {
 
-constexpr uint32_t kMaxHeaderOrEntrySize = 4096;  // a newer minor may grow them, within reason
+using pack::kMaxHeaderOrEntrySize;
 
 std::string hex(uint64_t v) {
   char buf[24];

@@ -1,4 +1,5 @@
-// C++ mirror of the std140 "Objects" uniform block in shaders/common.glsl. The test
+// The std140 "Objects" uniform block, owned here: format/contract/gen_contract.py writes its GLSL
+// declaration (shaders/contract.glsl) and the web renderer's numbers from this file, and
 // tests/runtime/test_std140.cpp compares these offsets with what the GL compiler reports.
 #pragma once
 
@@ -16,6 +17,7 @@ struct GpuObject {
   int32_t info[4];      // flags, atlas set, C, opacity table
 };
 static_assert(sizeof(GpuObject) == 64);
+static_assert(offsetof(GpuObject, silhouette) == 0);
 static_assert(offsetof(GpuObject, shading) == 16);
 static_assert(offsetof(GpuObject, extra) == 32);
 static_assert(offsetof(GpuObject, info) == 48);

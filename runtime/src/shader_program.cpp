@@ -22,6 +22,8 @@ std::string shader_source(GlslDialect dialect, const char* stage_name, const std
   const std::string name = stage_name;
   if (name == "fullscreen.vert") return s + "#line 1\n" + shaders::fullscreen_vert;
   s += "#line 1\n";
+  s += shaders::contract;  // the Objects block (generated from gpu_layout.h)
+  s += "#line 1\n";
   s += shaders::common;
   s += "#line 1\n";
   if (name == "slice.frag")

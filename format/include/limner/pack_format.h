@@ -22,6 +22,8 @@ inline constexpr uint8_t kIdentifier[12] = {0xAB, 'L', 'I', 'M', 'N', 'E', 'R', 
 inline constexpr uint16_t kVersionMajor = 1;
 inline constexpr uint16_t kVersionMinor = 2;
 inline constexpr uint64_t kSectionAlignment = 64;
+// The header and the entries may grow in a newer minor version, within reason: up to this size.
+inline constexpr uint32_t kMaxHeaderOrEntrySize = 4096;
 
 // ---- Limits shared by every reader and writer (SPEC.md names each where its section is) ----
 // Objects per pack: the runtime's label texture (LABL, BNDY byte 0) holds OBJS index + 1 in 8 bits.

@@ -1,55 +1,58 @@
-// The constants of format/include/limner/pack_format.h that a reader needs (SPEC.md names each).
-export const IDENTIFIER = new Uint8Array([0xab, 0x4c, 0x49, 0x4d, 0x4e, 0x45, 0x52, 0xbb, 0x0d, 0x0a, 0x1a, 0x0a]);
-export const READER_MAJOR = 1;
-export const READER_MINOR = 2;
+// The names a reader uses for the numbers of format/include/limner/pack_format.h (SPEC.md names
+// each). The numbers come from contract.ts, generated from that header: none is kept here.
+import * as C from './contract';
+
+export const IDENTIFIER = new Uint8Array(C.kIdentifier);
+export const READER_MAJOR = C.kVersionMajor;
+export const READER_MINOR = C.kVersionMinor;
 export const READER_VERSION = `${READER_MAJOR}.${READER_MINOR}`;
-export const SECTION_ALIGNMENT = 64n;
-export const HEADER_SIZE = 128;
-export const ENTRY_SIZE = 128;
-export const MAX_HEADER_OR_ENTRY_SIZE = 4096;
+export const SECTION_ALIGNMENT = BigInt(C.kSectionAlignment);
+export const HEADER_SIZE = C.FileHeader.size;
+export const ENTRY_SIZE = C.SectionEntry.size;
+export const MAX_HEADER_OR_ENTRY_SIZE = C.kMaxHeaderOrEntrySize;
 
-export const MAX_OBJECTS = 255;
-export const MAX_VOLUME_VOXELS = 2 ** 31;
-export const MAX_TILING_CELLS = 2 ** 28;
-export const MIN_COLOURS = 1;
-export const MAX_COLOURS = 16;
-export const MAX_ATLAS_SLOT_SIZE = 256;
-export const MAX_ATLAS_SETS = MAX_OBJECTS;
-export const MAX_ATLAS_GUTTER = 1;
-export const MIN_OPACITY_ENTRIES = 2;
-export const MAX_OPACITY_ENTRIES = 4096;
-export const MAX_GRADIENT_BINS = 256;
-export const MAX_OPACITY_TABLES = 1024;
-export const MIN_BRICK_SIZE = 2;
-export const MAX_BRICK_SIZE = 64;
-export const VIEW_SCHEMA_VERSION = 1;
-export const MAX_VIEW_NAME_BYTES = 63;
-export const MAX_VIEWS = 1024;
-export const MAX_VIEW_SECTION_BYTES = 4 * 1024 * 1024;
-export const OBJECT_RECORD_SIZE = 160;
+export const MAX_OBJECTS = C.kMaxObjects;
+export const MAX_VOLUME_VOXELS = C.kMaxVolumeVoxels;
+export const MAX_TILING_CELLS = C.kMaxTilingCells;
+export const MIN_COLOURS = C.kMinColours;
+export const MAX_COLOURS = C.kMaxColours;
+export const MAX_ATLAS_SLOT_SIZE = C.kMaxAtlasSlotSize;
+export const MAX_ATLAS_SETS = C.kMaxAtlasSets;
+export const MAX_ATLAS_GUTTER = C.kMaxAtlasGutter;
+export const MIN_OPACITY_ENTRIES = C.kMinOpacityEntries;
+export const MAX_OPACITY_ENTRIES = C.kMaxOpacityEntries;
+export const MAX_GRADIENT_BINS = C.kMaxGradientBins;
+export const MAX_OPACITY_TABLES = C.kMaxOpacityTables;
+export const MIN_BRICK_SIZE = C.kMinBrickSize;
+export const MAX_BRICK_SIZE = C.kMaxBrickSize;
+export const VIEW_SCHEMA_VERSION = C.kViewSchemaVersion;
+export const MAX_VIEW_NAME_BYTES = C.kMaxViewNameBytes;
+export const MAX_VIEWS = C.kMaxViews;
+export const MAX_VIEW_SECTION_BYTES = C.kMaxViewSectionBytes;
+export const OBJECT_RECORD_SIZE = C.ObjectParams.size;
 
-export const FEATURE_ZSTD = 1n << 0n;
-export const FEATURE_ATLAS_GUTTER = 1n << 1n;
-export const FEATURE_OBJECT_MASKS = 1n << 2n;
-export const FEATURE_OBLIQUE_TILING = 1n << 3n;
-export const KNOWN_FEATURES = FEATURE_ZSTD | FEATURE_ATLAS_GUTTER | FEATURE_OBJECT_MASKS | FEATURE_OBLIQUE_TILING;
+export const FEATURE_ZSTD = BigInt(C.kFeatureZstd);
+export const FEATURE_ATLAS_GUTTER = BigInt(C.kFeatureAtlasGutter);
+export const FEATURE_OBJECT_MASKS = BigInt(C.kFeatureObjectMasks);
+export const FEATURE_OBLIQUE_TILING = BigInt(C.kFeatureObliqueTiling);
+export const KNOWN_FEATURES = BigInt(C.kKnownFeatures);
 // TILE params[4] = TILING_OBLIQUE: the lattice is turned by OBLIQUE_TILING / OBLIQUE_TILING_DENOMINATOR
 // (rows) about the volume's centre (SPEC.md "Texture lookup").
-export const TILING_OBLIQUE = 1;
-export const OBLIQUE_TILING_DENOMINATOR = 79;
-export const OBLIQUE_TILING = [[-21, 70, 30], [30, -21, 70], [70, 30, -21]] as const;
+export const TILING_OBLIQUE = C.kTilingOblique;
+export const OBLIQUE_TILING_DENOMINATOR = C.kObliqueTilingDenominator;
+export const OBLIQUE_TILING = C.kObliqueTiling;
 
-export const CODEC_NONE = 0;
-export const CODEC_ZSTD = 1;
+export const CODEC_NONE = C.kCodecNone;
+export const CODEC_ZSTD = C.kCodecZstd;
 
-export const ELEM_BYTES = 0;
-export const ELEM_U8 = 1;
-export const ELEM_U16 = 2;
-export const ELEM_U32 = 3;
-export const ELEM_I16 = 4;
-export const ELEM_I32 = 5;
-export const ELEM_F32 = 6;
-export const ELEM_STRUCT = 7;
+export const ELEM_BYTES = C.kElemBytes;
+export const ELEM_U8 = C.kElemU8;
+export const ELEM_U16 = C.kElemU16;
+export const ELEM_U32 = C.kElemU32;
+export const ELEM_I16 = C.kElemI16;
+export const ELEM_I32 = C.kElemI32;
+export const ELEM_F32 = C.kElemF32;
+export const ELEM_STRUCT = C.kElemStruct;
 export const ELEMENT_NAMES = ['bytes', 'u8', 'u16', 'u32', 'i16', 'i32', 'f32', 'struct'];
 
 export function elementName(t: number): string {

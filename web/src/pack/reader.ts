@@ -4,9 +4,10 @@
 // follow format/src/pack_reader.cpp so that both readers name a fault the same way.
 import { PackError, corrupt } from './errors';
 import {
-  CODEC_NONE, CODEC_ZSTD, FEATURE_ATLAS_GUTTER, FEATURE_OBLIQUE_TILING, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
+  CODEC_NONE, CODEC_ZSTD, ENTRY_SIZE, FEATURE_ATLAS_GUTTER, FEATURE_OBLIQUE_TILING, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
   MAX_HEADER_OR_ENTRY_SIZE, READER_MAJOR, READER_VERSION, SECTION_ALIGNMENT, TILING_OBLIQUE,
 } from './format';
+import { FileHeader as H } from './contract';
 import { checkEntryShape, readRawEntry, type RawEntry } from './shape';
 import { fourccCode, hex0x, initHasher, xxh64 } from './util';
 import { decodeZstd, initZstd } from './zstd';
@@ -32,7 +33,7 @@ export interface SectionEntry {
   params: number[]; // 6 x u32
 }
 
-const HEADER_CHECKSUM_AT = 120;
+const HEADER_CHECKSUM_AT = H.header_checksum;
 
 /** xxHash64 of header bytes [0, 120) followed by [128, header_size). */
 function headerChecksum(head: Uint8Array, headerSize: number): bigint {
@@ -110,15 +111,15 @@ export class Pack {
         throw new PackError('not_a_pack', 'not a Limner pack: identifier bytes 0..11 do not match');
       }
     }
-    if (n < HEADER_SIZE) throw new PackError('truncated', `file is ${n} bytes, shorter than the 128-byte header`);
+    if (n < HEADER_SIZE) throw new PackError('truncated', `file is ${n} bytes, shorter than the ${HEADER_SIZE}-byte header`);
     const head = bytes.subarray(0, Math.min(n, MAX_HEADER_OR_ENTRY_SIZE));
     const dv = new DataView(head.buffer, head.byteOffset, head.byteLength);
-    const versionMajor = dv.getUint16(12, true), versionMinor = dv.getUint16(14, true);
-    const headerSize = dv.getUint32(16, true), entrySize = dv.getUint32(20, true);
-    const fileSize = dv.getBigUint64(24, true), tableOffset = dv.getBigUint64(32, true);
-    const sectionCount = dv.getUint32(40, true);
-    const requiredFeatures = dv.getBigUint64(48, true), optionalFeatures = dv.getBigUint64(56, true);
-    const tableChecksum = dv.getBigUint64(64, true), storedHeaderChecksum = dv.getBigUint64(120, true);
+    const versionMajor = dv.getUint16(H.version_major, true), versionMinor = dv.getUint16(H.version_minor, true);
+    const headerSize = dv.getUint32(H.header_size, true), entrySize = dv.getUint32(H.entry_size, true);
+    const fileSize = dv.getBigUint64(H.file_size, true), tableOffset = dv.getBigUint64(H.table_offset, true);
+    const sectionCount = dv.getUint32(H.section_count, true);
+    const requiredFeatures = dv.getBigUint64(H.required_features, true), optionalFeatures = dv.getBigUint64(H.optional_features, true);
+    const tableChecksum = dv.getBigUint64(H.table_checksum, true), storedHeaderChecksum = dv.getBigUint64(H.header_checksum, true);
     // 2. version
     const packVersion = `${versionMajor}.${versionMinor}`;
     if (versionMajor > READER_MAJOR)
@@ -127,24 +128,24 @@ export class Pack {
       throw new PackError('unsupported_version', `pack format ${packVersion} is not supported by this reader (${READER_VERSION})`);
     // 3. header size, header checksum
     if (headerSize < HEADER_SIZE || headerSize > MAX_HEADER_OR_ENTRY_SIZE || headerSize % 8)
-      throw corrupt(`header_size ${headerSize} (header byte 16) is not a multiple of 8 in 128..4096`);
+      throw corrupt(`header_size ${headerSize} (header byte ${H.header_size}) is not a multiple of 8 in ${HEADER_SIZE}..${MAX_HEADER_OR_ENTRY_SIZE}`);
     if (headerSize > n) throw new PackError('truncated', `file is ${n} bytes, shorter than its ${headerSize}-byte header`);
     const hsum = headerChecksum(head, headerSize);
     if (hsum !== storedHeaderChecksum)
       throw new PackError('checksum_mismatch',
-        `header checksum (byte 120) is ${hex0x(storedHeaderChecksum)} but the header hashes to ${hex0x(hsum)}`);
+        `header checksum (byte ${H.header_checksum}) is ${hex0x(storedHeaderChecksum)} but the header hashes to ${hex0x(hsum)}`);
     // 4. file size
-    if (N < fileSize) throw new PackError('truncated', `file is ${n} bytes but its header (byte 24) says ${fileSize}`);
-    if (N > fileSize) throw corrupt(`file is ${n} bytes, longer than the file_size ${fileSize} its header (byte 24) gives`);
+    if (N < fileSize) throw new PackError('truncated', `file is ${n} bytes but its header (byte ${H.file_size}) says ${fileSize}`);
+    if (N > fileSize) throw corrupt(`file is ${n} bytes, longer than the file_size ${fileSize} its header (byte ${H.file_size}) gives`);
     // 5. required features
     const unknown = requiredFeatures & ~KNOWN_FEATURES;
     if (unknown)
       throw new PackError('unsupported_feature',
-        `pack requires feature bits ${hex0x(unknown)} (header byte 48) unknown to this reader (${READER_VERSION})`);
+        `pack requires feature bits ${hex0x(unknown)} (header byte ${H.required_features}) unknown to this reader (${READER_VERSION})`);
     // 6. entry size, table placement
-    if (entrySize < 128 || entrySize > MAX_HEADER_OR_ENTRY_SIZE || entrySize % 8)
-      throw corrupt(`entry_size ${entrySize} (header byte 20) is not a multiple of 8 in 128..4096`);
-    if (tableOffset % SECTION_ALIGNMENT) throw corrupt(`table_offset ${tableOffset} (header byte 32) is not a multiple of 64`);
+    if (entrySize < ENTRY_SIZE || entrySize > MAX_HEADER_OR_ENTRY_SIZE || entrySize % 8)
+      throw corrupt(`entry_size ${entrySize} (header byte ${H.entry_size}) is not a multiple of 8 in ${ENTRY_SIZE}..${MAX_HEADER_OR_ENTRY_SIZE}`);
+    if (tableOffset % SECTION_ALIGNMENT) throw corrupt(`table_offset ${tableOffset} (header byte ${H.table_offset}) is not a multiple of ${SECTION_ALIGNMENT}`);
     if (tableOffset < BigInt(headerSize)) throw corrupt(`table_offset ${tableOffset} overlaps the header`);
     const tableBytes = BigInt(sectionCount) * BigInt(entrySize);
     if (tableOffset > fileSize || tableBytes > fileSize - tableOffset)
@@ -156,7 +157,7 @@ export class Pack {
     const tsum = xxh64(table);
     if (tsum !== tableChecksum)
       throw new PackError('checksum_mismatch',
-        `section table checksum (header byte 64) is ${hex0x(tableChecksum)} but the table at byte ${tableOffset} hashes to ${hex0x(tsum)}`);
+        `section table checksum (header byte ${H.table_checksum}) is ${hex0x(tableChecksum)} but the table at byte ${tableOffset} hashes to ${hex0x(tsum)}`);
     // 8. every entry
     const tableEnd = tableOffset + tableBytes;
     const tdv = new DataView(table.buffer, table.byteOffset, table.byteLength);
@@ -173,7 +174,7 @@ export class Pack {
         throw corrupt(`${where}: has a gutter but the header does not require the atlas-gutter feature`);
       if (e.kind === 'TILE' && e.params[4] === TILING_OBLIQUE && !(requiredFeatures & FEATURE_OBLIQUE_TILING))
         throw corrupt(`${where}: is oblique but the header does not require the oblique-tiling feature`);
-      if (e.offset % SECTION_ALIGNMENT) throw corrupt(`${where}: offset is not a multiple of 64`);
+      if (e.offset % SECTION_ALIGNMENT) throw corrupt(`${where}: offset is not a multiple of ${SECTION_ALIGNMENT}`);
       if (e.offset < BigInt(headerSize)) throw corrupt(`${where}: overlaps the header`);
       if (e.offset > fileSize || e.storedSize > fileSize - e.offset)
         throw corrupt(`${where}: ${e.storedSize} stored bytes run past the end of the file at byte ${fileSize}`);

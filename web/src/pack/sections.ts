@@ -3,6 +3,7 @@
 // what its users rely on, and throws a PackError naming the section (FourCC), the field and the
 // byte; the messages follow limner/pack_views.h and limner/pack_gpu.h (format/src/pack_view_*.cpp,
 // pack_gpu.cpp). A view only exists when its section is sound.
+import * as C from './contract';
 import { corrupt } from './errors';
 import {
   atlasLayers, cubeCount, cubeFaces, ELEM_F32, ELEM_STRUCT, ELEM_U16, ELEM_U8, elementSize,
@@ -31,7 +32,7 @@ export interface ObjectRecord {
   atlasSet: number; cubeSize: number; opacityTf: number; textureSource: number;
   inputHash: bigint; // u64 at record byte 112 (rebake reuse; informational)
 }
-export const ObjectFlags = { visible: 1, byValueRange: 2, hasCubes: 4 } as const;
+export const ObjectFlags = { visible: C.kObjectVisible, byValueRange: C.kObjectByValueRange, hasCubes: C.kObjectHasCubes } as const;
 
 export interface AtlasView {
   dims: [number, number, number]; slotSize: number; setCount: number; colours: number; layersPerSet: number; gutter: number;
@@ -57,7 +58,7 @@ export function readVolume(p: Pack, opts?: ViewOptions): VolumeView {
     throw viewError(e, 'element type (entry byte 9) must be u8, u16 or f32 with 1 channel, rank 3');
   let voxels = 1;
   for (let i = 0; i < 3; ++i) {
-    if (e.dims[i] === 0) throw viewError(e, `dims[${i}] (entry byte ${48 + 4 * i}) is 0`);
+    if (e.dims[i] === 0) throw viewError(e, `dims[${i}] (entry byte ${C.SectionEntry.dims + 4 * i}) is 0`);
     voxels *= e.dims[i]!;
     if (voxels > MAX_VOLUME_VOXELS)
       throw viewError(e, `dims ${coords(e.dims[0], e.dims[1], e.dims[2])} exceed ${MAX_VOLUME_VOXELS} voxels (pack::kMaxVolumeVoxels)`);
@@ -65,7 +66,7 @@ export function readVolume(p: Pack, opts?: ViewOptions): VolumeView {
   if (e.rawSize !== voxels * elementSize(t)) throw viewError(e, `raw_size ${e.rawSizeBig} is not dims x element size`);
   for (let i = 0; i < 3; ++i)
     if (!(Number.isFinite(e.spacing[i]) && e.spacing[i]! > 0))
-      throw viewError(e, `spacing[${i}] (entry byte ${64 + 4 * i}) must be finite and > 0`);
+      throw viewError(e, `spacing[${i}] (entry byte ${C.SectionEntry.spacing + 4 * i}) must be finite and > 0`);
   const [lo, hi] = e.valueRange;
   if (!(Number.isFinite(lo) && Number.isFinite(hi) && lo <= hi))
     throw viewError(e, 'value_range (entry byte 80) must be finite with min <= max');
@@ -90,9 +91,12 @@ export function checkVolumeValues(p: Pack, v: VolumeView): void {
 
 // ---- OBJS ----
 
+const R = C.ObjectParams;  // record byte offsets, generated from pack_format.h
 const FLOAT_FIELDS: [string, number][] = [
-  ['value_min', 56], ['value_max', 60], ['render_scale', 64], ['ambient', 68], ['diffuse', 72], ['opacity', 76],
-  ['silhouette_rgb[0]', 80], ['silhouette_rgb[1]', 84], ['silhouette_rgb[2]', 88], ['silhouette_strength', 92],
+  ['value_min', R.value_min], ['value_max', R.value_max], ['render_scale', R.render_scale], ['ambient', R.ambient],
+  ['diffuse', R.diffuse], ['opacity', R.opacity], ['silhouette_rgb[0]', R.silhouette_rgb],
+  ['silhouette_rgb[1]', R.silhouette_rgb + 4], ['silhouette_rgb[2]', R.silhouette_rgb + 8],
+  ['silhouette_strength', R.silhouette_strength],
 ];
 
 /** The OBJS records, or null without an OBJS section. */
@@ -108,7 +112,7 @@ export function readObjectTable(p: Pack, opts?: ViewOptions): { records: ObjectR
   if (e.elementType !== ELEM_STRUCT || e.rank !== 1) throw viewError(e, 'element type (entry byte 9) must be struct, rank 1');
   if (count === 0) throw viewError(e, `dims[0] (entry byte 48) is 0: a pack with OBJS holds 1..${MAX_OBJECTS} objects`);
   if (count > MAX_OBJECTS)
-    throw viewError(e, `dims[0] (entry byte 48): ${count} objects, more than the ${MAX_OBJECTS} a pack may hold (pack::kMaxObjects: label textures hold an object index + 1 in 8 bits)`);
+    throw viewError(e, `dims[0] (entry byte ${C.SectionEntry.dims}): ${count} objects, more than the ${MAX_OBJECTS} a pack may hold (pack::kMaxObjects: label textures hold an object index + 1 in 8 bits)`);
   const raw = e.rawSizeBig, n = BigInt(count);
   if (raw % n || raw / n < BigInt(OBJECT_RECORD_SIZE) || raw / n > 0xffffffffn)
     throw viewError(e, `raw_size ${e.rawSizeBig} is not ${count} records of at least ${OBJECT_RECORD_SIZE} bytes`);
@@ -120,9 +124,9 @@ export function readObjectTable(p: Pack, opts?: ViewOptions): { records: ObjectR
   for (let i = 0; i < count; ++i) {
     const at = i * recordSize; // the first 160 bytes of the record; a newer minor's fields follow
     const where = `object ${i} (payload byte ${at})`;
-    const nameBytes = data.subarray(at + 8, at + 56);
+    const nameBytes = data.subarray(at + R.name, at + R.value_min);
     const nul = nameBytes.indexOf(0);
-    if (nul < 0) throw viewError(e, `${where}: name (record byte 8) is not NUL-terminated`);
+    if (nul < 0) throw viewError(e, `${where}: name (record byte ${R.name}) is not NUL-terminated`);
     const name = textDecoder.decode(nameBytes.subarray(0, nul));
     const named = `${where} "${name}"`;
     for (const [field, off] of FLOAT_FIELDS)
@@ -130,12 +134,14 @@ export function readObjectTable(p: Pack, opts?: ViewOptions): { records: ObjectR
     const f = (off: number) => dv.getFloat32(at + off, true);
     const u = (off: number) => dv.getUint32(at + off, true);
     const o: ObjectRecord = {
-      label: u(0), flags: u(4), name, valueMin: f(56), valueMax: f(60), renderScale: f(64), ambient: f(68), diffuse: f(72),
-      opacity: f(76), silhouetteRgb: [f(80), f(84), f(88)], silhouetteStrength: f(92), atlasSet: u(96), cubeSize: u(100),
-      opacityTf: u(104), textureSource: u(108), inputHash: dv.getBigUint64(at + 112, true),
+      label: u(R.label), flags: u(R.flags), name, valueMin: f(R.value_min), valueMax: f(R.value_max),
+      renderScale: f(R.render_scale), ambient: f(R.ambient), diffuse: f(R.diffuse), opacity: f(R.opacity),
+      silhouetteRgb: [f(R.silhouette_rgb), f(R.silhouette_rgb + 4), f(R.silhouette_rgb + 8)],
+      silhouetteStrength: f(R.silhouette_strength), atlasSet: u(R.atlas_set), cubeSize: u(R.cube_size),
+      opacityTf: u(R.opacity_tf), textureSource: u(R.texture_source), inputHash: dv.getBigUint64(at + R.input_hash, true),
     };
     if ((o.flags & ObjectFlags.hasCubes) && !(o.renderScale > 0 && o.cubeSize > 0))
-      throw viewError(e, `${named}: has cubes but render_scale (record byte 64) or cube_size (record byte 100) is not positive`);
+      throw viewError(e, `${named}: has cubes but render_scale (record byte ${R.render_scale}) or cube_size (record byte ${R.cube_size}) is not positive`);
     records.push(o);
     if (o.flags & ObjectFlags.byValueRange) continue;
     if (o.label === 0) throw viewError(e, `${named}: label (record byte 0) is 0, the background`);
@@ -149,7 +155,7 @@ export function readObjectTable(p: Pack, opts?: ViewOptions): { records: ObjectR
 // ---- ATLS ----
 
 function param(index: number, name: string): string {
-  return `params[${index}] (${name}, entry byte ${88 + 4 * index})`;
+  return `params[${index}] (${name}, entry byte ${C.SectionEntry.params + 4 * index})`;
 }
 
 /** The cube atlas, or null without ATLS. With `objects`, every record with cubes names a set < M with C + 2G <= S. */

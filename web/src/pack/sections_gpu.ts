@@ -3,6 +3,7 @@
 // object count before decoding, then the payload's own rules (format/src/pack_gpu.cpp,
 // pack_view_opacity.cpp read_boundary).
 import { corrupt, PackError } from './errors';
+import * as C from './contract';
 import { brickGridDims, ELEM_BYTES, ELEM_U8, MAX_BRICK_SIZE, MIN_BRICK_SIZE } from './format';
 import type { Pack, SectionEntry } from './reader';
 import type { BrickView } from './sections';
@@ -112,12 +113,12 @@ export function readBoundary(p: Pack, dims: [number, number, number], objectCoun
     throw corrupt(`${name}: BNDY needs SVOL and MASK sections (it refines the mask's objects)`);
   const max = top;
   if (max > objectCount)
-    throw corrupt(`${name}: BNDY names object ${max} but OBJS holds ${objectCount} objects (value_range max, entry byte 84)`);
+    throw corrupt(`${name}: BNDY names object ${max} but OBJS holds ${objectCount} objects (value_range max, entry byte ${C.SectionEntry.value_range + 4})`);
   const texels = readViewSection(p, e, opts);
   for (let i = 0; i < texels.length; i += 2) {
     const at = () => `voxel ${i / 2} (payload byte ${i})`;
     if (texels[i]! > max) throw corrupt(`${name}: ${at()}: object ${texels[i]} exceeds value_range max ${max}`);
-    if ((texels[i + 1]! & 0x7f) === 0) throw corrupt(`${name}: ${at()}: margin is 0 (must be 1..127)`);
+    if ((texels[i + 1]! & C.kBoundaryMarginMask) === 0) throw corrupt(`${name}: ${at()}: margin is 0 (must be 1..${C.kBoundaryMarginMask})`);
   }
   return texels;
 }

@@ -4,6 +4,7 @@ import {
   atlasLayers, CODEC_NONE, CODEC_ZSTD, cubeCount, ELEM_BYTES, ELEM_F32, ELEM_STRUCT, ELEM_U16, ELEM_U8, elementName,
   elementSize, KNOWN_KINDS, MAX_ATLAS_GUTTER, MAX_BRICK_SIZE, MAX_COLOURS, MIN_BRICK_SIZE, MIN_COLOURS, OBJECT_RECORD_SIZE, TILING_OBLIQUE,
 } from './format';
+import { SectionEntry } from './contract';
 import { fourccString, stdFloat as stdF } from './util';
 
 /** An entry with its u64 fields as BigInt, before they are known to be small. */
@@ -15,24 +16,26 @@ export interface RawEntry {
 }
 
 export function readRawEntry(dv: DataView, at: number): RawEntry {
-  const kindCode = dv.getUint32(at, true);
+  const E = SectionEntry;  // byte offsets, generated from pack_format.h
+  const u32 = (o: number) => dv.getUint32(at + o, true), f32 = (o: number) => dv.getFloat32(at + o, true);
+  const kindCode = u32(E.kind);
   return {
     kindCode,
     kind: fourccString(kindCode),
-    id: dv.getUint32(at + 4, true),
-    codec: dv.getUint8(at + 8),
-    elementType: dv.getUint8(at + 9),
-    channels: dv.getUint8(at + 10),
-    rank: dv.getUint8(at + 11),
-    flags: dv.getUint32(at + 12, true),
-    offset: dv.getBigUint64(at + 16, true),
-    storedSize: dv.getBigUint64(at + 24, true),
-    rawSize: dv.getBigUint64(at + 32, true),
-    checksum: dv.getBigUint64(at + 40, true),
-    dims: [dv.getUint32(at + 48, true), dv.getUint32(at + 52, true), dv.getUint32(at + 56, true), dv.getUint32(at + 60, true)],
-    spacing: [dv.getFloat32(at + 64, true), dv.getFloat32(at + 68, true), dv.getFloat32(at + 72, true)],
-    valueRange: [dv.getFloat32(at + 80, true), dv.getFloat32(at + 84, true)],
-    params: [0, 1, 2, 3, 4, 5].map((i) => dv.getUint32(at + 88 + 4 * i, true)),
+    id: u32(E.id),
+    codec: dv.getUint8(at + E.codec),
+    elementType: dv.getUint8(at + E.element_type),
+    channels: dv.getUint8(at + E.channels),
+    rank: dv.getUint8(at + E.rank),
+    flags: u32(E.flags),
+    offset: dv.getBigUint64(at + E.offset, true),
+    storedSize: dv.getBigUint64(at + E.stored_size, true),
+    rawSize: dv.getBigUint64(at + E.raw_size, true),
+    checksum: dv.getBigUint64(at + E.checksum, true),
+    dims: [0, 1, 2, 3].map((i) => u32(E.dims + 4 * i)) as [number, number, number, number],
+    spacing: [0, 1, 2].map((i) => f32(E.spacing + 4 * i)) as [number, number, number],
+    valueRange: [f32(E.value_range), f32(E.value_range + 4)],
+    params: [0, 1, 2, 3, 4, 5].map((i) => u32(E.params + 4 * i)),
   };
 }
 

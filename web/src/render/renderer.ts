@@ -1,6 +1,7 @@
 // WebGL2 twin of runtime/src/renderer.cpp: uploads a Scene, keeps the object block and the
 // skip grid up to date, and draws a slice or volume frame with one full-screen triangle. The
 // uniforms are the runtime's, computed the same way, so both players draw the same pixels.
+import * as Gpu from '../pack/contract';
 import { mat4, vec3 } from 'gl-matrix';
 import { OBLIQUE_TILING, OBLIQUE_TILING_DENOMINATOR, ObjectFlags } from '../pack';
 import { buildValueLut, extent, kValueLutSize, withoutVoxels, type Scene } from '../scene';
@@ -238,19 +239,20 @@ export class Renderer {
 
   private updateObjects(): void {
     const gl = this.gl, s = this.scene;
-    const block = new ArrayBuffer(16384);
+    const block = new ArrayBuffer(Gpu.kGpuObjectSlots * Gpu.GpuObject.size);  // the std140 "Objects" block
     const f = new Float32Array(block), i32 = new Int32Array(block);
     const activity: ObjectActivity[] = [];
     s.objects.forEach((o, i) => {
       const p = this.params[i];
       const scale = Number.isFinite(p.renderScale) && p.renderScale > 0 ? p.renderScale : 1;
       const opacity = Number.isFinite(p.opacity) ? Math.max(p.opacity, 0) : 0;
-      const b = i * 16;  // 64-byte std140 record: silhouette, shading, extra, info
-      f.set([...p.silhouetteRgb, Math.min(Math.max(p.silhouetteStrength, 0), 1)], b);
-      f.set([p.ambient, p.diffuse, opacity, scale], b + 4);
-      f.set([1 / scale, (o.opacityTf + 0.5) / s.tf.tables, o.cubeSize, 0], b + 8);
+      const b = (i * Gpu.GpuObject.size) / 4;  // the record, in 4-byte words
+      f.set([...p.silhouetteRgb, Math.min(Math.max(p.silhouetteStrength, 0), 1)], b + Gpu.GpuObject.silhouette / 4);
+      f.set([p.ambient, p.diffuse, opacity, scale], b + Gpu.GpuObject.shading / 4);
+      f.set([1 / scale, (o.opacityTf + 0.5) / s.tf.tables, o.cubeSize, 0], b + Gpu.GpuObject.extra / 4);
       const cubes = (o.flags & ObjectFlags.hasCubes) !== 0 && s.atlas !== null;
-      i32.set([(p.visible ? 1 : 0) | (cubes ? 2 : 0) | (p.cutaway ? 4 : 0), o.atlasSet, o.cubeSize, o.opacityTf], b + 12);
+      const flags = (p.visible ? Gpu.kGpuVisible : 0) | (cubes ? Gpu.kGpuHasCubes : 0) | (p.cutaway ? Gpu.kGpuCutaway : 0);
+      i32.set([flags, o.atlasSet, o.cubeSize, o.opacityTf], b + Gpu.GpuObject.info / 4);
       activity.push({ active: p.visible && opacity > 0, table: o.opacityTf });
     });
     gl.bindBuffer(gl.UNIFORM_BUFFER, this.ubo);

@@ -1,6 +1,7 @@
 // The runtime's GLSL, embedded at build time from ../shaders (Vite's ?raw), assembled as
-// runtime/src/shader_program.cpp does for GLSL ES 3.00: prelude, #defines, common, stage.
+// runtime/src/shader_program.cpp does for GLSL ES 3.00: prelude, #defines, contract, common, stage.
 import common from '../../../shaders/common.glsl?raw';
+import contract from '../../../shaders/contract.glsl?raw';
 import fullscreenVert from '../../../shaders/fullscreen.vert.glsl?raw';
 import sliceFrag from '../../../shaders/slice.frag.glsl?raw';
 import volumeFrag from '../../../shaders/volume.frag.glsl?raw';
@@ -17,5 +18,5 @@ export function shaderSource(stage: Stage, defines: string): string {
   if (!defines.includes('LIMNER_TF_2D')) s += '#define LIMNER_TF_2D 0\n';
   if (!defines.includes('LIMNER_BOUNDARY')) s += '#define LIMNER_BOUNDARY 0\n';
   if (stage === 'fullscreen.vert') return s + '#line 1\n' + fullscreenVert;
-  return s + '#line 1\n' + common + '#line 1\n' + (stage === 'slice.frag' ? sliceFrag : volumeFrag);
+  return s + '#line 1\n' + contract + '#line 1\n' + common + '#line 1\n' + (stage === 'slice.frag' ? sliceFrag : volumeFrag);
 }

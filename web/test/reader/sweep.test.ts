@@ -129,9 +129,8 @@ describe('resealed changes against the C++ reader', () => {
         ++opened;
       } catch (e) {
         if (!(e instanceof PackError)) throw e;
-        mine = { path: files[i], valid: false, error: e.code, message: e.message };
+        mine = { path: files[i], valid: false, error: e.code, message: e.message, exit_code: e.exitCode };
         if (c.valid === false) c.message = stripPath(c.message as string, files[i]!);
-        delete c.exit_code;
       }
       expect(mine, files[i]).toEqual(c);
     }
