@@ -1,7 +1,10 @@
 // Test-only pack writer (SPEC.md sections 3, 4, 6): header, sections at 64-byte boundaries, the
 // table last, every checksum. Fields can be overridden to build damaged packs whose checksums
 // still hold, so that the structural and payload checks behind them are reached.
+import * as C from '../../src/pack/contract';
 import { initHasher, xxh64 } from '../../src/pack/util';
+
+const H = C.FileHeader, E = C.SectionEntry;  // byte offsets, generated from pack_format.h
 
 export interface SectionSpec {
   kind: string;
@@ -29,11 +32,11 @@ export interface PackOptions {
   optionalFeatures?: bigint;
 }
 
-const align = (v: number) => Math.ceil(v / 64) * 64;
+const align = (v: number) => Math.ceil(v / C.kSectionAlignment) * C.kSectionAlignment;
 
 export async function makePack(sections: SectionSpec[], o: PackOptions = {}): Promise<Uint8Array> {
   await initHasher();
-  const headerSize = o.headerSize ?? 128, entrySize = o.entrySize ?? 128;
+  const headerSize = o.headerSize ?? H.size, entrySize = o.entrySize ?? E.size;
   let at = align(headerSize);
   const placed = sections.map((s) => {
     const off = s.offset !== undefined ? Number(s.offset) : at;
@@ -47,58 +50,58 @@ export async function makePack(sections: SectionSpec[], o: PackOptions = {}): Pr
   sections.forEach((s, i) => {
     if (s.offset === undefined) b.set(s.payload, placed[i]!);
     const e = tableOffset + i * entrySize;
-    for (let k = 0; k < 4; ++k) b[e + k] = s.kind.charCodeAt(k);
-    dv.setUint32(e + 4, s.id ?? 0, true);
-    b[e + 8] = s.codec ?? 0;
-    b[e + 9] = s.elementType;
-    b[e + 10] = s.channels ?? 1;
-    b[e + 11] = s.rank;
-    dv.setBigUint64(e + 16, BigInt(s.offset ?? placed[i]!), true);
-    dv.setBigUint64(e + 24, BigInt(s.payload.length), true);
-    dv.setBigUint64(e + 32, BigInt(s.rawSize ?? s.payload.length), true);
-    dv.setBigUint64(e + 40, s.checksum ?? xxh64(s.payload), true);
-    for (let d = 0; d < 4; ++d) dv.setUint32(e + 48 + 4 * d, s.dims[d] ?? 1, true);
+    for (let k = 0; k < 4; ++k) b[e + E.kind + k] = s.kind.charCodeAt(k);
+    dv.setUint32(e + E.id, s.id ?? 0, true);
+    b[e + E.codec] = s.codec ?? C.kCodecNone;
+    b[e + E.element_type] = s.elementType;
+    b[e + E.channels] = s.channels ?? 1;
+    b[e + E.rank] = s.rank;
+    dv.setBigUint64(e + E.offset, BigInt(s.offset ?? placed[i]!), true);
+    dv.setBigUint64(e + E.stored_size, BigInt(s.payload.length), true);
+    dv.setBigUint64(e + E.raw_size, BigInt(s.rawSize ?? s.payload.length), true);
+    dv.setBigUint64(e + E.checksum, s.checksum ?? xxh64(s.payload), true);
+    for (let d = 0; d < 4; ++d) dv.setUint32(e + E.dims + 4 * d, s.dims[d] ?? 1, true);
     const sp = s.spacing ?? [1, 1, 1];
-    for (let d = 0; d < 3; ++d) dv.setFloat32(e + 64 + 4 * d, sp[d]!, true);
+    for (let d = 0; d < 3; ++d) dv.setFloat32(e + E.spacing + 4 * d, sp[d]!, true);
     const vr = s.valueRange ?? [0, 0];
-    dv.setFloat32(e + 80, vr[0], true);
-    dv.setFloat32(e + 84, vr[1], true);
-    (s.params ?? []).forEach((p, k) => dv.setUint32(e + 88 + 4 * k, p, true));
+    dv.setFloat32(e + E.value_range, vr[0], true);
+    dv.setFloat32(e + E.value_range + 4, vr[1], true);
+    (s.params ?? []).forEach((p, k) => dv.setUint32(e + E.params + 4 * k, p, true));
   });
-  const id = [0xab, 0x4c, 0x49, 0x4d, 0x4e, 0x45, 0x52, 0xbb, 0x0d, 0x0a, 0x1a, 0x0a];
-  b.set(id, 0);
-  dv.setUint16(12, o.versionMajor ?? 1, true);
-  dv.setUint16(14, o.versionMinor ?? 2, true);
-  dv.setUint32(16, headerSize, true);
-  dv.setUint32(20, entrySize, true);
-  dv.setBigUint64(24, BigInt(fileSize), true);
-  dv.setBigUint64(32, BigInt(tableOffset), true);
-  dv.setUint32(40, sections.length, true);
-  const zstd = sections.some((s) => s.codec === 1) ? 1n : 0n;
-  dv.setBigUint64(48, o.requiredFeatures ?? zstd, true);
-  dv.setBigUint64(56, o.optionalFeatures ?? 0n, true);
+  b.set(C.kIdentifier, H.identifier);
+  dv.setUint16(H.version_major, o.versionMajor ?? C.kVersionMajor, true);
+  dv.setUint16(H.version_minor, o.versionMinor ?? C.kVersionMinor, true);
+  dv.setUint32(H.header_size, headerSize, true);
+  dv.setUint32(H.entry_size, entrySize, true);
+  dv.setBigUint64(H.file_size, BigInt(fileSize), true);
+  dv.setBigUint64(H.table_offset, BigInt(tableOffset), true);
+  dv.setUint32(H.section_count, sections.length, true);
+  const zstd = sections.some((s) => s.codec === C.kCodecZstd) ? BigInt(C.kFeatureZstd) : 0n;
+  dv.setBigUint64(H.required_features, o.requiredFeatures ?? zstd, true);
+  dv.setBigUint64(H.optional_features, o.optionalFeatures ?? 0n, true);
   reseal(b);
   return b;
 }
 
 /** test/format/reseal.h: recompute the table and header checksums after a patch (in place). */
 export function reseal(b: Uint8Array): boolean {
-  if (b.length < 128) return false;
+  if (b.length < H.size) return false;
   const dv = new DataView(b.buffer, b.byteOffset, b.byteLength);
   const n = BigInt(b.length);
-  const headerSize = dv.getUint32(16, true), entrySize = dv.getUint32(20, true);
-  const tableOffset = dv.getBigUint64(32, true);
-  const table = BigInt(dv.getUint32(40, true)) * BigInt(entrySize);
+  const headerSize = dv.getUint32(H.header_size, true), entrySize = dv.getUint32(H.entry_size, true);
+  const tableOffset = dv.getBigUint64(H.table_offset, true);
+  const table = BigInt(dv.getUint32(H.section_count, true)) * BigInt(entrySize);
   if (tableOffset <= n && table <= n - tableOffset)
-    dv.setBigUint64(64, xxh64(b.subarray(Number(tableOffset), Number(tableOffset + table))), true);
-  let covered = b.slice(0, 120);
-  if (headerSize > 128 && headerSize <= b.length) {
-    const joined = new Uint8Array(120 + headerSize - 128);
+    dv.setBigUint64(H.table_checksum, xxh64(b.subarray(Number(tableOffset), Number(tableOffset + table))), true);
+  const at = H.header_checksum;
+  let covered = b.slice(0, at);
+  if (headerSize > H.size && headerSize <= b.length) {
+    const joined = new Uint8Array(at + headerSize - H.size);
     joined.set(covered, 0);
-    joined.set(b.subarray(128, headerSize), 120);
+    joined.set(b.subarray(H.size, headerSize), at);
     covered = joined;
   }
-  dv.setBigUint64(120, xxh64(covered), true);
+  dv.setBigUint64(at, xxh64(covered), true);
   return true;
 }
 
