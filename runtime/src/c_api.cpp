@@ -29,21 +29,9 @@ limner_status fail(limner_status status, const std::string& message) {
 }  // namespace limner::capi
 
 using limner::capi::fail;
+using limner::capi::guarded;
 
 namespace {
-
-template <class F>
-limner_status guarded(const char* what, F&& f) {
-  try {
-    return f();
-  } catch (const std::bad_alloc&) {
-    return fail(LIMNER_ERROR_OUT_OF_MEMORY, std::string(what) + ": out of memory");
-  } catch (const std::exception& e) {
-    return fail(LIMNER_ERROR_INVALID_ARGUMENT, std::string(what) + ": " + e.what());
-  } catch (...) {
-    return fail(LIMNER_ERROR_INVALID_ARGUMENT, std::string(what) + ": unexpected failure");
-  }
-}
 
 // Every section's checksum at open, also of sections the player does not read (MASK, META): a
 // damaged pack is refused as a whole; xxHash64 is cheap beside the upload (docs/runtime.md).

@@ -1,7 +1,9 @@
 // What the C API's translation units share: the handles' contents and the per-thread last error.
 #pragma once
 
+#include <exception>
 #include <memory>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +38,21 @@ namespace limner::capi {
 // Records `message` as this thread's last error and returns `status`.
 limner_status fail(limner_status status, const std::string& message);
 inline limner_status fail(const Error& e) { return fail(limner_status(int(e.code)), e.message); }
+
+// Runs an entry point's body so that no exception crosses into C: each becomes a status and a
+// message naming `what`.
+template <class F>
+limner_status guarded(const char* what, F&& f) {
+  try {
+    return f();
+  } catch (const std::bad_alloc&) {
+    return fail(LIMNER_ERROR_OUT_OF_MEMORY, std::string(what) + ": out of memory");
+  } catch (const std::exception& e) {
+    return fail(LIMNER_ERROR_INVALID_ARGUMENT, std::string(what) + ": " + e.what());
+  } catch (...) {
+    return fail(LIMNER_ERROR_INVALID_ARGUMENT, std::string(what) + ": unexpected failure");
+  }
+}
 
 // Reads the views of `pack->reader` into `pack` (or records why they cannot be read).
 void load_views(limner_pack& pack);

@@ -7,6 +7,7 @@
 #include "view_state.h"
 
 using limner::capi::fail;
+using limner::capi::guarded;
 
 namespace limner::capi {
 
@@ -19,19 +20,6 @@ void load_views(limner_pack& pack) {
 }  // namespace limner::capi
 
 namespace {
-
-template <class F>
-limner_status guarded(const char* what, F&& f) {
-  try {
-    return f();
-  } catch (const std::bad_alloc&) {
-    return fail(LIMNER_ERROR_OUT_OF_MEMORY, std::string(what) + ": out of memory");
-  } catch (const std::exception& e) {
-    return fail(LIMNER_ERROR_INVALID_ARGUMENT, std::string(what) + ": " + e.what());
-  } catch (...) {
-    return fail(LIMNER_ERROR_INVALID_ARGUMENT, std::string(what) + ": unexpected failure");
-  }
-}
 
 std::string pack_name(const limner_pack& pack) {
   return pack.reader.path().empty() ? std::string("pack") : pack.reader.path();
