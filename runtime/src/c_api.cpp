@@ -51,6 +51,20 @@ limner_status finish_open(limner::Result<limner::PackReader> reader, limner_pack
   return LIMNER_OK;
 }
 
+}  // namespace
+
+namespace limner::capi {
+
+limner_status open_pack_file(const char* path, limner_pack** out) {
+  auto opened = limner::fingerprint_pack(path);  // first: a change from here on is refused at save
+  if (!opened) return fail(opened.error());
+  return finish_open(limner::PackReader::open(path, kOpenOptions), out, *opened);
+}
+
+}  // namespace limner::capi
+
+namespace {
+
 // limner_status mirrors limner::Errc value by value: fail(const Error&) and limner_status_string
 // convert by number.
 #define LIMNER_SAME_CODE(status, errc) static_assert(int(status) == int(limner::Errc::errc), #status " != Errc::" #errc)
@@ -90,11 +104,7 @@ const char* limner_last_error(void) { return limner::capi::g_last_error.c_str();
 limner_status limner_pack_open(const char* path, limner_pack** out) {
   LIMNER_NEED(path && out, "limner_pack_open: NULL argument");
   *out = nullptr;
-  return guarded("limner_pack_open", [&] {
-    auto opened = limner::fingerprint_pack(path);  // first: a change from here on is refused at save
-    if (!opened) return fail(opened.error());
-    return finish_open(limner::PackReader::open(path, kOpenOptions), out, *opened);
-  });
+  return guarded("limner_pack_open", [&] { return limner::capi::open_pack_file(path, out); });
 }
 
 limner_status limner_pack_open_memory(const void* data, size_t size, limner_pack** out) {

@@ -54,6 +54,9 @@ limner_status guarded(const char* what, F&& f) {
   }
 }
 
+// limner_pack_open's work: the file's fingerprint, then the pack, its objects and its views.
+limner_status open_pack_file(const char* path, limner_pack** out);
+
 // Reads the views of `pack->reader` into `pack` (or records why they cannot be read).
 void load_views(limner_pack& pack);
 

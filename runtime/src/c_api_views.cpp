@@ -36,23 +36,13 @@ limner_status savable(const limner_pack& pack, const char* what) {
   return readable_views(pack);
 }
 
-// After a save the file is the new pack: read it again, so that the next save compares against it.
+// After a save the file is the new pack: read it again, as limner_pack_open does, so that the
+// next save compares against it.
 limner_status reopen(limner_pack& pack) {
-  const std::string path = pack.reader.path();
-  auto opened = limner::fingerprint_pack(path);
-  if (!opened) return fail(opened.error());
-  auto reader = limner::PackReader::open(path, {.verify_checksums = true});
-  if (!reader) return fail(reader.error());
-  std::vector<limner::pack::ObjectParams> objects;
-  if (reader->find(limner::pack::kKindObjects)) {
-    auto table = limner::read_objects(*reader);
-    if (!table) return fail(table.error());
-    objects = table->to_vector();
-  }
-  pack.reader = std::move(*reader);
-  pack.objects = std::move(objects);
-  pack.opened = *opened;
-  limner::capi::load_views(pack);
+  limner_pack* fresh = nullptr;
+  if (limner_status st = limner::capi::open_pack_file(pack.reader.path().c_str(), &fresh); st != LIMNER_OK) return st;
+  pack = std::move(*fresh);
+  delete fresh;
   return LIMNER_OK;
 }
 

@@ -40,6 +40,9 @@ bool apply_scene_options(const SceneOptions& o, limner_pack* pack, limner_render
 // The tool's subcommands for named views (cmd_views.cpp).
 void register_views(CLI::App& app, int& exit_code);
 
+// After limner_apply_view: a warning when the view names objects the pack no longer has.
+void warn_missing_objects(const std::string& view, uint32_t missing);
+
 // Parses "a,b,c" into exactly n (or at least min_n) floats.
 bool parse_floats(const std::string& text, std::vector<float>& out, size_t min_n, size_t max_n);
 

@@ -63,15 +63,21 @@ bool check(limner_status st) {
 
 }  // namespace
 
+namespace {}  // namespace
+
+void warn_missing_objects(const std::string& view, uint32_t missing) {
+  if (missing > 0)
+    std::fprintf(stderr, "limner-play: warning: view '%s' names %u object(s) the pack no longer has; ignoring them\n",
+                 view.c_str(), missing);
+}
+
 namespace {
 
 // --view NAME: the view, applied; false (message printed) when the pack has no such view.
 bool apply_named_view(const std::string& name, limner_pack* pack, limner_renderer* r) {
   uint32_t missing = 0;
   if (!check(limner_apply_view(r, pack, name.c_str(), &missing))) return false;
-  if (missing > 0)
-    std::fprintf(stderr, "limner-play: warning: view '%s' names %u object(s) the pack no longer has; ignoring them\n",
-                 name.c_str(), missing);
+  warn_missing_objects(name, missing);
   return true;
 }
 

@@ -140,9 +140,7 @@ bool show_view(App& a, int index) {
     report_failure(a, st);
     return false;
   }
-  if (missing > 0)
-    std::fprintf(stderr, "limner-play: warning: view '%s' names %u object(s) the pack no longer has; ignoring them\n",
-                 name.c_str(), missing);
+  warn_missing_objects(name, missing);
   a.current_view = index;
   sync_from_renderer(a);
   a.message = "view '" + name + "'";
