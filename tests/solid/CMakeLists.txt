@@ -1,3 +1,8 @@
 add_executable(test_solid test_solid.cpp)
 target_link_libraries(test_solid PRIVATE limner_baker limner_warnings GTest::gtest_main)
 gtest_discover_tests(test_solid)
+
+add_executable(test_texture_source test_texture_source.cpp)
+target_include_directories(test_texture_source PRIVATE ${CMAKE_SOURCE_DIR}/baker/src)
+target_link_libraries(test_texture_source PRIVATE limner_baker limner_warnings GTest::gtest_main)
+gtest_discover_tests(test_texture_source)

@@ -28,8 +28,8 @@ struct SampleSpec {
   Kind kind = Kind::automatic;
   // What the texture's structure comes from (docs/solid.md):
   enum class Source {
-    automatic,  // "auto": the scan's sample if its region has contrast of its own (texture_contrast), else the
-                // example's solid
+    automatic,  // "auto": the example's solid where the scalar scan's region has no contrast of its own
+                // (texture_contrast), else the solid guided by the scan; a colour sample's own texture
     scan,       // the scan's sample, recoloured from the example (the paper's method); a given box or label
     example,    // "example": a solid synthesized from the example alone
     guided,     // {"guided": true, ...}: a solid from the example, guided by the scan's sample

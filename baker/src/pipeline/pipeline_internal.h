@@ -92,14 +92,16 @@ Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spe
 // (its l channel) on that sample's grid, whose sides must be multiples of 4.
 Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t seed, const Volume* guided_by,
                              SolidReport& report);
-int64_t solid_side(int cube_size);       // 4 cubes, within 32..128
-Volume crop_for_solid(const Volume& v);  // the corner box whose sides are multiples of 4, at most 128
+int64_t solid_side(int cube_size);  // 4 cubes, within 32..128
+// The central box of `v` whose sides are multiples of 4, at most max_side.
+Volume crop_for_solid(const Volume& v, int64_t max_side);
 float mean_spacing(const VolumeGrid& g);
 // texture_contrast of the object's region in its sample volume (1 for colour volumes).
 double scan_contrast(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, const Volume& sample);
-// Where the object's texture comes from (SampleSpec::Source, never automatic): "auto" takes the
-// scan's sample when its contrast reaches kTextureContrastThreshold or when there is no usable
-// example. An explicit solid without a usable example is an error.
+// Where the object's texture comes from (SampleSpec::Source, never automatic). "auto" takes the
+// example's solid where the scalar scan's contrast is below kTextureContrastThreshold, the solid
+// guided by the scan where it is not, and the scan's own sample for colour samples, value-range
+// objects and examples too small for a solid. An explicit solid without a usable example is an error.
 Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volume& scan_sample, double contrast,
                                                  bool has_example, bool has_working_example);
 // Replaces `sample` (the scan's) by the solid: from the example alone, or guided by `sample`

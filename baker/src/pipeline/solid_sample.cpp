@@ -16,6 +16,7 @@ constexpr int kMaxWorkingSide = 256;  // the working example's longer side at mo
 constexpr int kSolidLevels = 3;
 constexpr int kNeighbourhood = 7;
 constexpr int kMinWorkingSide = 2 * kNeighbourhood << (kSolidLevels - 1);
+constexpr int64_t kMinGuidedSide = int64_t(kNeighbourhood) << (kSolidLevels - 1);  // a guide's coarsest level
 
 std::vector<float> luma(const Image& im) {
   std::vector<float> y(size_t(im.width) * size_t(im.height));
@@ -205,10 +206,13 @@ Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t se
 
 int64_t solid_side(int cube_size) { return std::clamp<int64_t>(4 * int64_t(cube_size), 32, 128); }
 
-Volume crop_for_solid(const Volume& v) {
+Volume crop_for_solid(const Volume& v, int64_t max_side) {
   Box b;
   const int64_t step = int64_t(1) << (kSolidLevels - 1);
-  for (size_t a = 0; a < 3; ++a) b.size[a] = std::min<int64_t>(128, v.grid.dims[a] / step * step);
+  for (size_t a = 0; a < 3; ++a) {
+    b.size[a] = std::min(max_side, v.grid.dims[a]) / step * step;
+    b.origin[a] = (v.grid.dims[a] - b.size[a]) / 2;
+  }
   return crop(v, b);
 }
 
@@ -234,8 +238,15 @@ Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volu
   // A value range bounds its own region's spread, so the contrast says nothing there: an
   // unsegmented volume's material keeps the scan's texture unless the recipe asks otherwise.
   if (o.sample.source == Source::automatic && o.by_value_range) return Source::scan;
-  if (o.sample.source == Source::automatic)
-    return contrast < kTextureContrastThreshold && has_working_example ? Source::example : Source::scan;
+  if (o.sample.source == Source::automatic) {
+    // A colour sample is the material itself. A scalar scan's structure at a voxel's scale is
+    // anatomy (gyri, bone, vessels), not the example's texture: it decides where the example's
+    // materials lie (guided), and where the region has none the example alone serves.
+    if (!has_working_example || scan_sample.channels != 1) return Source::scan;
+    if (contrast < kTextureContrastThreshold) return Source::example;
+    const auto& d = scan_sample.grid.dims;
+    return std::min({d[0], d[1], d[2]}) >= kMinGuidedSide ? Source::guided : Source::scan;
+  }
   if (!has_working_example) return make_error(Errc::bad_input, "no solid from this example: ");
   return o.sample.source;
 }
@@ -250,7 +261,7 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
     to.threshold = recipe.settings.threshold;
     to.max_clusters = recipe.settings.max_clusters;
     TransferReport tr;
-    auto rgb = transfer_colors(crop_for_solid(sample), {}, example, to, &tr);
+    auto rgb = transfer_colors(crop_for_solid(sample, solid_side(o.cube_size)), {}, example, to, &tr);
     if (!rgb.ok()) return make_error(rgb.error().code, "colour transfer: " + rgb.error().message);
     w.transfer_clusters = int(tr.example.clusters.size());
     solid = example_solid(working, 0, seed, &*rgb, report);
