@@ -33,11 +33,11 @@ TEST(TextureSource, AutoFollowsTheScansContrast) {
 
 TEST(TextureSource, AutoKeepsTheScanWhereNoSolidCanServe) {
   ObjectSpec o;
-  EXPECT_EQ(chosen(o, scan_box(64, 3), 1.0), Source::scan);         // a colour sample is the material
-  EXPECT_EQ(chosen(o, scan_box(64), 0.3, false), Source::scan);     // an example too small for a solid
+  EXPECT_EQ(chosen(o, scan_box(64, 3), 1.0), Source::scan);      // a colour sample is the material
+  EXPECT_EQ(chosen(o, scan_box(64), 0.3, false), Source::scan);  // an example too small for a solid
   EXPECT_EQ(chosen(o, scan_box(64), 0.01, false), Source::scan);
-  EXPECT_EQ(chosen(o, scan_box(16), 0.3), Source::scan);            // too small to guide three levels
-  EXPECT_EQ(chosen(o, scan_box(0), 0.3), Source::example);          // no scan sample at all
+  EXPECT_EQ(chosen(o, scan_box(16), 0.3), Source::scan);    // too small to guide three levels
+  EXPECT_EQ(chosen(o, scan_box(0), 0.3), Source::example);  // no scan sample at all
   ObjectSpec range;
   range.by_value_range = true;
   EXPECT_EQ(chosen(range, scan_box(64), 0.01), Source::scan);
