@@ -318,6 +318,21 @@ TEST_F(BakeTest, DefaultRenderScaleFollowsTheTextureSource) {
   auto q = PackReader::open(path("scales.limner"));
   EXPECT_FLOAT_EQ(objects_of(*q)[0].render_scale, 2.f);
   EXPECT_FLOAT_EQ(objects_of(*q)[1].render_scale, 4.f);
+  EXPECT_EQ(meta_of(*q)["objects"][0]["texture_source"], "example");  // a reused object's source stays in META
+
+  // A solid baked at a recipe's own scale, then reused once the recipe leaves the scale to the
+  // bake: the cubes are the same, the scale becomes the solids' default, not the scan's.
+  std::string scaled = text;
+  scaled.replace(scaled.find(R"("cube_size": 8, "sample": "example")"), 35,
+                 R"("cube_size": 8, "render_scale": 4, "sample": "example")");
+  ASSERT_TRUE(run(recipe(scaled), "rescaled.limner").ok());
+  auto r1 = PackReader::open(path("rescaled.limner"));
+  EXPECT_FLOAT_EQ(objects_of(*r1)[0].render_scale, 4.f);
+  auto unscaled = run(recipe(text), "rescaled.limner", true);
+  ASSERT_TRUE(unscaled.ok()) << unscaled.error().message;
+  EXPECT_EQ(unscaled->objects[0].source, "reused");
+  auto r2 = PackReader::open(path("rescaled.limner"));
+  EXPECT_FLOAT_EQ(objects_of(*r2)[0].render_scale, 2.f);
 }
 
 TEST_F(BakeTest, CubesFromCarriesExactlyThoseCubes) {

@@ -101,10 +101,13 @@ Result<std::vector<bool>> plan_objects(const Recipe& recipe, const BakeOptions& 
     if (old != previous.end() && (old->second.params.flags & pack::kObjectHasCubes) &&
         old->second.params.input_hash == w.report.input_hash && old->second.cubes.colours == recipe.settings.colours) {
       w.cubes = old->second.cubes;
-      // OBJS does not say whether the cubes came from a solid: a reused object baked at the
-      // solids' default keeps it (a recipe's own render_scale overrides either way).
-      if (old->second.params.render_scale == detail::solid_render_scale(int(old->second.params.cube_size)))
-        w.default_render_scale = old->second.params.render_scale;
+      // A reused solid keeps the solids' default scale (a recipe's own render_scale overrides it).
+      // META says where the cubes came from; a pack without that says it by its render scale.
+      const float solid_scale = detail::solid_render_scale(int(old->second.params.cube_size));
+      const std::string& from = old->second.texture_source;
+      w.report.texture_source = from;
+      if (from == "example" || from == "guided" || (from.empty() && old->second.params.render_scale == solid_scale))
+        w.default_render_scale = solid_scale;
       w.report.source = "reused";
       continue;
     }

@@ -222,7 +222,6 @@ json object_meta(const ObjectSpec& o, const ObjectWork& w, size_t index) {
                     {r.sample.origin[0], r.sample.origin[1], r.sample.origin[2], r.sample.size[0], r.sample.size[1],
                      r.sample.size[2]}}};
     j["colour_transfer_clusters"] = w.transfer_clusters;
-    j["texture_source"] = r.texture_source;
     j["texture_contrast"] = r.texture_contrast;
     if (r.texture_source != "scan") {
       j["example_pixel_mm"] = r.example_pixel_mm;
@@ -230,6 +229,7 @@ json object_meta(const ObjectSpec& o, const ObjectWork& w, size_t index) {
       j["seconds_by_step"]["solid"] = r.solid_seconds;
     }
   }
+  if (!r.texture_source.empty()) j["texture_source"] = r.texture_source;  // a reused object's too
   j["render_scale"] = r.render_scale;
   if (!o.cubes_from_pack.empty()) j["cubes_from"] = o.cubes_from_pack + "#" + o.cubes_from_name;
   return j;

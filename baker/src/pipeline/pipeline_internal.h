@@ -27,6 +27,7 @@ namespace limner::detail {
 struct PackedObject {
   pack::ObjectParams params{};
   CubeBlock cubes;
+  std::string texture_source;  // META's, empty if it has none
 };
 Result<std::map<std::string, PackedObject>> read_packed_objects(const std::string& path);
 
