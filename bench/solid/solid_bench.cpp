@@ -3,12 +3,15 @@
 //   example: a solid synthesized from the example alone;
 //   guided:  a solid from the example, guided by the recoloured scan box.
 // Per example and method: seconds, looks-like of the sample's slices (6 planes, 2 px per texel;
-// the measure of bench/looks_like, 1 = a flat colour), the 81-cube set's worst seams at every
+// the measure of bench/looks_like, 1 = a flat colour) and of the texture its cubes compose
+// (the same planes), the cube set's worst seams at every
 // offset and its autocorrelation excess at C and 2C over the sample's, and the dependence of the
 // colour on the scan value (1 - within-bin variance / total, 64 quantile bins).
 //
-//   solid_bench [--quick] [--example IMAGE] [--write DIR]
+//   solid_bench [--quick] [--example IMAGE] [--write DIR] [--band B] [--colours K] [--factor F]
 //     --quick: the first example only; --example: this image (whole) instead of the four;
+//     --band, --colours: the cube synthesis's face volume depth and colours per axis (3, 81 cubes);
+//     --factor: F given example pixels per working pixel instead of the bake's choice;
 //     --write: axial slices, 4 px per texel, to look at beside the example: of each sample
 //              (DIR/EXAMPLE_METHOD_sample.ppm) and of the texture its cubes compose, on a plane
 //              of cube faces (_faces.ppm: every cube there shows its face volume) and half a cube
@@ -18,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -100,6 +104,7 @@ double dependence(const Volume& scan, const Volume& rgb) {
 }
 
 std::string write_dir;
+CubeSynthesisOptions cube_options;  // the bake's defaults but for the bench's switches
 
 // The axial slice z of an RGB volume, each texel 4x4 pixels, as a binary PPM.
 void write_slice(const Volume& v, int64_t z, const std::string& path) {
@@ -126,10 +131,11 @@ std::string file_name(const char* example, const char* method) {
 void report(const char* example, const char* method, double seconds, const Volume& sample, const Image& ex,
             const Volume* scan) {
   const auto figure = looks_like::measure(to_image8(ex), slices(sample));
-  CubeSynthesisOptions co;
-  co.cube_size = 16, co.colours = 3, co.seed = 7;
+  CubeSynthesisOptions co = cube_options;
+  co.cube_size = 16, co.seed = 7;
   auto set = synthesize_cubes(sample, co);
   double face = 0, edge = 0, ac_c = 0, ac_2c = 0;
+  looks_like::Figure composed_figure;
   if (set.ok()) {
     auto tiling = tiling_for({128, 128, 128}, 16, 3, 11);
     auto tex = compose(*set, *tiling, {128, 128, 128}, 16);
@@ -139,21 +145,27 @@ void report(const char* example, const char* method, double seconds, const Volum
       write_slice(*tex, 64, file_name(example, method) + "_faces.ppm");
       write_slice(*tex, 64 + 8, file_name(example, method) + "_middle.ppm");
     }
+    composed_figure = looks_like::measure(to_image8(ex), slices(*tex));
     face = p.worst_face, edge = p.worst_edge;
     ac_c = p.autocorrelation_c - autocorrelation(sample, 16);
     ac_2c = p.autocorrelation_2c - autocorrelation(sample, 32);
   }
-  std::printf("| %s | %s | %.1f | %s | %.2f / %.2f | %+.2f / %+.2f | %s |\n", example, method, seconds,
-              figure.measured ? (std::to_string(figure.looks_like).substr(0, 5)).c_str() : "n/a", face, edge, ac_c,
-              ac_2c, scan ? std::to_string(dependence(*scan, sample)).substr(0, 4).c_str() : "");
+  auto shown = [](const looks_like::Figure& f) {
+    return f.measured ? std::to_string(f.looks_like).substr(0, 5) : "n/a";
+  };
+  std::printf("| %s | %s | %.1f | %s | %s | %.2f / %.2f | %+.2f / %+.2f | %s |\n", example, method, seconds,
+              shown(figure).c_str(), shown(composed_figure).c_str(), face, edge, ac_c, ac_2c,
+              scan ? std::to_string(dependence(*scan, sample)).substr(0, 4).c_str() : "");
   std::fflush(stdout);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  cube_options.colours = 3;
   bool quick = false;
   std::string only;
+  int factor = 0;  // 0: the bake's choice of working scale
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0)
       quick = true;
@@ -161,8 +173,16 @@ int main(int argc, char** argv) {
       only = argv[++i];
     else if (std::strcmp(argv[i], "--write") == 0 && i + 1 < argc)
       write_dir = argv[++i];
+    else if (std::strcmp(argv[i], "--factor") == 0 && i + 1 < argc)
+      factor = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--band") == 0 && i + 1 < argc)
+      cube_options.band_depth = float(std::atof(argv[++i]));
+    else if (std::strcmp(argv[i], "--colours") == 0 && i + 1 < argc)
+      cube_options.colours = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: solid_bench [--quick] [--example IMAGE] [--write DIR]\n");
+      std::fprintf(
+          stderr,
+          "usage: solid_bench [--quick] [--example IMAGE] [--write DIR] [--band B] [--colours K] [--factor F]\n");
       return 2;
     }
   }
@@ -180,8 +200,11 @@ int main(int argc, char** argv) {
     return 3;
   }
   const Volume scan = crop(*scan_volume, Box{{58, 80, 60}, {64, 64, 64}});  // grey and white matter, sulci
-  std::printf("| example | method | s | looks like | worst seam face / edge | AC excess C / 2C | dependence |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "| example | method | s | looks like: sample | its cubes | worst seam face / edge | AC excess C / 2C | "
+      "dependence "
+      "|\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Example& e : examples) {
     auto full = read_image(e.path);
     if (!full.ok()) {
@@ -190,6 +213,7 @@ int main(int argc, char** argv) {
     }
     ExampleSpec spec;
     spec.image = e.path;
+    if (factor > 0) spec.pixel_mm = 0.5f * scan.grid.spacing[0] / float(factor);  // F given pixels per working pixel
     if (e.crop[2] > 0) {
       Image c;
       c.width = e.crop[2], c.height = e.crop[3];
