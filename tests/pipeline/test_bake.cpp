@@ -322,8 +322,9 @@ TEST_F(BakeTest, DefaultRenderScaleFollowsTheTextureSource) {
 
   // A solid baked at a recipe's own scale, then reused once the recipe leaves the scale to the
   // bake: the cubes are the same, the scale becomes the solids' default, not the scan's.
+  const std::string unscaled_solid = R"("cube_size": 8, "sample": "example")";
   std::string scaled = text;
-  scaled.replace(scaled.find(R"("cube_size": 8, "sample": "example")"), 35,
+  scaled.replace(scaled.find(unscaled_solid), unscaled_solid.size(),
                  R"("cube_size": 8, "render_scale": 4, "sample": "example")");
   ASSERT_TRUE(run(recipe(scaled), "rescaled.limner").ok());
   auto r1 = PackReader::open(path("rescaled.limner"));
