@@ -33,7 +33,7 @@ uniform int u_layers_per_set;
 uniform vec2 u_tf_scale_bias;    // value -> table coordinate (texel centres)
 uniform vec2 u_grad_scale_bias;  // gradient magnitude -> table coordinate
 uniform vec3 u_light;            // unit direction towards the light, world space
-uniform mat3 u_tiling_turn;      // the tiling lattice's rotation (identity unless TILE is oblique)
+uniform mat3 u_tiling_turn;      // R A: the lattice's rotation times the lookup's axis scale (SPEC.md)
 uniform vec3 u_tiling_pivot;     // voxel point it turns about: the volume's centre (0 if axis-aligned)
 uniform vec3 u_tiling_centre;    // tiling cell point the pivot maps to (0 if axis-aligned)
 

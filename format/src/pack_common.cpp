@@ -107,6 +107,8 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
         return "TILE colours per axis (params[2]) must be 1..16, is " + std::to_string(k);
       if (const uint32_t o = e.params[pack::kTilingOrientation]; o > pack::kTilingOblique)
         return "TILE orientation (params[4]) must be 0 (axis-aligned) or 1 (oblique), is " + std::to_string(o);
+      if (const uint32_t u = e.params[pack::kTilingSpace]; u > pack::kTilingMetricSpace)
+        return "TILE lookup space (params[5]) must be 0 (voxels) or 1 (metric), is " + std::to_string(u);
       const uint8_t want = pack::cube_count(k) <= 256 ? pack::kElemU8 : pack::kElemU16;
       return need(t == want && e.channels == 1 && e.rank == 3,
                   std::string("TILE with ") + std::to_string(pack::cube_count(k)) + " cubes must be " +

@@ -170,6 +170,9 @@ Status PackReader::Impl::parse() {
     if (e.kind == pack::kKindTiling && e.params[pack::kTilingOrientation] == pack::kTilingOblique &&
         !(h.required_features & pack::kFeatureObliqueTiling))
       return corrupt(where + ": is oblique but the header does not require the oblique-tiling feature");
+    if (e.kind == pack::kKindTiling && e.params[pack::kTilingSpace] == pack::kTilingMetricSpace &&
+        !(h.required_features & pack::kFeatureMetricLookup))
+      return corrupt(where + ": has a metric lookup but the header does not require the metric-lookup feature");
     if (e.offset % pack::kSectionAlignment) return corrupt(where + ": offset is not a multiple of 64");
     if (e.offset < h.header_size) return corrupt(where + ": overlaps the header");
     if (e.offset > h.file_size || e.stored_size > h.file_size - e.offset)

@@ -179,6 +179,7 @@ Result<TilingView> read_tiling(const PackReader& reader, const AtlasView* atlas,
   t.colours = k;
   t.seed = e->params[pack::kTilingSeed];
   t.oblique = e->params[pack::kTilingOrientation] == pack::kTilingOblique;
+  t.lookup_space = e->params[pack::kTilingSpace];
   t.element_type = want;
   t.data = std::move(*data);
   t.entry = *e;

@@ -66,14 +66,17 @@ Status gl_status(const char* what) {
   return make_error(e == GL_OUT_OF_MEMORY ? Errc::out_of_memory : Errc::gl_error, buf);
 }
 
-// SPEC.md "Texture lookup": q = R (p - X/2) / r + T/2 for an oblique tiling, else p / r.
+// SPEC.md "Texture lookup": q = R A (p - X/2) / r + T/2 for an oblique tiling, else A p / r; the
+// shader takes R A as one matrix.
 void set_tiling_placement(Program& p, const Scene& s) {
-  float turn[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  float axis_scale[3];
+  pack::lookup_axis_scale(s.tiling_space, s.spacing.data(), axis_scale);
+  float turn[9] = {axis_scale[0], 0, 0, 0, axis_scale[1], 0, 0, 0, axis_scale[2]};
   float pivot[3] = {0, 0, 0}, centre[3] = {0, 0, 0};
   if (s.tiling_oblique) {
     for (int row = 0; row < 3; ++row)
       for (int col = 0; col < 3; ++col)  // GL matrices are column-major
-        turn[col * 3 + row] = float(pack::oblique_tiling(row, col));
+        turn[col * 3 + row] = float(pack::oblique_tiling(row, col)) * axis_scale[col];
     for (int a = 0; a < 3; ++a)
       pivot[a] = 0.5f * float(s.dims[size_t(a)]), centre[a] = 0.5f * float(s.tiling_dims[size_t(a)]);
   }

@@ -92,6 +92,7 @@ Status load_atlas_and_tiling(const PackReader& reader, Scene& s) {
   if (!t) return t.error();
   s.tiling_dims = t->dims;
   s.tiling_oblique = t->oblique;
+  s.tiling_space = t->lookup_space;
   s.tiling.resize(t->cell_count());
   for (size_t i = 0; i < s.tiling.size(); ++i) s.tiling[i] = uint16_t(t->cube(i));
   return {};

@@ -40,6 +40,7 @@ struct Scene {
   std::array<uint32_t, 3> tiling_dims{};
   std::vector<uint16_t> tiling;
   bool tiling_oblique = false;  // the lattice is turned by pack::kObliqueTiling about the volume's centre
+  uint32_t tiling_space = 0;    // pack::TilingSpace: voxel or metric lookup
 
   // ATLS
   std::array<uint32_t, 3> atlas_dims{};

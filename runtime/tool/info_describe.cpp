@@ -34,6 +34,7 @@ json features_json(uint64_t bits) {
   if (bits & pack::kFeatureAtlasGutter) names.push_back("atlas-gutter");
   if (bits & pack::kFeatureObjectMasks) names.push_back("object-masks");
   if (bits & pack::kFeatureObliqueTiling) names.push_back("oblique-tiling");
+  if (bits & pack::kFeatureMetricLookup) names.push_back("metric-lookup");
   if (uint64_t rest = bits & ~pack::kKnownFeatures) names.push_back("0x" + hex64(rest));
   return names;
 }
@@ -100,8 +101,13 @@ Result<json> describe(const PackReader& reader) {
   if (reader.find(pack::kKindTiling)) {
     if (auto tiling = read_tiling(reader, nullptr, unverified)) {  // cube indices and matching faces
       colours = tiling->colours;
-      out["tiling"] = {{"dims", tiling->dims}, {"colours", colours},         {"cube_count", pack::cube_count(colours)},
-                       {"seed", tiling->seed}, {"oblique", tiling->oblique}, {"faces_match", true}};
+      out["tiling"] = {{"dims", tiling->dims},
+                       {"colours", colours},
+                       {"cube_count", pack::cube_count(colours)},
+                       {"seed", tiling->seed},
+                       {"oblique", tiling->oblique},
+                       {"metric_lookup", tiling->lookup_space == pack::kTilingMetricSpace},
+                       {"faces_match", true}};
     } else {
       out["tiling"] = {{"error", tiling.error().message}};
     }

@@ -119,6 +119,56 @@ TEST(Version, ObliqueTilingIsARequiredFeature) {
   EXPECT_TRUE(contains(added.error().message, "orientation (params[4])")) << added.error().message;
 }
 
+TEST(Version, MetricLookupIsARequiredFeature) {
+  // A metric TILE requires the feature, so an older reader refuses the pack instead of drawing
+  // every texture squashed on anisotropic voxels; the space without the bit is corrupt, and a
+  // space other than 0 or 1 is refused when added.
+  PackWriter w;
+  SectionShape ts = test::shape3(pack::kElemU8, 2, 2, 1);
+  ts.params[pack::kTilingColours] = 2;
+  ts.params[pack::kTilingSpace] = pack::kTilingMetricSpace;
+  std::vector<uint8_t> tile = {0, 1, 2, 4};
+  ASSERT_TRUE(w.add(pack::kKindTiling, 0, ts, test::bytes_of(tile)).ok());
+  auto b = w.finish_memory();
+  {
+    auto r = PackReader::open_memory(b);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(header_of(b).required_features & pack::kFeatureMetricLookup);
+    EXPECT_FALSE(header_of(b).required_features & pack::kFeatureObliqueTiling);
+    auto t = read_tiling(*r);
+    ASSERT_TRUE(t.ok()) << t.error().message;
+    EXPECT_EQ(t->lookup_space, uint32_t(pack::kTilingMetricSpace));
+  }
+  auto h = header_of(b);
+  h.required_features &= ~uint64_t(pack::kFeatureMetricLookup);
+  set_header(b, h);
+  reseal(b);
+  const Error err = open_error(b);
+  EXPECT_EQ(err.code, Errc::corrupt);
+  EXPECT_TRUE(contains(err.message, "metric-lookup feature")) << err.message;
+  ts.params[pack::kTilingSpace] = 2;
+  PackWriter other;
+  const auto added = other.add(pack::kKindTiling, 0, ts, test::bytes_of(tile));
+  ASSERT_FALSE(added.ok());
+  EXPECT_TRUE(contains(added.error().message, "lookup space (params[5])")) << added.error().message;
+}
+
+TEST(Version, LookupAxisScaleKeepsTexelsCubicInMillimetres) {
+  const float spacing[3] = {0.5f, 1.0f, 2.0f};  // mean edge cbrt(1) = 1 mm
+  float a[3];
+  pack::lookup_axis_scale(pack::kTilingMetricSpace, spacing, a);
+  EXPECT_FLOAT_EQ(a[0], 0.5f);
+  EXPECT_FLOAT_EQ(a[1], 1.0f);
+  EXPECT_FLOAT_EQ(a[2], 2.0f);
+  pack::lookup_axis_scale(pack::kTilingVoxelSpace, spacing, a);
+  EXPECT_FLOAT_EQ(a[0], 1.0f);
+  EXPECT_FLOAT_EQ(a[2], 1.0f);
+  const float cubic[3] = {0.7f, 0.7f, 0.7f};  // cubic voxels: the same lookup either way
+  pack::lookup_axis_scale(pack::kTilingMetricSpace, cubic, a);
+  EXPECT_NEAR(a[0], 1.0f, 1e-6f);
+  EXPECT_NEAR(a[2], 1.0f, 1e-6f);
+}
+
 TEST(Version, NewerMinorWithUnknownKindOpens) {
   auto b = test::small_pack();
   const size_t t = index_of_kind(b, pack::kKindTiling);

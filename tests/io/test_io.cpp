@@ -281,6 +281,40 @@ TEST(Volume, CropCopiesTheBoxAndShiftsTheAffine) {
   EXPECT_NEAR(c.grid.affine[2][3], 5.0 + 2.0 * 1, 1e-9);
 }
 
+// A linear function of position in mm stays exact under trilinear resampling, away from the
+// clamped border: the cubic voxels show the same field at their own centres.
+TEST(Volume, ResampleIsotropicKeepsTheFieldInMillimetres) {
+  Volume v;
+  v.grid.dims = {8, 8, 4};
+  v.grid.spacing = {1, 1, 2};
+  const auto field = [](double x_mm, double y_mm, double z_mm) { return x_mm + 0.5 * y_mm + 3 * z_mm; };
+  for (int64_t z = 0; z < 4; ++z)
+    for (int64_t y = 0; y < 8; ++y)
+      for (int64_t x = 0; x < 8; ++x) v.data.push_back(float(field(x + 0.5, y + 0.5, 2 * (z + 0.5))));
+  const Volume r = resample_isotropic(v, 4);
+  EXPECT_EQ(r.grid.dims, (std::array<int64_t, 3>{6, 6, 6}));  // 8 mm a side over cbrt(2) mm
+  int checked = 0;
+  for (int64_t z = 0; z < 6; ++z)
+    for (int64_t y = 0; y < 6; ++y)
+      for (int64_t x = 0; x < 6; ++x) {
+        const double edge = 8.0 / 6.0;  // mm: the box keeps its extent
+        const double p[3] = {(x + 0.5) * edge, (y + 0.5) * edge, (z + 0.5) * edge};
+        if (p[0] < 0.5 || p[0] > 7.5 || p[1] < 0.5 || p[1] > 7.5 || p[2] < 1 || p[2] > 7) continue;  // clamped
+        EXPECT_NEAR(r.data[size_t(r.grid.index(x, y, z))], field(p[0], p[1], p[2]), 1e-4) << x << "," << y << "," << z;
+        ++checked;
+      }
+  EXPECT_GT(checked, 100);
+  EXPECT_FLOAT_EQ(r.grid.spacing[0], r.grid.spacing[2]);
+
+  // Fewer than min_side voxels at the mean edge: the edge shrinks so that every side keeps them.
+  EXPECT_EQ(resample_isotropic(v, 8).grid.dims, (std::array<int64_t, 3>{8, 8, 8}));
+  // Cubic voxels come back unchanged.
+  v.grid.spacing = {2, 2, 2};
+  const Volume same = resample_isotropic(v, 4);
+  EXPECT_EQ(same.grid.dims, v.grid.dims);
+  EXPECT_EQ(same.data, v.data);
+}
+
 TEST(Volume, Errors) {
   EXPECT_NE(read_volume("/nonexistent/x.nii.gz").error().message.find("x.nii.gz: no such file"), std::string::npos);
   TempDir dir;

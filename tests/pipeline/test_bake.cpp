@@ -171,14 +171,17 @@ TEST_F(BakeTest, TwoObjectPackMatchesTheRecipe) {
   const pack::SectionEntry* v = p->find(pack::kKindVolume);
   EXPECT_EQ(v->element_type, pack::kElemU8);
   EXPECT_FLOAT_EQ(v->spacing[2], 2.f);
-  // The tiling is oblique (SPEC.md "Texture lookup"): T_i = ceil(sum_j |R_ij| X_j / r_min) + 1 for
-  // X = (32, 20, 20), r_min = 2: rows 2672/79, 2780/79 and 3260/79 voxels, so 18, 19 and 22 cells.
+  // The tiling is oblique and metric (SPEC.md "Texture lookup"): T_i = ceil(sum_j |R_ij| A_j X_j /
+  // r_min) + 1 for X = (32, 20, 20), A = (1, 1, 2) / cbrt 2, r_min = 2: rows of 32.87, 42.00 and
+  // 36.97 lookup units, so 18, 22 and 20 cells (the voxel lookup had 18, 19 and 22).
   const pack::SectionEntry* t = p->find(pack::kKindTiling);
   EXPECT_EQ(t->params[pack::kTilingOrientation], uint32_t(pack::kTilingOblique));
+  EXPECT_EQ(t->params[pack::kTilingSpace], uint32_t(pack::kTilingMetricSpace));
   EXPECT_TRUE(p->header().required_features & pack::kFeatureObliqueTiling);
+  EXPECT_TRUE(p->header().required_features & pack::kFeatureMetricLookup);
   EXPECT_EQ(t->dims[0], 18u);
-  EXPECT_EQ(t->dims[1], 19u);
-  EXPECT_EQ(t->dims[2], 22u);
+  EXPECT_EQ(t->dims[1], 22u);
+  EXPECT_EQ(t->dims[2], 20u);
   const pack::SectionEntry* a = p->find(pack::kKindAtlas);
   EXPECT_EQ(a->params[pack::kAtlasSlotSize], 6u);  // 4^3 cubes with a 1-texel gutter
   EXPECT_EQ(a->params[pack::kAtlasGutter], 1u);
@@ -306,11 +309,11 @@ TEST_F(BakeTest, DefaultRenderScaleFollowsTheTextureSource) {
   ASSERT_TRUE(p.ok());
   EXPECT_FLOAT_EQ(objects_of(*p)[0].render_scale, 2.f);
   EXPECT_FLOAT_EQ(objects_of(*p)[1].render_scale, 4.f);
-  // One working example pixel per texel: 2 voxels (mean spacing 4/3 mm) over 8 texels.
+  // One working example pixel per texel: 2 lookup units (the voxels' mean edge, cbrt 2 mm) over 8 texels.
   const json meta = meta_of(*p);
   EXPECT_NEAR(
       meta["objects"][0]["example_pixel_mm"].get<double>() * meta["objects"][0]["example_working_factor"].get<double>(),
-      1.0 / 3.0, 1e-6);
+      2.0 * std::cbrt(2.0) / 8.0, 1e-6);
 
   auto again = run(recipe(text), "scales.limner", true);
   ASSERT_TRUE(again.ok()) << again.error().message;

@@ -126,6 +126,8 @@ Fixture make_fixture(const FixtureOptions& o) {
   vol.element_type = pack::kElemU8;
   vol.rank = 3;
   vol.dims[0] = X, vol.dims[1] = Y, vol.dims[2] = Z;
+  for (int a = 0; a < 3; ++a) vol.spacing[a] = o.spacing[size_t(a)];
+  f.spacing = o.spacing;
   vol.value_range[0] = 10;
   vol.value_range[1] = 200;
   must(w.add(pack::kKindVolume, 0, vol, bytes_of(f.volume)));
@@ -133,9 +135,9 @@ Fixture make_fixture(const FixtureOptions& o) {
     SectionShape m = vol;
     m.element_type = pack::kElemBytes;
     m.value_range[0] = m.value_range[1] = 0;
-    must(w.add(pack::kKindMask, 0, m, bytes_of(mask_stream(f.labels, f.dims, f.objects)), pack::kCodecZstd));
+    must(w.add(pack::kKindMask, 0, m, bytes_of(mask_stream(f.labels, f.dims, f.objects, o.spacing)), pack::kCodecZstd));
   }
-  const StoredVolume stored{f.dims, {1, 1, 1}, pack::kElemU8, 10, 200, std::as_bytes(std::span(f.volume))};
+  const StoredVolume stored{f.dims, o.spacing, pack::kElemU8, 10, 200, std::as_bytes(std::span(f.volume))};
   must(add_gpu_sections(w, stored, o.segmented ? std::span<const uint8_t>(f.labels) : std::span<const uint8_t>{},
                         pack::kCodecZstd));
   SectionShape tile;
@@ -145,6 +147,8 @@ Fixture make_fixture(const FixtureOptions& o) {
   tile.params[pack::kTilingColours] = 2;
   tile.params[pack::kTilingOrientation] = o.oblique_tiling ? pack::kTilingOblique : pack::kTilingAxisAligned;
   f.oblique_tiling = o.oblique_tiling;
+  tile.params[pack::kTilingSpace] = o.metric_lookup ? pack::kTilingMetricSpace : pack::kTilingVoxelSpace;
+  f.metric_lookup = o.metric_lookup;
   std::vector<uint8_t> t8(f.tiling.begin(), f.tiling.end());
   must(w.add(pack::kKindTiling, 0, tile, bytes_of(t8)));
   SectionShape atlas;

@@ -28,6 +28,8 @@ struct FixtureOptions {
   uint32_t object_count = 2;                     // > 2: hidden objects without cubes added (labels 100, 101, ...)
   uint16_t version_minor = pack::kVersionMinor;  // the header's minor version (resealed)
   bool oblique_tiling = false;                   // TILE params[4] = 1: the lattice turned (SPEC.md "Texture lookup")
+  bool metric_lookup = false;                    // TILE params[5] = 1: the lookup scaled by the spacing
+  std::array<float, 3> spacing{1, 1, 1};         // SVOL and MASK voxel size in mm
 };
 
 struct Fixture {
@@ -38,6 +40,8 @@ struct Fixture {
   std::vector<uint8_t> atlas;  // RGBA8 16 x 16 x 8
   uint32_t slot = 4, sets = 2;
   bool oblique_tiling = false;
+  bool metric_lookup = false;
+  std::array<float, 3> spacing{1, 1, 1};
   std::vector<pack::ObjectParams> objects;
   std::vector<std::byte> pack;  // the complete pack
 };
@@ -46,7 +50,8 @@ Fixture make_fixture(const FixtureOptions& options = {});
 
 // The MASK payload (1.2, one level set per object) of a dense OBJS index + 1 volume (0 = none).
 std::vector<std::byte> mask_stream(const std::vector<uint8_t>& object_of_voxel, const std::array<uint32_t, 3>& dims,
-                                   const std::vector<pack::ObjectParams>& objects);
+                                   const std::vector<pack::ObjectParams>& objects,
+                                   const std::array<float, 3>& spacing = {1, 1, 1});
 
 // Writes bytes to a file (for the CLI tests).
 void write_file(const std::string& path, const std::vector<std::byte>& bytes);

@@ -1,6 +1,7 @@
 // A CPU reference of the slice lookup (written from format/SPEC.md "Texture lookup") against GPU
 // slice images of the fixture, for an axis plane and an oblique plane.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "gl_env.h"
@@ -43,10 +44,14 @@ void sample_atlas(const Fixture& f, V3 t, double out[3]) {
   }
 }
 
-// Reference colour of world point p (spacing 1 so voxel = world); false where the reference is
-// ambiguous (object or tiling-cell boundaries within float precision, or outside the objects).
+// Reference colour of world point p (mm); false where the reference is ambiguous (object or
+// tiling-cell boundaries within float precision, or outside the objects).
 bool reference(const Fixture& f, V3 p, double out[3]) {
-  const double coords[3] = {p.x, p.y, p.z};
+  const double coords[3] = {p.x / f.spacing[0], p.y / f.spacing[1], p.z / f.spacing[2]};  // voxels
+  double scale[3] = {1, 1, 1};  // A: spacing over the voxels' mean edge in a metric pack
+  if (f.metric_lookup)
+    for (int a = 0; a < 3; ++a)
+      scale[a] = f.spacing[size_t(a)] / std::cbrt(double(f.spacing[0]) * f.spacing[1] * f.spacing[2]);
   int voxel[3];
   for (int a = 0; a < 3; ++a) {
     if (coords[a] < 0 || coords[a] >= 32) return false;
@@ -60,10 +65,10 @@ bool reference(const Fixture& f, V3 p, double out[3]) {
   const double r = o.render_scale, C = o.cube_size;
   double q[3];
   for (int a = 0; a < 3; ++a) {
-    q[a] = coords[a] / r;
-    if (f.oblique_tiling) {  // R (p - X/2) / r + T/2, X = 32 voxels, T = 8 cells
+    q[a] = scale[a] * coords[a] / r;
+    if (f.oblique_tiling) {  // R A (p - X/2) / r + T/2, X = 32 voxels, T = 8 cells
       q[a] = 4;
-      for (int j = 0; j < 3; ++j) q[a] += pack::kObliqueTiling[a][j] / 79.0 * (coords[j] - 16) / r;
+      for (int j = 0; j < 3; ++j) q[a] += pack::kObliqueTiling[a][j] / 79.0 * scale[j] * (coords[j] - 16) / r;
     }
   }
   int cell[3];
@@ -80,9 +85,12 @@ bool reference(const Fixture& f, V3 p, double out[3]) {
   return true;
 }
 
-void compare_plane(V3 normal, V3 point, int width, int height, bool oblique_tiling = false) {
+void compare_plane(V3 normal, V3 point, int width, int height, bool oblique_tiling = false,
+                   std::array<float, 3> spacing = {1, 1, 1}) {
   FixtureOptions options;
   options.oblique_tiling = oblique_tiling;
+  options.metric_lookup = spacing != std::array<float, 3>{1, 1, 1};
+  options.spacing = spacing;
   options.ambient = 1;  // lighting off: the image is the lookup alone
   options.diffuse = 0;
   const Fixture f = make_fixture(options);
@@ -94,12 +102,12 @@ void compare_plane(V3 normal, V3 point, int width, int height, bool oblique_tili
   });
   ASSERT_EQ(img.width, width);
   // The slice view's image axes (runtime.md): u = normalize(hint x n), v = n x u, zoom 1 frames
-  // the largest extent (32 mm) across the shorter image side.
+  // the largest extent (32 mm, whatever the spacing below) across the shorter image side.
   const V3 n = unit(normal);
   const V3 hint = std::fabs(n.z) > 0.9 ? V3{0, 1, 0} : V3{0, 0, 1};
   const V3 u = unit(cross(hint, n)), v = cross(n, u);
   // Image centre: the volume centre projected onto the plane.
-  const V3 c0{16, 16, 16};
+  const V3 c0{16.0 * spacing[0], 16.0 * spacing[1], 16.0 * spacing[2]};
   const double along = (c0.x - point.x) * n.x + (c0.y - point.y) * n.y + (c0.z - point.z) * n.z;
   const V3 centre = c0 + n * -along;
   const double aspect = double(width) / height, base = 16;
@@ -130,6 +138,14 @@ TEST(SliceReference, ObliquePlaneMatchesCpuLookup) { compare_plane({1, 1, 2}, {1
 TEST(SliceReference, ObliqueTilingMatchesCpuLookup) {
   compare_plane({0, 0, 1}, {16, 16, 16.3}, 96, 64, true);
   compare_plane({1, 1, 2}, {16, 16, 16}, 80, 80, true);
+}
+
+// Voxels half as deep along z: the metric lookup keeps texels cubes in mm, so the texture is not
+// squashed along z; the reference follows SPEC.md's A = diag(s) / cbrt(sx sy sz).
+TEST(SliceReference, MetricLookupOnAnisotropicVoxelsMatchesCpuLookup) {
+  const std::array<float, 3> thin_z{1, 1, 0.5f};
+  compare_plane({0, 1, 0}, {16, 15.6, 8}, 64, 64, false, thin_z);
+  compare_plane({1, 1, 2}, {16, 16, 8}, 80, 80, true, thin_z);
 }
 
 TEST(SliceReference, ReliefLightingFollowsTheGradient) {

@@ -29,7 +29,8 @@ Result<EdgeMode> parse_edge_mode(std::string_view name);  // "volumes" | "factor
 // recipe bakes to: part of every object's input hash, so a rebake does not reuse older cubes.
 // 2: thin forced regions, distinct blocks, seam fusion, gutters, subsampled examples.
 // 4: "auto" guides the solid where the scan has contrast, instead of recolouring the scan.
-inline constexpr int kCubeAlgorithmsVersion = 4;
+// 5: scan samples resampled to cubic voxels for the metric lookup.
+inline constexpr int kCubeAlgorithmsVersion = 5;
 
 struct CubeSynthesisOptions {
   int cube_size = 16;  // C: cube edge in voxels, >= 4, <= half the sample on each axis

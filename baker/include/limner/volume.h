@@ -75,4 +75,8 @@ Status check_same_grid(const VolumeGrid& a, const std::string& a_name, const Vol
 // Copies a box out of a volume (box must lie inside).
 Volume crop(const Volume& volume, const Box& box);
 
+// The volume on cubic voxels (trilinear): the voxels' mean edge, or smaller so that every side
+// keeps at least min_side voxels. A volume whose spacings agree within 1% comes back unchanged.
+Volume resample_isotropic(const Volume& volume, int64_t min_side);
+
 }  // namespace limner

@@ -244,4 +244,68 @@ Volume crop(const Volume& volume, const Box& box) {
   return out;
 }
 
+namespace {
+
+// Source index and weight of the upper neighbour, per output voxel along one axis.
+struct AxisTaps {
+  std::vector<int64_t> lower;
+  std::vector<float> weight;
+};
+
+AxisTaps axis_taps(int64_t n_out, int64_t n_in, double step) {
+  AxisTaps t;
+  t.lower.resize(size_t(n_out)), t.weight.resize(size_t(n_out));
+  for (int64_t i = 0; i < n_out; ++i) {  // voxel centres: (i + 0.5) step = (x + 0.5) in input voxels
+    const double x = std::clamp((double(i) + 0.5) * step - 0.5, 0.0, double(n_in - 1));
+    const int64_t lo = std::min(int64_t(x), n_in - 1);
+    t.lower[size_t(i)] = lo, t.weight[size_t(i)] = float(x - double(lo));
+  }
+  return t;
+}
+
+}  // namespace
+
+Volume resample_isotropic(const Volume& volume, int64_t min_side) {
+  const auto& s = volume.grid.spacing;
+  const auto& d = volume.grid.dims;
+  const float lo = std::min({s[0], s[1], s[2]}), hi = std::max({s[0], s[1], s[2]});
+  if (!(lo > 0) || hi <= lo * 1.01f || volume.data.empty()) return volume;
+  double edge = std::cbrt(double(s[0]) * double(s[1]) * double(s[2]));
+  for (int a = 0; a < 3; ++a)
+    edge = std::min(edge, double(d[a]) * double(s[a]) / double(std::max<int64_t>(min_side, 1)));
+  Volume out;
+  out.channels = volume.channels;
+  out.stored_type = volume.stored_type;
+  out.grid = volume.grid;
+  AxisTaps taps[3];
+  for (int a = 0; a < 3; ++a) {
+    out.grid.dims[a] = std::max<int64_t>(1, std::llround(double(d[a]) * double(s[a]) / edge));
+    out.grid.spacing[a] = float(edge);
+    const double step = double(d[a]) / double(out.grid.dims[a]);
+    for (int r = 0; r < 3; ++r) out.grid.affine[r][a] = volume.grid.affine[r][a] * step;
+    taps[a] = axis_taps(out.grid.dims[a], d[a], step);
+  }
+  const int64_t ch = volume.channels;
+  out.data.resize(size_t(out.grid.voxel_count() * ch));
+  auto at = [&](int64_t x, int64_t y, int64_t z, int64_t c) {
+    return volume.data[size_t(volume.grid.index(x, y, z) * ch + c)];
+  };
+  for (int64_t z = 0; z < out.grid.dims[2]; ++z)
+    for (int64_t y = 0; y < out.grid.dims[1]; ++y)
+      for (int64_t x = 0; x < out.grid.dims[0]; ++x) {
+        const int64_t x0 = taps[0].lower[size_t(x)], y0 = taps[1].lower[size_t(y)], z0 = taps[2].lower[size_t(z)];
+        const int64_t x1 = std::min(x0 + 1, d[0] - 1), y1 = std::min(y0 + 1, d[1] - 1), z1 = std::min(z0 + 1, d[2] - 1);
+        const float fx = taps[0].weight[size_t(x)], fy = taps[1].weight[size_t(y)], fz = taps[2].weight[size_t(z)];
+        for (int64_t c = 0; c < ch; ++c) {
+          auto lerp = [](float a, float b, float f) { return a + (b - a) * f; };
+          const float c00 = lerp(at(x0, y0, z0, c), at(x1, y0, z0, c), fx);
+          const float c10 = lerp(at(x0, y1, z0, c), at(x1, y1, z0, c), fx);
+          const float c01 = lerp(at(x0, y0, z1, c), at(x1, y0, z1, c), fx);
+          const float c11 = lerp(at(x0, y1, z1, c), at(x1, y1, z1, c), fx);
+          out.data[size_t(out.grid.index(x, y, z) * ch + c)] = lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+        }
+      }
+  return out;
+}
+
 }  // namespace limner

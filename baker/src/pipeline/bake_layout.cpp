@@ -21,14 +21,18 @@ Result<SharedTiling> make_shared_tiling(const Recipe& recipe, const Inputs& in, 
     t.slot = std::max(t.slot, work[i].cubes.cube_size + 2 * kAtlasGutter);
   }
   // The finest object's cells cover the volume, turned (SPEC.md "Texture lookup"): cell axis i
-  // spans sum_j |R_ij| X_j voxels of it, and one cell more keeps the clamp at the border unused.
-  // Coarser objects scale their lookups about the same centre.
+  // spans sum_j |R_ij| A_j X_j lookup units of it, and one cell more keeps the clamp at the border
+  // unused. Coarser objects scale their lookups about the same centre.
   t.oblique = kBakeObliqueTiling;
+  float axis_scale[3];
+  pack::lookup_axis_scale(pack::kTilingMetricSpace, in.volume.grid.spacing.data(), axis_scale);
   for (size_t a = 0; a < 3; ++a) {
     double span = 0;
-    for (size_t j = 0; j < 3; ++j)
-      span += std::abs(pack::oblique_tiling(int(a), int(j))) * double(in.volume.grid.dims[j]);
-    t.dims[a] = uint32_t(std::ceil(span / double(t.cell_voxels))) + 1;
+    for (size_t j = 0; j < 3; ++j) {
+      const double turn = t.oblique ? std::abs(pack::oblique_tiling(int(a), int(j))) : double(a == j);
+      span += turn * double(axis_scale[j]) * double(in.volume.grid.dims[j]);
+    }
+    t.dims[a] = uint32_t(std::ceil(span / double(t.cell_voxels))) + (t.oblique ? 1 : 0);
   }
   t.seed = derive_seed(recipe.settings.seed, 0x7111);
   auto tiling = make_tiling(t.dims, uint32_t(t.colours), t.seed);

@@ -335,7 +335,8 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   w.sample_volume = o.sample.volume.empty() ? recipe.volume : o.sample.volume;
 
   const int64_t C = o.cube_size;
-  Volume sample = crop(sv, box);
+  // Cubic voxels: the pack's lookup is metric, so a box of anisotropic voxels would be stretched.
+  Volume sample = resample_isotropic(crop(sv, box), 2 * C);
   w.report.texture_contrast = scan_contrast(recipe, index, in, sv, sample);
   auto source = choose_texture_source(o, sample, w.report.texture_contrast, example.has_value(), working.has_value());
   if (!source.ok()) return make_error(source.error().code, tag + ".sample: " + source.error().message + working_error);

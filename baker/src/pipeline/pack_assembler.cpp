@@ -142,10 +142,12 @@ Status PackAssembler::add_tiling() {
   const SharedTiling& t = parts_.tiling;
   SectionShape s;
   s.element_type = pack::kElemU8, s.rank = 3;
-  for (size_t a = 0; a < 3; ++a) s.dims[a] = t.dims[a], s.spacing[a] = parts_.in.volume.grid.spacing[a] * t.cell_voxels;
+  const float cell_mm = lookup_unit_mm(parts_.in.volume.grid) * t.cell_voxels;  // cells are cubes in mm
+  for (size_t a = 0; a < 3; ++a) s.dims[a] = t.dims[a], s.spacing[a] = cell_mm;
   s.params[pack::kTilingColours] = uint32_t(t.colours);
   s.params[pack::kTilingSeed] = uint32_t(t.seed);
   s.params[pack::kTilingOrientation] = t.oblique ? pack::kTilingOblique : pack::kTilingAxisAligned;
+  s.params[pack::kTilingSpace] = pack::kTilingMetricSpace;
   return add(pack::kKindTiling, s, std::as_bytes(std::span(t.cells)), parts_.recipe.settings.compression);
 }
 

@@ -96,7 +96,7 @@ Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t se
 int64_t solid_side(int cube_size);  // 4 cubes, within 32..128
 // The central box of `v` whose sides are multiples of 4, at most max_side.
 Volume crop_for_solid(const Volume& v, int64_t max_side);
-float mean_spacing(const VolumeGrid& g);
+float lookup_unit_mm(const VolumeGrid& g);
 // texture_contrast of the object's region in its sample volume (1 for colour volumes).
 double scan_contrast(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, const Volume& sample);
 // Where the object's texture comes from (SampleSpec::Source, never automatic). "auto" takes the
@@ -126,7 +126,7 @@ inline constexpr bool kBakeObliqueTiling = true;
 struct SharedTiling {
   std::array<uint32_t, 3> dims{};  // cells covering the volume at the finest object's scale
   bool oblique = false;            // the lattice is turned (TILE params[4], SPEC.md "Texture lookup")
-  float cell_voxels = 1;           // that scale: volume voxels per cell edge
+  float cell_voxels = 1;           // that scale: lookup units (the voxels' mean edge) per cell edge
   uint64_t seed = 0;
   int colours = 2;  // the recipe's settings.colours, shared by every cube set
   int slot = 1;     // atlas slot edge: the largest cube plus its gutters

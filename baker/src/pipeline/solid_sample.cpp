@@ -154,18 +154,22 @@ Volume turn_for_oblique_tiling(const Volume& solid) {
 
 }  // namespace
 
-float mean_spacing(const VolumeGrid& g) { return (g.spacing[0] + g.spacing[1] + g.spacing[2]) / 3.0f; }
+// The texture lookup's unit (SPEC.md "Texture lookup", metric space): the voxels' mean edge, so
+// that a render scale spans as many voxels by volume as in voxel space.
+float lookup_unit_mm(const VolumeGrid& g) {
+  return float(std::cbrt(double(g.spacing[0]) * double(g.spacing[1]) * double(g.spacing[2])));
+}
 
 int pixel_mm_factor(const ExampleSpec& e, const VolumeGrid& grid) {
-  return std::max(1, int(std::lround(0.5 * mean_spacing(grid) / e.pixel_mm)));
+  return std::max(1, int(std::lround(0.5 * lookup_unit_mm(grid) / e.pixel_mm)));
 }
 
 float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid, float default_scale) {
   if (o.render_scale > 0) return o.render_scale;
   if (o.example && o.example->pixel_mm > 0)  // one working pixel (factor x pixel_mm) per texel
     return std::clamp(
-        float(o.cube_size) * float(pixel_mm_factor(*o.example, grid)) * o.example->pixel_mm / mean_spacing(grid), 0.25f,
-        64.0f);
+        float(o.cube_size) * float(pixel_mm_factor(*o.example, grid)) * o.example->pixel_mm / lookup_unit_mm(grid),
+        0.25f, 64.0f);
   if (default_scale > 0) return default_scale;
   return float(o.cube_size) / 2;  // a texel is half a voxel
 }
@@ -273,7 +277,7 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
   w.report.solid_seconds = report.seconds;
   w.report.example_factor = working.factor;
   w.default_render_scale = solid_render_scale(o.cube_size);
-  w.report.example_pixel_mm = effective_render_scale(o, pack_grid, w.default_render_scale) * mean_spacing(pack_grid) /
+  w.report.example_pixel_mm = effective_render_scale(o, pack_grid, w.default_render_scale) * lookup_unit_mm(pack_grid) /
                               (double(o.cube_size) * working.factor);
   return {};
 }

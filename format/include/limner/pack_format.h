@@ -5,6 +5,7 @@
 #pragma once
 
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -52,9 +53,10 @@ enum Feature : uint64_t {
   kFeatureAtlasGutter = 1ull << 1,    // (1.1) ATLS slots hold each cube with a gutter of its tiling neighbours' texels
   kFeatureObjectMasks = 1ull << 2,    // (1.2) MASK holds one FloatGrid level set per object, not an Int32Grid
   kFeatureObliqueTiling = 1ull << 3,  // (1.2) the tiling's lattice is turned by kObliqueTiling (TILE params[4] = 1)
+  kFeatureMetricLookup = 1ull << 4,   // (1.2) the texture lookup scales each axis by its spacing (TILE params[5] = 1)
 };
 inline constexpr uint64_t kKnownFeatures =
-    kFeatureZstd | kFeatureAtlasGutter | kFeatureObjectMasks | kFeatureObliqueTiling;
+    kFeatureZstd | kFeatureAtlasGutter | kFeatureObjectMasks | kFeatureObliqueTiling | kFeatureMetricLookup;
 
 constexpr uint32_t fourcc(char a, char b, char c, char d) {
   return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
@@ -186,12 +188,25 @@ static_assert(offsetof(SectionEntry, reserved) == 112);
 enum AtlasParam { kAtlasSlotSize = 0, kAtlasSetCount = 1, kAtlasColours = 2, kAtlasLayersPerSet = 3, kAtlasGutter = 4 };
 // Gutter texels on each side of a cube in its slot (ATLS params[4]): 0 (1.0 layout) or 1 (1.1).
 inline constexpr uint32_t kMaxAtlasGutter = 1;
-enum TilingParam { kTilingColours = 2, kTilingSeed = 3, kTilingOrientation = 4 };
+enum TilingParam { kTilingColours = 2, kTilingSeed = 3, kTilingOrientation = 4, kTilingSpace = 5 };
 // TILE params[4]: how the lattice of tiling cells lies in the volume (SPEC.md "Texture lookup").
 enum TilingOrientation : uint32_t {
   kTilingAxisAligned = 0,  // cell faces on planes of constant x, y or z (1.0 to 1.2 packs)
   kTilingOblique = 1,      // turned by kObliqueTiling about the volume's centre (feature bit 3)
 };
+// TILE params[5]: the units of the texture lookup's point (SPEC.md "Texture lookup").
+enum TilingSpace : uint32_t {
+  kTilingVoxelSpace = 0,   // volume voxels: on anisotropic voxels the texture is squashed (packs before 2026-12)
+  kTilingMetricSpace = 1,  // each axis times its spacing over the voxels' mean edge (feature bit 4)
+};
+// The lookup's scale per axis: 1 in voxel space; in metric space spacing[a] / cbrt(sx * sy * sz),
+// so that texels are cubes in millimetres and as many per voxel as in voxel space.
+inline void lookup_axis_scale(uint32_t space, const float spacing[3], float out[3]) {
+  const double mean_edge = std::cbrt(double(spacing[0]) * double(spacing[1]) * double(spacing[2]));
+  for (int a = 0; a < 3; ++a)
+    out[a] = space == kTilingMetricSpace && mean_edge > 0 ? float(double(spacing[a]) / mean_edge) : 1.0f;
+}
+
 // The oblique lattice's rotation, exactly: rows / 79 (the quaternion (2, -5, -5, -5) / sqrt 79). Its
 // cell faces lie at least 26 degrees from every plane whose normal is an axis, a face diagonal or a
 // body diagonal of the volume, so no slice a viewer picks by axis runs along a plane of cube faces,

@@ -88,6 +88,7 @@ struct TilingView {
   std::array<uint32_t, 3> dims{};
   uint32_t colours = 0, seed = 0;
   bool oblique = false;  // params[4] = kTilingOblique: the lattice is turned (SPEC.md "Texture lookup")
+  uint32_t lookup_space = pack::kTilingVoxelSpace;  // params[5]: pack::lookup_axis_scale's units
   uint8_t element_type = pack::kElemU8;
   SectionData data;
   pack::SectionEntry entry{};  // the table entry it was read from (for messages)

@@ -147,7 +147,7 @@ LIMNER_API limner_status limner_set_background(limner_renderer* renderer, const 
 typedef struct limner_object_params {
   int visible;
   float opacity;             /* multiplier of the object's opacity transfer function */
-  float render_scale;        /* voxels per cube edge */
+  float render_scale;        /* lookup units (voxels; mean voxel edges if metric) per cube edge */
   float ambient;             /* lighting weight 1 */
   float diffuse;             /* lighting weight 2 */
   float silhouette_rgb[3];   /* 0..1 */

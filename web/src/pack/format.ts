@@ -35,12 +35,23 @@ export const FEATURE_ZSTD = BigInt(C.kFeatureZstd);
 export const FEATURE_ATLAS_GUTTER = BigInt(C.kFeatureAtlasGutter);
 export const FEATURE_OBJECT_MASKS = BigInt(C.kFeatureObjectMasks);
 export const FEATURE_OBLIQUE_TILING = BigInt(C.kFeatureObliqueTiling);
+export const FEATURE_METRIC_LOOKUP = BigInt(C.kFeatureMetricLookup);
 export const KNOWN_FEATURES = BigInt(C.kKnownFeatures);
 // TILE params[4] = TILING_OBLIQUE: the lattice is turned by OBLIQUE_TILING / OBLIQUE_TILING_DENOMINATOR
 // (rows) about the volume's centre (SPEC.md "Texture lookup").
 export const TILING_OBLIQUE = C.kTilingOblique;
 export const OBLIQUE_TILING_DENOMINATOR = C.kObliqueTilingDenominator;
 export const OBLIQUE_TILING = C.kObliqueTiling;
+// TILE params[5] = TILING_METRIC_SPACE: the lookup scales each axis by its spacing (lookupAxisScale).
+export const TILING_METRIC_SPACE = C.kTilingMetricSpace;
+
+// SPEC.md "Texture lookup": the lookup's scale per axis, spacing over the voxels' mean edge in
+// metric space (texels are cubes in millimetres), else 1.
+export function lookupAxisScale(metric: boolean, spacing: readonly number[]): [number, number, number] {
+  const meanEdge = Math.cbrt(spacing[0]! * spacing[1]! * spacing[2]!);
+  if (!metric || !(meanEdge > 0)) return [1, 1, 1];
+  return [spacing[0]! / meanEdge, spacing[1]! / meanEdge, spacing[2]! / meanEdge];
+}
 
 export const CODEC_NONE = C.kCodecNone;
 export const CODEC_ZSTD = C.kCodecZstd;

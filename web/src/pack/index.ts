@@ -8,4 +8,4 @@ export {
 } from './sections';
 export { parseViews, readViews, readViewsResult, type NamedView, type ViewsResult } from './views';
 export { packInfo } from './info';
-export { cubeFaces, cubeCount, atlasLayers, brickGridDims, READER_VERSION, OBLIQUE_TILING, OBLIQUE_TILING_DENOMINATOR } from './format';
+export { cubeFaces, cubeCount, atlasLayers, brickGridDims, READER_VERSION, OBLIQUE_TILING, OBLIQUE_TILING_DENOMINATOR, lookupAxisScale } from './format';

@@ -7,7 +7,7 @@
 //   - numbers are JS numbers: u64 fields are exact (the reader refuses sizes above 2^53), floats
 //     are the float32 values as doubles, as nlohmann-json prints them; META's own integers above
 //     2^53 (none are written by the baker) would lose precision in JSON.parse here as in any JS.
-import { elementName, FEATURE_ATLAS_GUTTER, FEATURE_OBJECT_MASKS, FEATURE_OBLIQUE_TILING, FEATURE_ZSTD, KNOWN_FEATURES, cubeCount, cubeFaces } from './format';
+import { elementName, FEATURE_ATLAS_GUTTER, FEATURE_METRIC_LOOKUP, FEATURE_OBJECT_MASKS, FEATURE_OBLIQUE_TILING, FEATURE_ZSTD, KNOWN_FEATURES, cubeCount, cubeFaces } from './format';
 import { PackError } from './errors';
 import type { Pack, SectionEntry } from './reader';
 import { ObjectFlags, readAtlas, readObjectTable, readTiling } from './sections';
@@ -20,6 +20,7 @@ function featuresJson(bits: bigint): string[] {
   if (bits & FEATURE_ATLAS_GUTTER) names.push('atlas-gutter');
   if (bits & FEATURE_OBJECT_MASKS) names.push('object-masks');
   if (bits & FEATURE_OBLIQUE_TILING) names.push('oblique-tiling');
+  if (bits & FEATURE_METRIC_LOOKUP) names.push('metric-lookup');
   const rest = bits & ~KNOWN_FEATURES;
   if (rest) names.push('0x' + hex64(rest));
   return names;
@@ -85,7 +86,7 @@ export function packInfo(p: Pack): object {
     try {
       const t = readTiling(p, null, unverified)!;
       colours = t.colours;
-      out.tiling = { dims: t.dims, colours, cube_count: cubeCount(colours), seed: t.seed, oblique: t.oblique, faces_match: true };
+      out.tiling = { dims: t.dims, colours, cube_count: cubeCount(colours), seed: t.seed, oblique: t.oblique, metric_lookup: t.metric, faces_match: true };
     } catch (err) {
       out.tiling = { error: errorText(err) };
     }

@@ -4,8 +4,8 @@
 // follow format/src/pack_reader.cpp so that both readers name a fault the same way.
 import { PackError, corrupt } from './errors';
 import {
-  CODEC_NONE, CODEC_ZSTD, ENTRY_SIZE, FEATURE_ATLAS_GUTTER, FEATURE_OBLIQUE_TILING, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
-  MAX_HEADER_OR_ENTRY_SIZE, READER_MAJOR, READER_VERSION, SECTION_ALIGNMENT, TILING_OBLIQUE,
+  CODEC_NONE, CODEC_ZSTD, ENTRY_SIZE, FEATURE_ATLAS_GUTTER, FEATURE_METRIC_LOOKUP, FEATURE_OBLIQUE_TILING, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
+  MAX_HEADER_OR_ENTRY_SIZE, READER_MAJOR, READER_VERSION, SECTION_ALIGNMENT, TILING_METRIC_SPACE, TILING_OBLIQUE,
 } from './format';
 import { FileHeader as H } from './contract';
 import { checkEntryShape, readRawEntry, type RawEntry } from './shape';
@@ -174,6 +174,8 @@ export class Pack {
         throw corrupt(`${where}: has a gutter but the header does not require the atlas-gutter feature`);
       if (e.kind === 'TILE' && e.params[4] === TILING_OBLIQUE && !(requiredFeatures & FEATURE_OBLIQUE_TILING))
         throw corrupt(`${where}: is oblique but the header does not require the oblique-tiling feature`);
+      if (e.kind === 'TILE' && e.params[5] === TILING_METRIC_SPACE && !(requiredFeatures & FEATURE_METRIC_LOOKUP))
+        throw corrupt(`${where}: has a metric lookup but the header does not require the metric-lookup feature`);
       if (e.offset % SECTION_ALIGNMENT) throw corrupt(`${where}: offset is not a multiple of ${SECTION_ALIGNMENT}`);
       if (e.offset < BigInt(headerSize)) throw corrupt(`${where}: overlaps the header`);
       if (e.offset > fileSize || e.storedSize > fileSize - e.offset)

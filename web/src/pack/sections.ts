@@ -9,7 +9,7 @@ import {
   atlasLayers, cubeCount, cubeFaces, ELEM_F32, ELEM_STRUCT, ELEM_U16, ELEM_U8, elementSize,
   FEATURE_ATLAS_GUTTER, MAX_ATLAS_GUTTER, MAX_ATLAS_SETS, MAX_ATLAS_SLOT_SIZE, MAX_COLOURS,
   MAX_GRADIENT_BINS, MAX_OBJECTS, MAX_OPACITY_ENTRIES, MAX_OPACITY_TABLES, MAX_TILING_CELLS, MAX_VOLUME_VOXELS,
-  MIN_COLOURS, MIN_OPACITY_ENTRIES, OBJECT_RECORD_SIZE, TILING_OBLIQUE,
+  MIN_COLOURS, MIN_OPACITY_ENTRIES, OBJECT_RECORD_SIZE, TILING_METRIC_SPACE, TILING_OBLIQUE,
 } from './format';
 import type { Pack } from './reader';
 import { coords, stdFloat } from './util';
@@ -38,7 +38,7 @@ export interface AtlasView {
   dims: [number, number, number]; slotSize: number; setCount: number; colours: number; layersPerSet: number; gutter: number;
   data: Uint8Array;
 }
-export interface TilingView { dims: [number, number, number]; colours: number; seed: number; oblique: boolean; cubes: Uint16Array; }
+export interface TilingView { dims: [number, number, number]; colours: number; seed: number; oblique: boolean; metric: boolean; cubes: Uint16Array; }
 export interface OpacityView { entries: number; gradientBins: number; tables: number; values: Float32Array; }
 export interface BrickView {
   brick: number; dims: [number, number, number];
@@ -229,7 +229,7 @@ export function readTiling(p: Pack, atlas: AtlasView | null, opts?: ViewOptions)
         if (axis)
           throw viewError(e, `cell ${coords(x, y, z)} (cube ${cubes[i]}): its -${axis} face has colour ${mine} but the neighbour's +${axis} face has ${theirs} (SPEC.md TILE validity)`);
       }
-  return { dims: [X, Y, Z], colours: k, seed: e.params[3]!, oblique: e.params[4] === TILING_OBLIQUE, cubes };
+  return { dims: [X, Y, Z], colours: k, seed: e.params[3]!, oblique: e.params[4] === TILING_OBLIQUE, metric: e.params[5] === TILING_METRIC_SPACE, cubes };
 }
 
 // ---- OTFN ----

@@ -2,7 +2,7 @@
 // (SPEC.md section 4 and the kind-specific shape rules of section 7; format/src/pack_common.cpp).
 import {
   atlasLayers, CODEC_NONE, CODEC_ZSTD, cubeCount, ELEM_BYTES, ELEM_F32, ELEM_STRUCT, ELEM_U16, ELEM_U8, elementName,
-  elementSize, KNOWN_KINDS, MAX_ATLAS_GUTTER, MAX_BRICK_SIZE, MAX_COLOURS, MIN_BRICK_SIZE, MIN_COLOURS, OBJECT_RECORD_SIZE, TILING_OBLIQUE,
+  elementSize, KNOWN_KINDS, MAX_ATLAS_GUTTER, MAX_BRICK_SIZE, MAX_COLOURS, MIN_BRICK_SIZE, MIN_COLOURS, OBJECT_RECORD_SIZE, TILING_METRIC_SPACE, TILING_OBLIQUE,
 } from './format';
 import { SectionEntry } from './contract';
 import { fourccString, stdFloat as stdF } from './util';
@@ -105,6 +105,8 @@ function kindShape(e: RawEntry): string | null {
       if (k < MIN_COLOURS || k > MAX_COLOURS) return `TILE colours per axis (params[2]) must be 1..16, is ${k}`;
       const o = e.params[4]!;
       if (o > TILING_OBLIQUE) return `TILE orientation (params[4]) must be 0 (axis-aligned) or 1 (oblique), is ${o}`;
+      const u = e.params[5]!;
+      if (u > TILING_METRIC_SPACE) return `TILE lookup space (params[5]) must be 0 (voxels) or 1 (metric), is ${u}`;
       const want = cubeCount(k) <= 256 ? ELEM_U8 : ELEM_U16;
       return need(t === want && e.channels === 1 && e.rank === 3,
         `TILE with ${cubeCount(k)} cubes must be ${elementName(want)}, 1 channel, rank 3 (is ${elementName(t)})`);

@@ -3,7 +3,7 @@
 // uniforms are the runtime's, computed the same way, so both players draw the same pixels.
 import * as Gpu from '../pack/contract';
 import { mat4, vec3 } from 'gl-matrix';
-import { OBLIQUE_TILING, OBLIQUE_TILING_DENOMINATOR, ObjectFlags } from '../pack';
+import { OBLIQUE_TILING, OBLIQUE_TILING_DENOMINATOR, ObjectFlags, lookupAxisScale } from '../pack';
 import { buildValueLut, extent, kValueLutSize, withoutVoxels, type Scene } from '../scene';
 import { kUnits, programDefines, programFor, type Program } from './program';
 import { computeSkipDistances, type ObjectActivity } from './skip';
@@ -217,14 +217,16 @@ export class Renderer {
     return { volume, gradient, labels, tiling, atlas, tf: tfTex, valueLut, skip, boundary };
   }
 
-  // SPEC.md "Texture lookup": q = R (p - X/2) / r + T/2 for an oblique tiling, else p / r.
+  // SPEC.md "Texture lookup": q = R A (p - X/2) / r + T/2 for an oblique tiling, else A p / r; the
+  // shader takes R A as one matrix.
   private bindTilingPlacement(p: Program, s: Scene): void {
     const gl = this.gl, t = s.tiling;
-    const turn = new Float32Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
+    const a = lookupAxisScale(!!t && t.metric, s.spacing);
+    const turn = new Float32Array([a[0], 0, 0, 0, a[1], 0, 0, 0, a[2]]);
     let pivot = [0, 0, 0], centre = [0, 0, 0];
     if (t && t.oblique) {
       for (let row = 0; row < 3; ++row)
-        for (let col = 0; col < 3; ++col) turn[col * 3 + row] = OBLIQUE_TILING[row]![col]! / OBLIQUE_TILING_DENOMINATOR; // column-major
+        for (let col = 0; col < 3; ++col) turn[col * 3 + row] = OBLIQUE_TILING[row]![col]! / OBLIQUE_TILING_DENOMINATOR * a[col]; // column-major
       pivot = s.dims.map((d) => 0.5 * d);
       centre = t.dims.map((d) => 0.5 * d);
     }

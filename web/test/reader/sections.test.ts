@@ -1,7 +1,8 @@
 // Section views on hand-made packs whose checksums hold: OBJS, ATLS, TILE, OTFN (compared with
 // limner-play info --json, which reads them through the C++ views), BRCK, LABL, BNDY and zstd frames.
 import { describe, expect, it } from 'vitest';
-import { Pack, PackError, packInfo, readBoundary, readBricks, readLabels, readObjects, readVolume } from '../../src/pack';
+import { Pack, PackError, lookupAxisScale, packInfo, readBoundary, readBricks, readLabels, readObjects, readTiling, readVolume } from '../../src/pack';
+import * as C from '../../src/pack/contract';
 import { makePack, utf8, zstdRawFrame, type SectionSpec } from './make_pack';
 import { cppInfoMany, tempDir, writeTemp } from './helpers';
 
@@ -81,6 +82,36 @@ describe('OBJS, ATLS, TILE views', () => {
     const paths = packs.map((b, i) => writeTemp(dir, `objs-${i}.limner`, b));
     const cpp = cppInfoMany(paths);
     for (const [i, b] of packs.entries()) expect(packInfo(await Pack.open(b, paths[i])), OBJS_CASES[i]![0]).toEqual(cpp[i]);
+  });
+});
+
+describe('the metric lookup (TILE params[5] = 1, feature bit 4)', () => {
+  const metric: SectionSpec = { kind: 'TILE', elementType: 1, rank: 3, dims: [2, 1, 1], params: [0, 0, 2, 7, 0, 1], payload: new Uint8Array([1, 2]) };
+  const withBit = BigInt(C.kFeatureMetricLookup);
+
+  it('reads as metric where the header requires the feature, as limner-play info does', async () => {
+    const b = await makePack([metric], { requiredFeatures: withBit });
+    const dir = tempDir();
+    const file = writeTemp(dir, 'metric.limner', b);
+    const p = await Pack.open(b, file);
+    expect(readTiling(p, null)!.metric).toBe(true);
+    const [cpp] = cppInfoMany([file]);
+    expect(packInfo(p)).toEqual(cpp);
+    expect((packInfo(p) as { tiling: { metric_lookup: boolean } }).tiling.metric_lookup).toBe(true);
+  });
+
+  it('is corrupt without the feature bit, and a space other than 0 or 1 is refused', async () => {
+    const e = await error(async () => Pack.open(await makePack([metric], { requiredFeatures: 0n })));
+    expect(e.message).toContain('has a metric lookup but the header does not require the metric-lookup feature');
+    const bad = { ...metric, params: [0, 0, 2, 7, 0, 2] };
+    const f = await error(async () => Pack.open(await makePack([bad], { requiredFeatures: withBit })));
+    expect(f.message).toContain('TILE lookup space (params[5]) must be 0 (voxels) or 1 (metric), is 2');
+  });
+
+  it('scales each axis by its spacing over the mean edge, and only in metric space', () => {
+    const a = lookupAxisScale(true, [0.5, 1, 2]);
+    [0.5, 1, 2].forEach((v, i) => expect(a[i]).toBeCloseTo(v, 12));
+    expect(lookupAxisScale(false, [0.5, 1, 2])).toEqual([1, 1, 1]);
   });
 });
 
