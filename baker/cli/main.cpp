@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   limner::cli::register_cubes(app, exit_code);
   limner::cli::register_bake(app, exit_code);
   limner::cli::register_upgrade(app, exit_code);
+  limner::cli::register_export_masks(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -48,12 +48,14 @@ set(mask_out ${CMAKE_CURRENT_BINARY_DIR}/mask_vdb)
 file(MAKE_DIRECTORY ${mask_out}/synthetic ${mask_out}/perturbed ${mask_out}/brain)
 if(LIMNER_PYOPENVDB_PYTHON)
   add_test(NAME mask_vdb_pyopenvdb_synthetic
-           COMMAND ${LIMNER_PYOPENVDB_PYTHON} ${check_masks} $<TARGET_FILE:mask_vdb_export> ${mask_out}/synthetic)
+           COMMAND ${LIMNER_PYOPENVDB_PYTHON} ${check_masks} --bake $<TARGET_FILE:limner-bake>
+                   $<TARGET_FILE:mask_vdb_export> ${mask_out}/synthetic)
   add_test(NAME mask_vdb_pyopenvdb_catches_a_wrong_count
            COMMAND ${LIMNER_PYOPENVDB_PYTHON} ${check_masks} --perturb $<TARGET_FILE:mask_vdb_export> ${mask_out}/perturbed)
   # Real labels: the brain sample's AAL atlas (Debian mricron-data) grouped into its 7 objects.
   add_test(NAME mask_vdb_pyopenvdb_brain
-           COMMAND ${LIMNER_PYOPENVDB_PYTHON} ${check_masks} $<TARGET_FILE:mask_vdb_export> ${mask_out}/brain
+           COMMAND ${LIMNER_PYOPENVDB_PYTHON} ${check_masks} --bake $<TARGET_FILE:limner-bake>
+                   $<TARGET_FILE:mask_vdb_export> ${mask_out}/brain
                    ${CMAKE_SOURCE_DIR}/samples/brain/brain.json)
   set_tests_properties(mask_vdb_pyopenvdb_brain PROPERTIES TIMEOUT 300)
 else()

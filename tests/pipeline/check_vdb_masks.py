@@ -9,8 +9,13 @@ the band's half-width, active voxels inside the volume, and exactly the object's
   check_vdb_masks.py EXPORT OUT [RECIPE]            exit 0 when every check holds
   check_vdb_masks.py --perturb EXPORT OUT [RECIPE]  self-test: with one expected count off by one,
                                                     exit 0 only when exactly that mismatch is reported
+  check_vdb_masks.py --bake LIMNER_BAKE EXPORT OUT  also `limner-bake export-masks OUT/masks.limner
+                                                    OUT/objects`: one file per grid, each holding that
+                                                    grid alone, passing the same checks
 """
 import json
+import os
+import shutil
 import subprocess
 import sys
 
@@ -64,9 +69,37 @@ def problems_of(vdb_path, expected):
     return found
 
 
+def exported_problems(bake, out, expected):
+    """limner-bake export-masks on the pack: every grid in its own file, which passes problems_of."""
+    objects = f"{out}/objects"
+    shutil.rmtree(objects, ignore_errors=True)  # files of an earlier run must not pass for this one's
+    subprocess.run([bake, "export-masks", f"{out}/masks.limner", objects], check=True, stdout=subprocess.DEVNULL)
+    files = sorted(f for f in os.listdir(objects) if f.endswith(".vdb"))
+    found = []
+    if len(files) != len(expected["grids"]):
+        found.append(f"export-masks wrote {len(files)} files for {len(expected['grids'])} grids: {files}")
+    by_name = {e["name"]: e for e in expected["grids"]}
+    for f in files:
+        grids, _ = vdb.readAll(f"{objects}/{f}")
+        if len(grids) != 1 or grids[0].name not in by_name:
+            found.append(f"{f}: holds {[g.name for g in grids]}, not one of the pack's grids")
+            continue
+        found += [f"{f}: {p}" for p in problems_of(f"{objects}/{f}", {**expected, "grids": [by_name.pop(grids[0].name)]})]
+    found += [f"no exported file holds grid {n!r}" for n in by_name]
+    refused = subprocess.run([bake, "export-masks", f"{out}/no_mask.limner", f"{out}/none"], capture_output=True, text=True)
+    if refused.returncode != 1 or refused.stderr.count("\n") != 1 or "no_mask.limner: has no MASK section" not in refused.stderr:
+        found.append(f"a pack without MASK: exit {refused.returncode}, stderr {refused.stderr!r}")
+    return found
+
+
 def main(argv):
     perturb = "--perturb" in argv
     args = [a for a in argv if a != "--perturb"]
+    bake = None
+    if "--bake" in args:
+        at = args.index("--bake")
+        bake = args[at + 1]
+        del args[at:at + 2]
     if len(args) not in (2, 3):
         print(__doc__, file=sys.stderr)
         return 2
@@ -77,6 +110,8 @@ def main(argv):
     if perturb:
         expected["grids"][0]["count"] += 1
     found = problems_of(f"{out}/masks.vdb", expected)
+    if bake and not found:
+        found = exported_problems(bake, out, expected)
     for p in found:
         print(f"check_vdb_masks: {p}", file=sys.stderr)
     if perturb:
@@ -88,7 +123,8 @@ def main(argv):
         print("check_vdb_masks: the perturbed count was caught")
         return 0
     if not found:
-        print(f"check_vdb_masks: {len(expected['grids'])} grids match the label volume {expected['dims']}")
+        print(f"check_vdb_masks: {len(expected['grids'])} grids match the label volume {expected['dims']}"
+              + (", in the section and exported one per file" if bake else ""))
     return 1 if found else 0
 
 

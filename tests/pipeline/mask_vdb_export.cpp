@@ -119,6 +119,10 @@ int run(const std::string& out_dir, const Labelled& s) {
   if (auto st = w.add(pack::kKindObjects, 0, o, std::as_bytes(std::span(params))); !st.ok())
     return fail(st.error().message);
   if (auto st = w.write_file(pack_path); !st.ok()) return fail(st.error().message);
+  PackWriter unsegmented;  // the same objects without MASK, which export-masks must refuse
+  if (auto st = unsegmented.add(pack::kKindObjects, 0, o, std::as_bytes(std::span(params))); !st.ok())
+    return fail(st.error().message);
+  if (auto st = unsegmented.write_file(out_dir + "/no_mask.limner"); !st.ok()) return fail(st.error().message);
   // What a user would do: take the section out of the pack file.
   auto pack = PackReader::open(pack_path);
   if (!pack.ok()) return fail(pack.error().message);

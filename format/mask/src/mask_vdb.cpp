@@ -192,6 +192,19 @@ Result<std::vector<uint16_t>> decode_object_masks(std::span<const std::byte> vdb
 
 // ---- legacy 1.0/1.1 form ----
 
+Result<std::vector<MaskGridFile>> split_mask_grids(std::span<const std::byte> vdb_bytes) {
+  init_openvdb();
+  std::vector<MaskGridFile> out;
+  try {
+    const openvdb::GridPtrVecPtr grids = read_stream(vdb_bytes);
+    if (grids)
+      for (const auto& g : *grids) out.push_back({g->getName(), stream_bytes(openvdb::GridPtrVec{g})});
+  } catch (const std::exception& e) {
+    return make_error(Errc::corrupt, std::string("MASK section: not an OpenVDB grid stream (") + e.what() + ")");
+  }
+  return out;
+}
+
 Result<std::vector<std::byte>> encode_label_mask(std::array<int64_t, 3> dims, std::span<const int32_t> labels,
                                                  std::array<float, 3> spacing) {
   const int64_t n = dims[0] * dims[1] * dims[2];

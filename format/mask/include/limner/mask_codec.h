@@ -39,6 +39,14 @@ Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims,
 Result<std::vector<uint16_t>> decode_object_masks(std::span<const std::byte> vdb_bytes, std::array<int64_t, 3> dims,
                                                   std::span<const MaskObject> objects);
 
+// Every grid of a MASK stream as its own .vdb file (one-grid stream: OpenVDB's tools, pyopenvdb,
+// Blender and Houdini read it), named after the grid, in stream order.
+struct MaskGridFile {
+  std::string grid_name;
+  std::vector<std::byte> vdb;
+};
+Result<std::vector<MaskGridFile>> split_mask_grids(std::span<const std::byte> vdb_bytes);
+
 // Legacy 1.0/1.1 MASK: one Int32Grid "labels" holding ObjectParams.label per voxel, background 0.
 // The encoder only writes fixtures of old packs; decode reads them for `limner-bake upgrade`.
 Result<std::vector<std::byte>> encode_label_mask(std::array<int64_t, 3> dims, std::span<const int32_t> labels,
