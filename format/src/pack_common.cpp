@@ -94,6 +94,9 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
         return r;
       for (float s : e.spacing)
         if (!(std::isfinite(s) && s > 0)) return "SVOL spacing must be finite and positive";
+      if (t == pack::kElemF32 && e.params[pack::kVolumeValueOffset] != 0)
+        return "SVOL value offset (params[0]) must be 0 for f32, is " +
+               std::to_string(pack::volume_value_offset(e.params));
       return need(
           std::isfinite(e.value_range[0]) && std::isfinite(e.value_range[1]) && e.value_range[0] <= e.value_range[1],
           "SVOL value_range must be finite with min <= max");

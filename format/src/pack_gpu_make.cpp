@@ -42,7 +42,8 @@ std::vector<uint16_t> normalised_values(const StoredVolume& v) {
   const double lo = v.value_min;
   const double hi = v.value_max > v.value_min ? double(v.value_max) : lo + 1;
   const double scale = 65535.0 / (hi - lo);
-  auto norm = [&](double x) { return uint16_t(std::clamp((x - lo) * scale + 0.5, 0.0, 65535.0)); };
+  const double offset = v.value_offset;  // integer types only: f32 packs have 0
+  auto norm = [&](double x) { return uint16_t(std::clamp((x + offset - lo) * scale + 0.5, 0.0, 65535.0)); };
   const std::byte* src = v.bytes.data();
   if (v.element_type == pack::kElemU8) {
     uint16_t table[256];

@@ -100,6 +100,7 @@ Status check_gpu_sections(const PackReader& reader) {
   v.element_type = volume->element_type;
   v.value_min = volume->value_range[0], v.value_max = volume->value_range[1];
   v.bytes = svol->bytes();
+  v.value_offset = pack::volume_value_offset(volume->params);
   const std::vector<uint16_t> norm = normalised_values(v);
 
   std::span<const uint8_t> label_texels;

@@ -31,7 +31,7 @@ Status add_gpu_sections(PackWriter& writer, const StoredVolume& volume, std::spa
     const Gradients g = compute_gradients(norm, volume.dims, volume.spacing);
     SectionShape s = voxel_shape(volume, 4);
     s.params[pack::kGradientMaxMilli] = uint32_t(std::lround(g.max_magnitude * 1000.0f));
-    // Uncompressed like SVOL, whatever `codec` says: it is the largest section (4 bytes a voxel)
+    // Uncompressed, whatever `codec` says: it is the largest section (4 bytes a voxel)
     // and compresses only 2:1, and decoding it was half of the brain's load time
     // (bench/first_frame); stored as is, the runtime uploads it straight from the mapping.
     if (auto st = writer.add(pack::kKindGradients, 0, s, std::as_bytes(std::span(g.texels)), pack::kCodecNone); !st)

@@ -39,6 +39,7 @@ Result<VolumeView> read_volume(const PackReader& reader, ViewOptions options) {
   v.element_type = t;
   v.value_min = e->value_range[0];
   v.value_max = e->value_range[1];
+  v.value_offset = pack::volume_value_offset(e->params);
   v.data = std::move(*data);
   v.entry = *e;
   return v;
@@ -49,7 +50,7 @@ template <class T>
 Status check_values(const VolumeView& v, const pack::SectionEntry& e) {
   const auto values = v.values<T>();
   for (size_t i = 0; i < values.size(); ++i) {
-    const double x = double(values[i]);
+    const double x = double(values[i]) + double(v.value_offset);
     if (!(x >= v.value_min && x <= v.value_max))
       return view_error(e, "voxel " + std::to_string(i) + " (payload byte " + std::to_string(i * sizeof(T)) + ") is " +
                                std::to_string(x) + ", outside value_range [" + std::to_string(v.value_min) + ", " +

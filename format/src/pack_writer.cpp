@@ -39,6 +39,7 @@ uint64_t features_of(std::span<const pack::SectionEntry> entries) {
     if (e.kind == pack::kKindMask) f |= pack::kFeatureObjectMasks;  // this writer writes 1.2 packs
     if (e.kind == pack::kKindTiling && e.params[pack::kTilingOrientation] == pack::kTilingOblique)
       f |= pack::kFeatureObliqueTiling;
+    if (e.kind == pack::kKindVolume && e.params[pack::kVolumeValueOffset] != 0) f |= pack::kFeatureVolumeOffset;
     if (e.kind == pack::kKindTiling && e.params[pack::kTilingSpace] == pack::kTilingMetricSpace)
       f |= pack::kFeatureMetricLookup;
   }

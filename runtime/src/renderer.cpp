@@ -201,12 +201,12 @@ Status Renderer::upload(const limner_renderer_options& options) {
     tex_volume_ =
         make_texture_3d(GL_R8, GL_RED, GL_UNSIGNED_BYTE, s.dims, s.volume.data(), true, voxels, &memory_.volume);
     value_scale_ = float(255.0 / range);
-    value_bias_ = float(-s.value_min / range);
+    value_bias_ = float((double(s.value_offset) - s.value_min) / range);
   } else if (s.element_type == pack::kElemU16) {
     tex_volume_ =
         make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume.data(), true, voxels * 2, &memory_.volume);
     value_scale_ = float(65535.0 / range);
-    value_bias_ = float(-s.value_min / range);
+    value_bias_ = float((double(s.value_offset) - s.value_min) / range);
   } else {
     tex_volume_ = make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume_norm.data(), true, voxels * 2,
                                   &memory_.volume);

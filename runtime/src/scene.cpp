@@ -27,6 +27,7 @@ Status load_volume(const PackReader& reader, Scene& s) {
   if (hi == lo) hi = lo + 1;
   s.value_min = lo;
   s.value_max = hi;
+  s.value_offset = v->value_offset;
   // u8 and u16 are uploaded as stored (the shader maps texels to normalised values); only f32,
   // which ES cannot filter as R32F, is normalised here.
   if (v->element_type == pack::kElemF32) {

@@ -21,6 +21,7 @@ struct Scene {
   // SVOL
   std::array<uint32_t, 3> dims{};
   std::array<float, 3> spacing{1, 1, 1};
+  int32_t value_offset = 0;  // SVOL params[0]: a u8/u16 texel s is the value s + value_offset
   float value_min = 0, value_max = 1;
   uint8_t element_type = pack::kElemU8;
   SectionData volume;                 // u8 / u16 as stored (a view of the mapped file when codec none)

@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
   reseal(major);
   std::vector<std::byte> feature = golden;
   std::memcpy(&h, feature.data(), sizeof(h));
-  h.required_features |= 1ull << 5;
+  h.required_features |= 1ull << 40;  // far above the bits defined so far
   std::memcpy(feature.data(), &h, sizeof(h));
   reseal(feature);
   if (!write(dir + "/future_v2_0.limner", major) || !write(dir + "/future_feature.limner", feature) ||

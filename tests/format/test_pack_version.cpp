@@ -153,6 +153,41 @@ TEST(Version, MetricLookupIsARequiredFeature) {
   EXPECT_TRUE(contains(added.error().message, "lookup space (params[5])")) << added.error().message;
 }
 
+TEST(Version, VolumeOffsetIsARequiredFeature) {
+  // u16 voxels 0..2 with offset -1024 are the values -1024..-1022: the view and validation add the
+  // offset; without the bit the pack is corrupt; an f32 SVOL with an offset is refused when added.
+  PackWriter w;
+  SectionShape vs = test::shape3(pack::kElemU16, 3, 1, 1);
+  vs.value_range[0] = -1024, vs.value_range[1] = -1022;
+  vs.params[pack::kVolumeValueOffset] = uint32_t(int32_t(-1024));
+  std::vector<uint16_t> voxels = {0, 1, 2};
+  ASSERT_TRUE(w.add(pack::kKindVolume, 0, vs, test::bytes_of(voxels)).ok());
+  auto b = w.finish_memory();
+  {
+    auto r = PackReader::open_memory(b);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(header_of(b).required_features & pack::kFeatureVolumeOffset);
+    auto v = read_volume(*r);
+    ASSERT_TRUE(v.ok()) << v.error().message;
+    EXPECT_EQ(v->value_offset, -1024);
+    EXPECT_TRUE(check_volume_values(*v).ok());  // -1024..-1022 lie in the range
+  }
+  auto h = header_of(b);
+  h.required_features &= ~uint64_t(pack::kFeatureVolumeOffset);
+  set_header(b, h);
+  reseal(b);
+  const Error err = open_error(b);
+  EXPECT_EQ(err.code, Errc::corrupt);
+  EXPECT_TRUE(contains(err.message, "volume-offset feature")) << err.message;
+  SectionShape fs = test::shape3(pack::kElemF32, 3, 1, 1);
+  fs.params[pack::kVolumeValueOffset] = 5;
+  std::vector<float> floats = {0, 1, 2};
+  PackWriter other;
+  const auto added = other.add(pack::kKindVolume, 0, fs, test::bytes_of(floats));
+  ASSERT_FALSE(added.ok());
+  EXPECT_TRUE(contains(added.error().message, "value offset (params[0]) must be 0 for f32")) << added.error().message;
+}
+
 TEST(Version, LookupAxisScaleKeepsTexelsCubicInMillimetres) {
   const float spacing[3] = {0.5f, 1.0f, 2.0f};  // mean edge cbrt(1) = 1 mm
   float a[3];

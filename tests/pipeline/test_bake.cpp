@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <random>
 
 #include "limner/pack.h"
+#include "limner/pack_views.h"
 #include "limner/pipeline.h"
 #include "limner/recipe.h"
 #include "limner/volume.h"
@@ -200,6 +202,36 @@ TEST_F(BakeTest, TwoObjectPackMatchesTheRecipe) {
   EXPECT_EQ(meta["objects"].size(), 2u);
   EXPECT_FALSE(meta["inputs"].empty());
   EXPECT_EQ(meta["tool"], "limner-bake");
+}
+
+// A CT's Hounsfield units: integers, negative, spanning more than a byte. SVOL keeps them exactly
+// as u16 plus an offset (feature bit 5), compressed with the recipe's codec, and the GPU-ready
+// sections computed from it validate.
+TEST_F(BakeTest, SignedIntegerScanIsStoredAsU16WithAnOffset) {
+  auto vol = read_volume((dir_ / "vol.nii.gz").string());
+  ASSERT_TRUE(vol.ok()) << vol.error().message;
+  for (float& v : vol->data) v = 4 * v - 1024;
+  ASSERT_TRUE(write_nifti((dir_ / "hu.nii.gz").string(), *vol).ok());
+  const std::string text = R"({"volume": "hu.nii.gz", "labels": "lab.nii.gz",
+      "settings": {"seed": 5, "colours": 2, "compression": "zstd"},
+      "objects": [{"name": "a", "label": 1, "cube_size": 4}]})";
+  ASSERT_TRUE(run(recipe(text), "hu.limner").ok());
+  auto p = PackReader::open(path("hu.limner"));
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  ASSERT_TRUE(p->validate().ok());
+  const pack::SectionEntry* e = p->find(pack::kKindVolume);
+  const float lo = *std::min_element(vol->data.begin(), vol->data.end());
+  ASSERT_LT(lo, 0.f);
+  EXPECT_EQ(e->element_type, pack::kElemU16);
+  EXPECT_EQ(pack::volume_value_offset(e->params), int32_t(lo));
+  EXPECT_EQ(e->codec, pack::kCodecZstd);
+  EXPECT_TRUE(p->header().required_features & pack::kFeatureVolumeOffset);
+  auto v = read_volume(*p);
+  ASSERT_TRUE(v.ok()) << v.error().message;
+  const auto stored = v->values<uint16_t>();
+  ASSERT_EQ(stored.size(), vol->data.size());
+  for (size_t i = 0; i < stored.size(); ++i)
+    ASSERT_EQ(float(int32_t(stored[i]) + v->value_offset), vol->data[i]) << "voxel " << i;
 }
 
 TEST_F(BakeTest, SameSeedSamePackWhateverTheThreads) {

@@ -130,14 +130,18 @@ Fixture make_fixture(const FixtureOptions& o) {
   f.spacing = o.spacing;
   vol.value_range[0] = 10;
   vol.value_range[1] = 200;
-  must(w.add(pack::kKindVolume, 0, vol, bytes_of(f.volume)));
+  vol.params[pack::kVolumeValueOffset] = uint32_t(o.value_offset);
+  std::vector<uint8_t> stored_voxels(f.volume.size());
+  for (size_t i = 0; i < stored_voxels.size(); ++i) stored_voxels[i] = uint8_t(int32_t(f.volume[i]) - o.value_offset);
+  must(w.add(pack::kKindVolume, 0, vol, bytes_of(stored_voxels)));
   if (o.segmented) {
     SectionShape m = vol;
     m.element_type = pack::kElemBytes;
     m.value_range[0] = m.value_range[1] = 0;
     must(w.add(pack::kKindMask, 0, m, bytes_of(mask_stream(f.labels, f.dims, f.objects, o.spacing)), pack::kCodecZstd));
   }
-  const StoredVolume stored{f.dims, o.spacing, pack::kElemU8, 10, 200, std::as_bytes(std::span(f.volume))};
+  const StoredVolume stored{f.dims,        o.spacing, pack::kElemU8, 10, 200, std::as_bytes(std::span(stored_voxels)),
+                            o.value_offset};
   must(add_gpu_sections(w, stored, o.segmented ? std::span<const uint8_t>(f.labels) : std::span<const uint8_t>{},
                         pack::kCodecZstd));
   SectionShape tile;

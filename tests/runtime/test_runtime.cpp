@@ -168,6 +168,24 @@ TEST(VolumeRender, DeterministicAcrossRuns) {
   EXPECT_EQ(a.rgba, b.rgba);
 }
 
+// The same values stored with an offset (SVOL params[0], feature bit 5) draw the same pictures,
+// byte for byte: the offset enters the texel-to-value map, nothing else. Unsegmented, so that the
+// value -> object table and the brick ranges depend on the values too.
+TEST(VolumeRender, ValueOffsetDrawsTheSamePictures) {
+  for (bool segmented : {true, false}) {
+    FixtureOptions plain, shifted;
+    plain.segmented = shifted.segmented = segmented;
+    shifted.value_offset = 10;  // stored 0..190 for the values 10..200
+    const Fixture a = make_fixture(plain), b = make_fixture(shifted);
+    const Image va = render_pack(a.pack, kSize, kSize, front_view), vb = render_pack(b.pack, kSize, kSize, front_view);
+    ASSERT_FALSE(va.rgba.empty());
+    EXPECT_EQ(va.rgba, vb.rgba) << (segmented ? "segmented" : "by value range") << " volume";
+    auto slice = [](limner_renderer* r) { ASSERT_EQ(limner_set_mode(r, LIMNER_MODE_SLICE), LIMNER_OK); };
+    EXPECT_EQ(render_pack(a.pack, kSize, kSize, slice).rgba, render_pack(b.pack, kSize, kSize, slice).rgba)
+        << (segmented ? "segmented" : "by value range") << " slice";
+  }
+}
+
 TEST(VolumeRender, EmptySpaceSkippingTakesTheSameSamples) {
   const Fixture f = make_fixture();
   auto oblique = [](limner_renderer* r) { ASSERT_EQ(limner_set_orbit(r, -50, 30, 1), LIMNER_OK); };

@@ -15,6 +15,7 @@ export interface Scene {
   spacing: [number, number, number];
   valueMin: number;
   valueMax: number;
+  valueOffset: number;  // SVOL params[0]: a volume8/volume16 texel s (not normalised) is the value s + valueOffset
   // The volume as the GPU takes it: u8 as stored (R8), or 0..65535 normalised values (u16 as
   // stored; f32 normalised here, as the runtime does, since ES cannot filter R32F everywhere).
   volume8: Uint8Array | null;
@@ -138,7 +139,7 @@ export function loadScene(pack: Pack, phases?: Record<string, number>): Scene {
   }
 
   return {
-    name: pack.name, dims: v.dims, spacing: v.spacing, valueMin: lo, valueMax: hi,
+    name: pack.name, dims: v.dims, spacing: v.spacing, valueMin: lo, valueMax: hi, valueOffset: v.valueOffset,
     volume8: v.elementType === 'u8' ? (v.data as Uint8Array) : null,
     volume16: v.elementType === 'u16' ? (v.data as Uint16Array) : v.elementType === 'f32' ? normaliseF32(v.data as Float32Array, lo, hi) : null,
     volume16Normalised: v.elementType === 'f32',

@@ -86,7 +86,8 @@ Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::
                  svol->element_type,
                  svol->value_range[0],
                  svol->value_range[1],
-                 volume->bytes()};
+                 volume->bytes(),
+                 pack::volume_value_offset(svol->params)};
   if (auto st = add_gpu_sections(writer, v, labels, codec); !st) return std::move(st).error();
   std::vector<std::byte> out = writer.finish_memory();
   // Re-validate before anything reaches the disk: a bad upgrade must not replace a good pack.

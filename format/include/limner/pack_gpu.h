@@ -64,6 +64,7 @@ struct StoredVolume {
   uint8_t element_type = pack::kElemU8;
   float value_min = 0, value_max = 1;
   std::span<const std::byte> bytes;
+  int32_t value_offset = 0;  // SVOL params[0]: u8/u16 voxel s is the value s + value_offset
   size_t voxel_count() const { return size_t(dims[0]) * dims[1] * dims[2]; }
 };
 

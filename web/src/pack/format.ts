@@ -36,6 +36,9 @@ export const FEATURE_ATLAS_GUTTER = BigInt(C.kFeatureAtlasGutter);
 export const FEATURE_OBJECT_MASKS = BigInt(C.kFeatureObjectMasks);
 export const FEATURE_OBLIQUE_TILING = BigInt(C.kFeatureObliqueTiling);
 export const FEATURE_METRIC_LOOKUP = BigInt(C.kFeatureMetricLookup);
+export const FEATURE_VOLUME_OFFSET = BigInt(C.kFeatureVolumeOffset);
+// SVOL params[0] as an int32: a u8/u16 voxel s holds the value s + offset (0 for f32).
+export const volumeValueOffset = (params: readonly number[]): number => params[C.kVolumeValueOffset]! | 0;
 export const KNOWN_FEATURES = BigInt(C.kKnownFeatures);
 // TILE params[4] = TILING_OBLIQUE: the lattice is turned by OBLIQUE_TILING / OBLIQUE_TILING_DENOMINATOR
 // (rows) about the volume's centre (SPEC.md "Texture lookup").

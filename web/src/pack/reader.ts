@@ -4,7 +4,7 @@
 // follow format/src/pack_reader.cpp so that both readers name a fault the same way.
 import { PackError, corrupt } from './errors';
 import {
-  CODEC_NONE, CODEC_ZSTD, ENTRY_SIZE, FEATURE_ATLAS_GUTTER, FEATURE_METRIC_LOOKUP, FEATURE_OBLIQUE_TILING, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
+  CODEC_NONE, CODEC_ZSTD, ENTRY_SIZE, FEATURE_ATLAS_GUTTER, FEATURE_METRIC_LOOKUP, FEATURE_OBLIQUE_TILING, FEATURE_VOLUME_OFFSET, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
   MAX_HEADER_OR_ENTRY_SIZE, READER_MAJOR, READER_VERSION, SECTION_ALIGNMENT, TILING_METRIC_SPACE, TILING_OBLIQUE,
 } from './format';
 import { FileHeader as H } from './contract';
@@ -174,6 +174,8 @@ export class Pack {
         throw corrupt(`${where}: has a gutter but the header does not require the atlas-gutter feature`);
       if (e.kind === 'TILE' && e.params[4] === TILING_OBLIQUE && !(requiredFeatures & FEATURE_OBLIQUE_TILING))
         throw corrupt(`${where}: is oblique but the header does not require the oblique-tiling feature`);
+      if (e.kind === 'SVOL' && e.params[0] !== 0 && !(requiredFeatures & FEATURE_VOLUME_OFFSET))
+        throw corrupt(`${where}: has a value offset but the header does not require the volume-offset feature`);
       if (e.kind === 'TILE' && e.params[5] === TILING_METRIC_SPACE && !(requiredFeatures & FEATURE_METRIC_LOOKUP))
         throw corrupt(`${where}: has a metric lookup but the header does not require the metric-lookup feature`);
       if (e.offset % SECTION_ALIGNMENT) throw corrupt(`${where}: offset is not a multiple of ${SECTION_ALIGNMENT}`);

@@ -146,7 +146,7 @@ export class Renderer {
     if (s.volume8) {
       volume = this.texture3d(gl.R8, gl.RED, gl.UNSIGNED_BYTE, s.dims, s.volume8, true);
       this.valueScale = 255 / range;
-      this.valueBias = -s.valueMin / range;
+      this.valueBias = (s.valueOffset - s.valueMin) / range;
       this.textureBytes += voxels;
     } else {
       // ES has no normalised R16: EXT_texture_norm16 where the browser has it, else R16F of
@@ -161,7 +161,7 @@ export class Renderer {
         volume = this.texture3d(gl.R16F, gl.RED, gl.FLOAT, s.dims, f, true);
       }
       this.valueScale = s.volume16Normalised ? 1 : 65535 / range;
-      this.valueBias = s.volume16Normalised ? 0 : -s.valueMin / range;
+      this.valueBias = s.volume16Normalised ? 0 : (s.valueOffset - s.valueMin) / range;
       this.textureBytes += voxels * 2;
     }
     const gradient = this.texture3d(gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, s.dims, s.gradients, true);

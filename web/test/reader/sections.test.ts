@@ -1,7 +1,7 @@
 // Section views on hand-made packs whose checksums hold: OBJS, ATLS, TILE, OTFN (compared with
 // limner-play info --json, which reads them through the C++ views), BRCK, LABL, BNDY and zstd frames.
 import { describe, expect, it } from 'vitest';
-import { Pack, PackError, lookupAxisScale, packInfo, readBoundary, readBricks, readLabels, readObjects, readTiling, readVolume } from '../../src/pack';
+import { Pack, PackError, lookupAxisScale, packInfo, readBoundary, readBricks, readLabels, readObjects, readTiling, readVolume, checkVolumeValues } from '../../src/pack';
 import * as C from '../../src/pack/contract';
 import { makePack, utf8, zstdRawFrame, type SectionSpec } from './make_pack';
 import { cppInfoMany, tempDir, writeTemp } from './helpers';
@@ -112,6 +112,34 @@ describe('the metric lookup (TILE params[5] = 1, feature bit 4)', () => {
     const a = lookupAxisScale(true, [0.5, 1, 2]);
     [0.5, 1, 2].forEach((v, i) => expect(a[i]).toBeCloseTo(v, 12));
     expect(lookupAxisScale(false, [0.5, 1, 2])).toEqual([1, 1, 1]);
+  });
+});
+
+describe('the volume offset (SVOL params[0], feature bit 5)', () => {
+  const svol = (params: number[]): SectionSpec => ({
+    kind: 'SVOL', elementType: 2, rank: 3, dims: [3, 1, 1], valueRange: [-1024, -1022], params,
+    payload: new Uint8Array(new Uint16Array([0, 1, 2]).buffer),
+  });
+  const bit = BigInt(C.kFeatureVolumeOffset);
+
+  it('adds the offset to every stored voxel, as limner-play info does', async () => {
+    const b = await makePack([svol([(-1024) >>> 0])], { requiredFeatures: bit });
+    const dir = tempDir();
+    const file = writeTemp(dir, 'offset.limner', b);
+    const p = await Pack.open(b, file);
+    const v = readVolume(p);
+    expect(v.valueOffset).toBe(-1024);
+    expect(() => checkVolumeValues(p, v)).not.toThrow();  // -1024..-1022 lie in value_range
+    const [cpp] = cppInfoMany([file]);
+    expect(packInfo(p)).toEqual(cpp);
+  });
+
+  it('is corrupt without the feature bit, and refused on f32', async () => {
+    const e = await error(async () => Pack.open(await makePack([svol([(-1024) >>> 0])], { requiredFeatures: 0n })));
+    expect(e.message).toContain('has a value offset but the header does not require the volume-offset feature');
+    const f32: SectionSpec = { ...svol([5]), elementType: 6, payload: new Uint8Array(new Float32Array([0, 1, 2]).buffer) };
+    const f = await error(async () => Pack.open(await makePack([f32], { requiredFeatures: bit })));
+    expect(f.message).toContain('SVOL value offset (params[0]) must be 0 for f32, is 5');
   });
 });
 
