@@ -175,18 +175,34 @@ fs.copyFileSync(brain, viewed);
 const lessonOptions = ['--mode', 'volume', '--camera', '200,15,0.9', '--hide', 'temporal', '--cut', 'x>0.6', '--opacity', 'occipital=0.5'];
 await run(play, ['views', viewed, 'add', 'lesson', ...lessonOptions]);
 
-// Real volumes of other element types (u16 MR, f32 CT from ../shared/data, PROVENANCE.md), baked
-// here: the u16 path uploads R16F (SwiftShader has no EXT_texture_norm16), the f32 one normalises.
+// Real volumes of other element types from ../shared/data (PROVENANCE.md), baked here: the u16 MR
+// (0.78 x 0.78 x 6.5 mm voxels: the metric texture lookup), the int16 CT (u16 with a value offset),
+// and a chest CT's bytes scaled to non-integral floats (f32, which both players normalise). The u16
+// path uploads R16F (SwiftShader has no EXT_texture_norm16).
 const sharedData = path.resolve(repo, '../shared/data');
 const bake = process.env.LIMNER_BAKE || path.join(repo, 'build/release/baker/limner-bake');
 const otherPacks = [];
 if (fs.existsSync(sharedData) && fs.existsSync(bake)) {
   const seg = (f) => path.join(sharedData, 'segmented', f);
+  // The chest CT's bytes (raw u8) as v * 1.5 + 0.25: no integer type holds them, so SVOL is f32.
+  const chestFloats = () => {
+    const bytes = fs.readFileSync(path.join(sharedData, 'volumes/lidc2_ct_chest_256x256x133_u8.raw'));
+    const floats = new Float32Array(bytes.length);
+    for (let i = 0; i < bytes.length; ++i) floats[i] = bytes[i] * 1.5 + 0.25;
+    const raw = path.join(tmp, 'chest_floats.raw');  // its sidecar chest_floats.json (the recipe is chest_f32.json)
+    fs.writeFileSync(raw, new Uint8Array(floats.buffer));
+    fs.writeFileSync(path.join(tmp, 'chest_floats.json'), JSON.stringify({ dims: [256, 256, 133], type: 'float32', byte_order: 'little', spacing: [1.40625, 1.40625, 2.5] }));
+    return raw;
+  };
   const recipes = {
     mr_u16: { volume: seg('pyradiomics_brain1_image.nrrd'), labels: seg('pyradiomics_brain1_label.nrrd'), objects: [{ name: 'lesion', label: 1, sample: { box: [100, 100, 8, 8, 8, 8] }, cube_size: 4 }] },
-    ct_f32: {
+    ct_i16: {
       volume: seg('totalseg_abdomen_ct_122x101x30_i16.nii.gz'), labels: seg('totalseg_abdomen_ct_seg_122x101x30_u8.nii.gz'),
       objects: [['liver', 5], ['spleen', 1], ['kidney_right', 2], ['kidney_left', 3], ['aorta', 52]].map(([name, label]) => ({ name, label, sample: { box: [40, 30, 8, 8, 8, 8] }, cube_size: 4 })),
+    },
+    chest_f32: {
+      volume: chestFloats(),
+      objects: [{ name: 'tissue', value_range: [100, 383], sample: { box: [100, 100, 50, 16, 16, 16] }, cube_size: 8 }],
     },
     // Unsegmented: objects by value range, found through the value -> object table.
     engine_values: {
@@ -208,7 +224,7 @@ if (fs.existsSync(sharedData) && fs.existsSync(bake)) {
 }
 for (const p of otherPacks) for (const args of [['--mode', 'slice'], ['--mode', 'volume']]) native(args, S512, path.join(packs, p));
 if (otherPacks.includes('engine_values.limner')) native(['--mode', 'volume', '--hide', 'housing'], S512, path.join(packs, 'engine_values.limner'));
-if (otherPacks.length) native([], [640, 480], path.join(packs, 'ct_f32.limner'));
+if (otherPacks.length) native([], [640, 480], path.join(packs, 'ct_i16.limner'));
 native(['--view', 'lesson'], S512, viewed);
 
 const server = await startServer({ dist, packs: [packs] });
@@ -596,7 +612,7 @@ try {
   // 11. A pack from the file picker replaces the first, with its own defaults (the URL's options
   // name the first pack's objects and do not carry over).
   if (otherPacks.length) {
-    const file = 'ct_f32.limner';  // the CT: a volume with much to see
+    const file = 'ct_i16.limner';  // the CT: a volume with much to see
     const page = await browser.newPage({ width: 640, height: 480 });
     const r = await openPlayer(page, playerUrl(base, [['pack', 'packs/brain.limner'], ['mode', 'slice'], ['hide', 'frontal']]));
     if (!r.ready) fail('file picker', r.title);
