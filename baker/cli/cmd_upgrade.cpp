@@ -1,5 +1,6 @@
 // limner-bake upgrade OLD.limner NEW.limner [--force]: a pack of format 1.0 / 1.1 becomes 1.2
-// (GPU-ready sections, per-object MASK) without re-synthesis; other sections stay byte-identical.
+// (GPU-ready sections, per-object MASK, SVOL as the bake stores it now) without re-synthesis; other
+// sections stay byte-identical. A 1.2 pack with an older SVOL gets that section alone rewritten.
 #include <cstdio>
 #include <memory>
 
@@ -31,7 +32,8 @@ int run_upgrade(const UpgradeArgs& a) {
 
 void register_upgrade(CLI::App& app, ExitCode& exit_code) {
   auto args = std::make_shared<UpgradeArgs>();
-  auto* cmd = app.add_subcommand("upgrade", "Upgrade a pack of format 1.0 or 1.1 to 1.2 without re-baking");
+  auto* cmd =
+      app.add_subcommand("upgrade", "Upgrade a pack of format 1.0 or 1.1 to 1.2, or an older SVOL, without re-baking");
   cmd->add_option("old", args->in, "Pack to upgrade (.limner)")->required();
   cmd->add_option("new", args->out, "Upgraded pack; refused if it exists, unless --force")->required();
   cmd->add_flag("--force,-f", args->force, "Replace the output pack");

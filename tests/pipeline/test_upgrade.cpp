@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <span>
 #include <sstream>
 
 #include "limner/pack.h"
 #include "limner/pack_gpu.h"
+#include "limner/pack_views.h"
 #include "limner/pipeline.h"
 
 namespace limner {
@@ -29,7 +31,7 @@ std::vector<std::byte> read_all(const fs::path& p) {
   return out;
 }
 
-TEST(Upgrade, KeepsEverySectionButMaskByteForByteAndAddsTheGpuSections) {
+TEST(Upgrade, KeepsEverySectionButMaskAndVolumeByteForByteAndAddsTheGpuSections) {
   auto old = PackReader::open(kGolden);
   ASSERT_TRUE(old.ok()) << old.error().message;
   ASSERT_TRUE(old->find(pack::kKindMask));
@@ -41,7 +43,7 @@ TEST(Upgrade, KeepsEverySectionButMaskByteForByteAndAddsTheGpuSections) {
   EXPECT_EQ(now->version_major(), 1);
   EXPECT_EQ(now->version_minor(), pack::kVersionMinor);
   for (const auto& e : old->sections()) {
-    if (e.kind == pack::kKindMask) continue;
+    if (e.kind == pack::kKindMask || e.kind == pack::kKindVolume) continue;  // rewritten; SVOL's values below
     const pack::SectionEntry* n = now->find(e.kind, e.id);
     ASSERT_TRUE(n) << fourcc_string(e.kind);
     pack::SectionEntry a = e, b = *n;
@@ -53,8 +55,18 @@ TEST(Upgrade, KeepsEverySectionButMaskByteForByteAndAddsTheGpuSections) {
     EXPECT_TRUE(std::equal(sa->begin(), sa->end(), sb->begin(), sb->end()))
         << fourcc_string(e.kind) << " bytes changed";
   }
-  // LABL holds the old mask's objects: every voxel the old Int32Grid labels, as OBJS index + 1.
+  // SVOL holds the same values, stored as the bake stores them now (compressed).
   const auto* svol = now->find(pack::kKindVolume);
+  {
+    auto a = read_volume(*old), b = read_volume(*now);
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a->element_type, pack::kElemU8);
+    ASSERT_EQ(b->element_type, pack::kElemU8);
+    EXPECT_EQ(b->value_offset, a->value_offset);
+    EXPECT_TRUE(std::ranges::equal(a->values<uint8_t>(), b->values<uint8_t>()));
+    EXPECT_EQ(svol->codec, pack::kCodecZstd);
+  }
+  // LABL holds the old mask's objects: every voxel the old Int32Grid labels, as OBJS index + 1.
   const std::array<uint32_t, 3> dims{svol->dims[0], svol->dims[1], svol->dims[2]};
   auto objs = now->read(*now->find(pack::kKindObjects));
   ASSERT_TRUE(objs.ok());
@@ -111,6 +123,43 @@ class UpgradeCli : public ::testing::Test {
   fs::path dir_;
   std::string err_;
 };
+
+// A 1.2 pack from before SVOL kept integers: f32 Hounsfield units, uncompressed. Upgraded, SVOL
+// alone is rewritten (u16 with an offset, zstd), the values stay, GRAD and BRCK (made from the
+// same normalised values) pass validation unchanged; upgrading again has nothing to do.
+TEST(Upgrade, StoresAnOlderFloatScanAsItsIntegers) {
+  const std::array<uint32_t, 3> dims{12, 10, 8};
+  std::vector<float> hu(static_cast<size_t>(dims[0]) * dims[1] * dims[2]);
+  for (size_t i = 0; i < hu.size(); ++i) hu[i] = float(int(i * 37 % 2000) - 1000);
+  PackWriter w;
+  SectionShape s;
+  s.element_type = pack::kElemF32, s.rank = 3;
+  for (int a = 0; a < 3; ++a) s.dims[a] = dims[size_t(a)], s.spacing[a] = 1;
+  s.value_range[0] = -1000, s.value_range[1] = 999;
+  const auto bytes = std::as_bytes(std::span(hu));
+  ASSERT_TRUE(w.add(pack::kKindVolume, 0, s, bytes).ok());
+  ASSERT_TRUE(
+      add_gpu_sections(w, StoredVolume{dims, {1, 1, 1}, pack::kElemF32, -1000, 999, bytes}, {}, pack::kCodecZstd).ok());
+  const auto old_bytes = w.finish_memory();
+  auto old = PackReader::open_memory(old_bytes);
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  auto up = upgrade_pack_memory(*old, pack::kCodecZstd);
+  ASSERT_TRUE(up.ok()) << up.error().message;
+  auto now = PackReader::open_memory(*up);
+  ASSERT_TRUE(now.ok()) << now.error().message;
+  EXPECT_TRUE(now->validate().ok());
+  auto v = read_volume(*now);
+  ASSERT_TRUE(v.ok());
+  EXPECT_EQ(v->element_type, pack::kElemU16);
+  EXPECT_EQ(v->value_offset, -1000);
+  EXPECT_EQ(now->find(pack::kKindVolume)->codec, pack::kCodecZstd);
+  const auto stored = v->values<uint16_t>();
+  for (size_t i = 0; i < hu.size(); ++i) ASSERT_EQ(float(stored[i] + v->value_offset), hu[i]) << "voxel " << i;
+  EXPECT_EQ(now->find(pack::kKindGradients)->checksum, old->find(pack::kKindGradients)->checksum);
+  auto again = upgrade_pack_memory(*now, pack::kCodecZstd);
+  ASSERT_FALSE(again.ok());
+  EXPECT_NE(again.error().message.find("nothing to upgrade"), std::string::npos) << again.error().message;
+}
 
 TEST_F(UpgradeCli, UpgradesAndRefusesAPackThatIsAlreadyNew) {
   ASSERT_EQ(upgrade(kGolden, path("new.limner")), 0) << err_;

@@ -41,59 +41,8 @@ SectionShape PackAssembler::volume_shape(uint8_t element_type, uint8_t channels)
   return s;
 }
 
-namespace {
-
-// The narrowest exact element type: u8 or u16 for integral volumes whose range fits, with an
-// offset (SVOL params[0]) where the values lie outside the type (a CT's negative Hounsfield
-// units), else f32.
-struct EncodedVolume {
-  uint8_t element_type = pack::kElemF32;
-  std::vector<std::byte> bytes;
-  float min = 0, max = 0;
-  int32_t offset = 0;
-};
-
-template <class T>
-void store_integers(const Volume& volume, int32_t offset, std::vector<std::byte>& bytes) {
-  const size_t n = volume.data.size();
-  bytes.resize(n * sizeof(T));
-  for (size_t i = 0; i < n; ++i) {
-    const T v = T(std::lround(double(volume.data[i]) - offset));
-    std::memcpy(bytes.data() + sizeof(T) * i, &v, sizeof(T));
-  }
-}
-
-EncodedVolume encode_volume(const Volume& volume) {
-  EncodedVolume e;
-  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-  bool integral = true;
-  for (float v : volume.data) {
-    lo = std::min(lo, v), hi = std::max(hi, v);
-    integral = integral && v == std::nearbyint(v);
-  }
-  if (volume.data.empty()) lo = hi = 0;
-  e.min = lo, e.max = hi;
-  // Integers within +-2^31 whose span fits the type; the offset is 0 where the values fit as they are.
-  integral = integral && lo >= -2147483648.0f && hi <= 2147483520.0f;
-  auto offset_for = [&](double top) { return lo >= 0 && hi <= top ? 0 : int32_t(lo); };
-  if (integral && double(hi) - lo <= 255) {
-    e.element_type = pack::kElemU8, e.offset = offset_for(255);
-    store_integers<uint8_t>(volume, e.offset, e.bytes);
-  } else if (integral && double(hi) - lo <= 65535) {
-    e.element_type = pack::kElemU16, e.offset = offset_for(65535);
-    store_integers<uint16_t>(volume, e.offset, e.bytes);
-  } else {
-    e.element_type = pack::kElemF32;
-    e.bytes.resize(volume.data.size() * 4);
-    std::memcpy(e.bytes.data(), volume.data.data(), volume.data.size() * 4);
-  }
-  return e;
-}
-
-}  // namespace
-
 Status PackAssembler::add_volume() {
-  const EncodedVolume ev = encode_volume(parts_.in.volume);
+  const EncodedVolume ev = encode_volume(parts_.in.volume.data);
   SectionShape s = volume_shape(ev.element_type);
   s.value_range[0] = ev.min, s.value_range[1] = ev.max;
   s.params[pack::kVolumeValueOffset] = uint32_t(ev.offset);

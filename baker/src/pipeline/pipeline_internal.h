@@ -123,6 +123,17 @@ inline constexpr int kAtlasGutter = 1;
 // match before their cubes are made (solid_sample.cpp), so both read this one switch.
 inline constexpr bool kBakeObliqueTiling = true;
 
+// SVOL's bytes in the narrowest exact element type (volume_encoding.cpp): u8 or u16 for integral
+// volumes whose range fits, with an offset (SVOL params[0]) where the values lie outside the type
+// (a CT's negative Hounsfield units), else f32.
+struct EncodedVolume {
+  uint8_t element_type = pack::kElemF32;
+  std::vector<std::byte> bytes;
+  float min = 0, max = 0;
+  int32_t offset = 0;  // SVOL params[0]
+};
+EncodedVolume encode_volume(std::span<const float> values);
+
 struct SharedTiling {
   std::array<uint32_t, 3> dims{};  // cells covering the volume at the finest object's scale
   bool oblique = false;            // the lattice is turned (TILE params[4], SPEC.md "Texture lookup")

@@ -1,6 +1,8 @@
 // limner-bake upgrade: a 1.0 / 1.1 pack becomes a 1.2 pack without re-synthesis. Every section
-// but MASK is copied byte for byte (entry and stored bytes); MASK is rewritten in the per-object
-// form, and LABL, GRAD and BRCK are added (SPEC.md section 5, "1.2").
+// but MASK and SVOL is copied byte for byte (entry and stored bytes); MASK is rewritten in the
+// per-object form, and LABL, GRAD and BRCK are added (SPEC.md section 5, "1.2"). SVOL is stored as
+// the bake stores it now: an integer scan as its integers, compressed. A 1.2 pack whose SVOL is
+// older (f32 of integers, uncompressed) has its SVOL alone rewritten.
 #include <filesystem>
 #include <map>
 
@@ -8,6 +10,7 @@
 #include "limner/pack_views.h"
 #include "limner/pipeline.h"
 #include "limner/temp_file.h"
+#include "pipeline_internal.h"
 
 namespace limner {
 namespace {
@@ -41,13 +44,76 @@ Result<std::vector<std::byte>> object_mask_stream(const std::array<uint32_t, 3>&
   return encode_object_masks({dims[0], dims[1], dims[2]}, object_of_voxel, mask_objects(objects), spacing);
 }
 
+// SVOL as the bake writes it now (volume_encoding.cpp), from the values the view reads.
+struct VolumeSection {
+  SectionShape shape;
+  detail::EncodedVolume encoded;
+};
+
+Result<VolumeSection> reencoded_volume(const PackReader& old) {
+  auto view = read_volume(old);
+  if (!view) return std::move(view).error();
+  std::vector<float> values(view->voxel_count());
+  const double offset = view->value_offset;
+  if (view->element_type == pack::kElemU8) {
+    const auto v = view->values<uint8_t>();
+    for (size_t i = 0; i < values.size(); ++i) values[i] = float(v[i] + offset);
+  } else if (view->element_type == pack::kElemU16) {
+    const auto v = view->values<uint16_t>();
+    for (size_t i = 0; i < values.size(); ++i) values[i] = float(v[i] + offset);
+  } else {
+    const auto v = view->values<float>();
+    std::copy(v.begin(), v.end(), values.begin());
+  }
+  VolumeSection s;
+  s.encoded = detail::encode_volume(values);
+  s.shape.element_type = s.encoded.element_type, s.shape.rank = 3;
+  for (int a = 0; a < 3; ++a) s.shape.dims[a] = view->dims[size_t(a)], s.shape.spacing[a] = view->spacing[size_t(a)];
+  // The old range: GRAD and BRCK were normalised over it.
+  s.shape.value_range[0] = view->value_min, s.shape.value_range[1] = view->value_max;
+  s.shape.params[pack::kVolumeValueOffset] = uint32_t(s.encoded.offset);
+  return s;
+}
+
+Result<std::vector<std::byte>> validated(std::vector<std::byte> out) {
+  // Re-validate before anything reaches the disk: a bad upgrade must not replace a good pack.
+  auto check = PackReader::open_memory(out);
+  if (!check) return Error{check.error().code, "upgraded pack: " + check.error().message};
+  if (auto st = check->validate(); !st) return Error{st.error().code, "upgraded pack: " + st.error().message};
+  return out;
+}
+
+// A 1.2 pack: SVOL rewritten where its encoding is older, every other section copied.
+Result<std::vector<std::byte>> upgrade_volume_only(const PackReader& old, pack::Codec codec) {
+  const pack::SectionEntry* svol = old.find(pack::kKindVolume);
+  if (!svol) return make_error(Errc::corrupt, "pack has no SVOL section");
+  if (auto st = old.validate(); !st) return std::move(st).error();
+  auto volume = reencoded_volume(old);
+  if (!volume) return std::move(volume).error();
+  if (volume->encoded.element_type == svol->element_type && svol->codec == codec &&
+      volume->encoded.offset == pack::volume_value_offset(svol->params))
+    return make_error(Errc::invalid_argument, "pack is already format " + std::to_string(old.version_major()) + "." +
+                                                  std::to_string(old.version_minor()) +
+                                                  " with GPU-ready sections and its scan stored as the bake "
+                                                  "stores it; nothing to upgrade");
+  PackWriter writer;
+  for (const auto& e : old.sections()) {
+    if (e.kind == pack::kKindVolume) {
+      if (auto st = writer.add(e.kind, e.id, volume->shape, volume->encoded.bytes, codec); !st)
+        return std::move(st).error();
+      continue;
+    }
+    auto stored = old.stored_view(e);
+    if (!stored) return std::move(stored).error();
+    if (auto st = writer.add_stored(e, *stored); !st) return std::move(st).error();
+  }
+  return validated(writer.finish_memory());
+}
+
 }  // namespace
 
 Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::Codec codec) {
-  if (old.find(pack::kKindGradients) || old.find(pack::kKindBricks))
-    return make_error(Errc::invalid_argument, "pack is already format " + std::to_string(old.version_major()) + "." +
-                                                  std::to_string(old.version_minor()) +
-                                                  " with GPU-ready sections; nothing to upgrade");
+  if (old.find(pack::kKindGradients) || old.find(pack::kKindBricks)) return upgrade_volume_only(old, codec);
   if (auto st = old.validate(); !st) return std::move(st).error();
   const auto* svol = old.find(pack::kKindVolume);
   if (!svol) return make_error(Errc::corrupt, "pack has no SVOL section to derive GRAD and BRCK from");
@@ -89,12 +155,13 @@ Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::
                  volume->bytes(),
                  pack::volume_value_offset(svol->params)};
   if (auto st = add_gpu_sections(writer, v, labels, codec); !st) return std::move(st).error();
-  std::vector<std::byte> out = writer.finish_memory();
-  // Re-validate before anything reaches the disk: a bad upgrade must not replace a good pack.
-  auto check = PackReader::open_memory(out);
-  if (!check) return Error{check.error().code, "upgraded pack: " + check.error().message};
-  if (auto st = check->validate(); !st) return Error{st.error().code, "upgraded pack: " + st.error().message};
-  return out;
+  auto out = validated(writer.finish_memory());
+  if (!out) return out;
+  // Then SVOL as the bake stores it now, where that differs.
+  auto with_gpu = PackReader::open_memory(*out);
+  if (!with_gpu) return with_gpu.error();
+  auto reencoded = upgrade_volume_only(*with_gpu, codec);
+  return reencoded ? std::move(reencoded) : std::move(out);
 }
 
 Result<UpgradeReport> upgrade_pack(const std::string& in, const std::string& out, const UpgradeOptions& options) {
@@ -112,8 +179,11 @@ Result<UpgradeReport> upgrade_pack(const std::string& in, const std::string& out
   UpgradeReport r;
   r.old_bytes = old->header().file_size;
   r.new_bytes = bytes->size();
-  for (const auto& e : reread->sections())
-    if (is_gpu_section(e.kind) || e.kind == pack::kKindMask) r.written.push_back(fourcc_string(e.kind));
+  for (const auto& e : reread->sections()) {  // the sections whose stored bytes are new
+    const pack::SectionEntry* before = old->find(e.kind, e.id);
+    if (!before || before->checksum != e.checksum || before->codec != e.codec)
+      r.written.push_back(fourcc_string(e.kind));
+  }
   return r;
 }
 

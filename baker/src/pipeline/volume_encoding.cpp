@@ -1,0 +1,51 @@
+// The SVOL encoding of a scan (SPEC.md "SVOL"), shared by the bake and `limner-bake upgrade`.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "pipeline_internal.h"
+
+namespace limner::detail {
+namespace {
+
+template <class T>
+void store_integers(std::span<const float> values, int32_t offset, std::vector<std::byte>& bytes) {
+  const size_t n = values.size();
+  bytes.resize(n * sizeof(T));
+  for (size_t i = 0; i < n; ++i) {
+    const T v = T(std::lround(double(values[i]) - offset));
+    std::memcpy(bytes.data() + sizeof(T) * i, &v, sizeof(T));
+  }
+}
+
+}  // namespace
+
+EncodedVolume encode_volume(std::span<const float> values) {
+  EncodedVolume e;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  bool integral = true;
+  for (float v : values) {
+    lo = std::min(lo, v), hi = std::max(hi, v);
+    integral = integral && v == std::nearbyint(v);
+  }
+  if (values.empty()) lo = hi = 0;
+  e.min = lo, e.max = hi;
+  // Integers within +-2^31 whose span fits the type; the offset is 0 where the values fit as they are.
+  integral = integral && lo >= -2147483648.0f && hi <= 2147483520.0f;
+  auto offset_for = [&](double top) { return lo >= 0 && hi <= top ? 0 : int32_t(lo); };
+  if (integral && double(hi) - lo <= 255) {
+    e.element_type = pack::kElemU8, e.offset = offset_for(255);
+    store_integers<uint8_t>(values, e.offset, e.bytes);
+  } else if (integral && double(hi) - lo <= 65535) {
+    e.element_type = pack::kElemU16, e.offset = offset_for(65535);
+    store_integers<uint16_t>(values, e.offset, e.bytes);
+  } else {
+    e.element_type = pack::kElemF32;
+    e.bytes.resize(values.size() * 4);
+    std::memcpy(e.bytes.data(), values.data(), values.size() * 4);
+  }
+  return e;
+}
+
+}  // namespace limner::detail
