@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace limner {
@@ -31,14 +32,29 @@ void Progress::advance(int64_t n) {
   draw(done);
 }
 
-void Progress::draw(int64_t done) {
+std::string progress_line(const std::string& label, double fraction, double elapsed_seconds) {
   constexpr int kWidth = 30;
-  const double fraction = std::min(1.0, static_cast<double>(done) / static_cast<double>(total_));
+  fraction = std::clamp(fraction, 0.0, 1.0);
   const int filled = static_cast<int>(fraction * kWidth);
-  char bar[kWidth + 1];
-  for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
-  bar[kWidth] = '\0';
-  std::fprintf(stderr, "\r%s [%s] %5.1f%%", label_.c_str(), bar, fraction * 100.0);
+  std::string bar(size_t(kWidth), '.');
+  std::fill_n(bar.begin(), filled, '#');
+  char line[64];
+  std::snprintf(line, sizeof line, " [%s] %5.1f%%", bar.c_str(), fraction * 100.0);
+  std::string out = label + line;
+  if (fraction >= 0.02 && fraction < 1.0) {
+    const long left = std::lround(elapsed_seconds * (1.0 - fraction) / fraction);
+    std::snprintf(line, sizeof line, "  %ld:%02ld left", left / 60, left % 60);
+    out += line;
+  } else {
+    out += "           ";  // clears the time left of the previous draw
+  }
+  return out;
+}
+
+void Progress::draw(int64_t done) {
+  const double fraction = std::min(1.0, static_cast<double>(done) / static_cast<double>(total_));
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  std::fprintf(stderr, "\r%s", progress_line(label_, fraction, elapsed).c_str());
   std::fflush(stderr);
 }
 

@@ -15,6 +15,7 @@
 #include "limner/pack.h"
 #include "limner/pack_views.h"
 #include "limner/pipeline.h"
+#include "limner/progress.h"
 #include "limner/recipe.h"
 #include "limner/volume.h"
 
@@ -494,6 +495,23 @@ TEST_F(BakeTest, AbsentLabelsAndTooSmallVolumesAreNamed) {
             "objects[0] (a): the sample volume vol.nii.gz is 32x20x20 voxels, smaller than two cubes (22 voxels) "
             "along y; lower cube_size to at most 10 or give a larger sample volume");
   EXPECT_FALSE(fs::exists(path("small.limner")));
+}
+
+}  // namespace
+}  // namespace limner
+
+namespace limner {
+namespace {
+
+// The bar's line: the share done, and from 2% the time left at the rate so far.
+TEST(Progress, TheLineShowsTheShareDoneAndTheTimeLeft) {
+  const std::string quarter = progress_line("cubes", 0.25, 30.0);  // 30 s for a quarter: 90 s left
+  EXPECT_EQ(quarter.rfind("cubes [#######.......................]  25.0%", 0), 0u) << quarter;
+  EXPECT_NE(quarter.find("1:30 left"), std::string::npos) << quarter;
+  EXPECT_EQ(progress_line("cubes", 0.01, 5.0).find("left"), std::string::npos);  // too early to tell
+  const std::string done = progress_line("cubes", 1.0, 120.0);
+  EXPECT_NE(done.find("100.0%"), std::string::npos) << done;
+  EXPECT_EQ(done.find("left"), std::string::npos) << done;
 }
 
 }  // namespace

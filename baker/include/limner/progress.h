@@ -3,11 +3,16 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <string>
 
 namespace limner {
+
+// One line of the bar: "label [####......]  42.0%  1:05 left" (the time left at the rate so far,
+// from 2% done; "" before), 30 characters of bar.
+std::string progress_line(const std::string& label, double fraction, double elapsed_seconds);
 
 class Progress {
  public:
@@ -31,6 +36,7 @@ class Progress {
   std::atomic<int64_t> done_{0};
   std::atomic<int> last_permille_{-1};
   std::mutex draw_mutex_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace limner
