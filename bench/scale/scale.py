@@ -4,7 +4,9 @@
 Prints a markdown table: voxels, SVOL's element type, pack bytes and bytes per voxel, stored
 bytes per section kind, and `limner-play render --mode slice` as a whole process (open to the
 first slice written; the median of N runs, 3 by default) with its peak RSS. Compare packs
-measured in the same run only. The grids of docs/format.md come from
+measured in the same run only. A second table gives the paper's memory claim on what the bake
+wrote: the cube atlas (RGBA8, as uploaded, gutters and unused slots included) against one RGBA8
+texture of the volume's size per object with cubes. The grids of docs/format.md come from
 bench/looks_like/make_ct_recipe.py --dims X,Y,Z.
 """
 import json
@@ -41,8 +43,11 @@ def measure(play, pack, runs, png):
     seconds = statistics.median(slice_seconds(command) for _ in range(runs))
     peak = subprocess.run([sys.executable, "-c", PEAK_RSS] + command, check=True, capture_output=True, text=True)
     voxels = svol["dims"][0] * svol["dims"][1] * svol["dims"][2]
+    atlas = next((s["raw_size"] for s in info["sections"] if s["kind"] == "ATLS"), 0)
+    textured = sum(1 for o in info.get("objects", []) if o.get("has_cubes"))
     return {"pack": os.path.basename(pack), "voxels": voxels, "type": svol["element_type"], "size": info["file_size"],
-            "stored": stored, "seconds": seconds, "rss_mb": int(peak.stdout.strip()) / 1024.0}
+            "stored": stored, "seconds": seconds, "rss_mb": int(peak.stdout.strip()) / 1024.0,
+            "atlas": atlas, "textured": textured}
 
 
 def main(argv):
@@ -74,6 +79,13 @@ def main(argv):
         cells += [f"{r['stored'].get(k, 0) / 1e6:.2f}" for k in kinds]
         cells += [f"{r['seconds']:.2f} s", f"{r['rss_mb']:.0f}"]
         print("| " + " | ".join(cells) + " |")
+    print()
+    print("| pack | objects with cubes | atlas MiB | full-resolution textures MiB | atlas share |")
+    print("|---|---:|---:|---:|---:|")
+    for r in rows:
+        full = r["textured"] * r["voxels"] * 4
+        share = f"1/{full / r['atlas']:.1f}" if r["atlas"] else "n/a"
+        print(f"| {r['pack']} | {r['textured']} | {r['atlas'] / 2**20:.2f} | {full / 2**20:.1f} | {share} |")
     return 0
 
 
