@@ -202,7 +202,7 @@ if (fs.existsSync(sharedData) && fs.existsSync(bake)) {
     },
     chest_f32: {
       volume: chestFloats(),
-      objects: [{ name: 'tissue', value_range: [100, 383], sample: { box: [100, 100, 50, 16, 16, 16] }, cube_size: 8 }],
+      objects: [{ name: 'tissue', value_range: [100, 383], cube_size: 8 }],  // auto: a textured box inside the range
     },
     // Unsegmented: objects by value range, found through the value -> object table.
     engine_values: {
