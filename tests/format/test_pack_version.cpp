@@ -86,6 +86,18 @@ TEST(Version, AtlasGutterIsARequiredFeature) {
   EXPECT_FALSE(small.add(pack::kKindAtlas, 0, as, test::bytes_of(atlas)).ok());
 }
 
+// The pack `b` with `bit` cleared from its required features (and resealed) is corrupt, and the
+// message names the feature.
+void expect_corrupt_without(std::vector<std::byte> b, uint64_t bit, const std::string& feature) {
+  auto h = header_of(b);
+  h.required_features &= ~bit;
+  set_header(b, h);
+  reseal(b);
+  const Error err = open_error(b);
+  EXPECT_EQ(err.code, Errc::corrupt);
+  EXPECT_TRUE(contains(err.message, feature + " feature")) << err.message;
+}
+
 TEST(Version, ObliqueTilingIsARequiredFeature) {
   // An oblique TILE requires the feature, so an older reader refuses the pack instead of drawing
   // every texture on the axis-aligned lattice; the orientation without the bit is corrupt, and an
@@ -105,13 +117,7 @@ TEST(Version, ObliqueTilingIsARequiredFeature) {
     ASSERT_TRUE(t.ok()) << t.error().message;
     EXPECT_TRUE(t->oblique);
   }
-  auto h = header_of(b);
-  h.required_features &= ~uint64_t(pack::kFeatureObliqueTiling);
-  set_header(b, h);
-  reseal(b);
-  const Error err = open_error(b);
-  EXPECT_EQ(err.code, Errc::corrupt);
-  EXPECT_TRUE(contains(err.message, "oblique-tiling feature")) << err.message;
+  expect_corrupt_without(b, pack::kFeatureObliqueTiling, "oblique-tiling");
   ts.params[pack::kTilingOrientation] = 2;
   PackWriter other;
   const auto added = other.add(pack::kKindTiling, 0, ts, test::bytes_of(tile));
@@ -139,13 +145,7 @@ TEST(Version, MetricLookupIsARequiredFeature) {
     ASSERT_TRUE(t.ok()) << t.error().message;
     EXPECT_EQ(t->lookup_space, uint32_t(pack::kTilingMetricSpace));
   }
-  auto h = header_of(b);
-  h.required_features &= ~uint64_t(pack::kFeatureMetricLookup);
-  set_header(b, h);
-  reseal(b);
-  const Error err = open_error(b);
-  EXPECT_EQ(err.code, Errc::corrupt);
-  EXPECT_TRUE(contains(err.message, "metric-lookup feature")) << err.message;
+  expect_corrupt_without(b, pack::kFeatureMetricLookup, "metric-lookup");
   ts.params[pack::kTilingSpace] = 2;
   PackWriter other;
   const auto added = other.add(pack::kKindTiling, 0, ts, test::bytes_of(tile));
@@ -172,13 +172,7 @@ TEST(Version, VolumeOffsetIsARequiredFeature) {
     EXPECT_EQ(v->value_offset, -1024);
     EXPECT_TRUE(check_volume_values(*v).ok());  // -1024..-1022 lie in the range
   }
-  auto h = header_of(b);
-  h.required_features &= ~uint64_t(pack::kFeatureVolumeOffset);
-  set_header(b, h);
-  reseal(b);
-  const Error err = open_error(b);
-  EXPECT_EQ(err.code, Errc::corrupt);
-  EXPECT_TRUE(contains(err.message, "volume-offset feature")) << err.message;
+  expect_corrupt_without(b, pack::kFeatureVolumeOffset, "volume-offset");
   SectionShape fs = test::shape3(pack::kElemF32, 3, 1, 1);
   fs.params[pack::kVolumeValueOffset] = 5;
   std::vector<float> floats = {0, 1, 2};

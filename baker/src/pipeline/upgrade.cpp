@@ -118,7 +118,7 @@ Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::
   const auto* svol = old.find(pack::kKindVolume);
   if (!svol) return make_error(Errc::corrupt, "pack has no SVOL section to derive GRAD and BRCK from");
   const std::array<uint32_t, 3> dims{svol->dims[0], svol->dims[1], svol->dims[2]};
-  auto volume = old.read(*svol);
+  auto volume = reencoded_volume(old);
   if (!volume) return std::move(volume).error();
   std::vector<pack::ObjectParams> objects;  // the format's view: record stride, count, labels
   if (old.find(pack::kKindObjects)) {
@@ -143,25 +143,24 @@ Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::
       if (auto st = writer.add(pack::kKindMask, 0, s, *mask, codec); !st) return std::move(st).error();
       continue;
     }
+    if (e.kind == pack::kKindVolume) {
+      if (auto st = writer.add(e.kind, e.id, volume->shape, volume->encoded.bytes, codec); !st)
+        return std::move(st).error();
+      continue;
+    }
     auto stored = old.stored_view(e);
     if (!stored) return std::move(stored).error();
     if (auto st = writer.add_stored(e, *stored); !st) return std::move(st).error();
   }
-  StoredVolume v{dims,
-                 {svol->spacing[0], svol->spacing[1], svol->spacing[2]},
-                 svol->element_type,
-                 svol->value_range[0],
-                 svol->value_range[1],
-                 volume->bytes(),
-                 pack::volume_value_offset(svol->params)};
+  const StoredVolume v{dims,
+                       {svol->spacing[0], svol->spacing[1], svol->spacing[2]},
+                       volume->encoded.element_type,
+                       volume->shape.value_range[0],
+                       volume->shape.value_range[1],
+                       volume->encoded.bytes,
+                       volume->encoded.offset};
   if (auto st = add_gpu_sections(writer, v, labels, codec); !st) return std::move(st).error();
-  auto out = validated(writer.finish_memory());
-  if (!out) return out;
-  // Then SVOL as the bake stores it now, where that differs.
-  auto with_gpu = PackReader::open_memory(*out);
-  if (!with_gpu) return with_gpu.error();
-  auto reencoded = upgrade_volume_only(*with_gpu, codec);
-  return reencoded ? std::move(reencoded) : std::move(out);
+  return validated(writer.finish_memory());
 }
 
 Result<UpgradeReport> upgrade_pack(const std::string& in, const std::string& out, const UpgradeOptions& options) {
