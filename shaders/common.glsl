@@ -21,6 +21,7 @@ uniform usampler2D u_value_lut;  // 1024 x 1: normalised value -> object index +
 
 uniform vec3 u_dims;
 uniform vec3 u_inv_dims;
+uniform vec3 u_spacing;         // voxel size, mm
 uniform vec2 u_value_scale_bias;
 uniform int u_has_labels;
 uniform int u_has_value_objects;
@@ -141,6 +142,24 @@ float opacity_at(ObjectGpu ob, float value, float gradient_magnitude) {
 #endif
   return texture(u_tf, coord).r * ob.shading.z;
 }
+
+// The shading gradient at a volume point (texture coordinates), as GRAD encodes it.
+#ifdef LIMNER_SHADER_GRADIENTS
+// Central differences of the filtered volume at every sample, six more fetches: the comparison
+// of bench/gradients against the texture the renderer derives once at load.
+float volume_value(vec3 uvw) { return texture(u_volume, uvw).r * u_value_scale_bias.x + u_value_scale_bias.y; }
+vec4 gradient_at(vec3 uvw) {
+  vec3 d = u_inv_dims;
+  vec3 g = 0.5 * vec3(volume_value(uvw + vec3(d.x, 0.0, 0.0)) - volume_value(uvw - vec3(d.x, 0.0, 0.0)),
+                      volume_value(uvw + vec3(0.0, d.y, 0.0)) - volume_value(uvw - vec3(0.0, d.y, 0.0)),
+                      volume_value(uvw + vec3(0.0, 0.0, d.z)) - volume_value(uvw - vec3(0.0, 0.0, d.z)));
+  vec3 world = g / u_spacing;
+  float l = length(world);
+  return vec4((l > 0.0 ? world / l : vec3(0.0)) * 0.5 + 0.5, min(length(g), 1.0));
+}
+#else
+vec4 gradient_at(vec3 uvw) { return texture(u_gradient, uvw); }
+#endif
 
 // Gradient weight: homogeneous regions (tiny gradients) get no directional shading.
 float gradient_weight(float magnitude) { return smoothstep(0.01, 0.06, magnitude); }

@@ -6,7 +6,6 @@ out vec4 frag_colour;
 uniform vec3 u_plane_center;  // world
 uniform vec3 u_plane_u;       // world offset at ndc.x = 1
 uniform vec3 u_plane_v;       // world offset at ndc.y = 1
-uniform vec3 u_spacing;
 uniform vec4 u_background;
 uniform int u_object_ids;     // measurement: the object index + 1 as red / 255
 
@@ -34,7 +33,7 @@ void main() {
     ambient = objects[k].shading.x;
     diffuse = objects[k].shading.y;
   }
-  vec4 g = texture(u_gradient, p * u_inv_dims);
+  vec4 g = gradient_at(p * u_inv_dims);
   vec3 n = -(g.rgb * 2.0 - 1.0);  // outward from denser material, like a surface normal
   // Relief (paper 5.1) as an emboss: a slope facing the light is lighter and one facing away
   // darker by as much, so a textured region keeps its example's mean brightness (a Lambert term

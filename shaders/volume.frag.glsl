@@ -5,7 +5,6 @@ in vec2 v_ndc;
 out vec4 frag_colour;
 
 uniform mat4 u_inv_view_proj;  // clip -> world
-uniform vec3 u_spacing;
 uniform float u_step;          // voxels
 uniform vec4 u_background;
 uniform usampler3D u_skip;     // per brick: 0 active, d = Chebyshev distance to an active brick
@@ -210,7 +209,7 @@ void main() {
     }
     if (o > 0 && (ob.info.x & LIMNER_GPU_VISIBLE) != 0) {
 #if LIMNER_TF_2D
-      vec4 g = texture(u_gradient, uvw);  // the 2D table needs the gradient first
+      vec4 g = gradient_at(uvw);  // the 2D table needs the gradient first
 #else
       vec4 g = vec4(0.5, 0.5, 0.5, 0.0);
 #endif
@@ -222,7 +221,7 @@ void main() {
       if (alpha > 0.002) {
         if (refine_entry(r.t_enter, t, dt, entry)) continue;
 #if !LIMNER_TF_2D
-        g = texture(u_gradient, uvw);
+        g = gradient_at(uvw);
 #endif
         vec3 colour = (ob.info.x & LIMNER_GPU_HAS_CUBES) != 0 ? texture_colour(p, ob, cube_cell, cube) : vec3(value);
         colour = shade(ob, colour, g, r.to_viewer, alpha);

@@ -67,7 +67,7 @@ limner::Result<std::vector<std::byte>> derive_at_load(const std::string& path) {
                        svol->value_range[0],
                        svol->value_range[1],
                        volume->bytes()};
-  if (auto st = add_gpu_sections(writer, v, labels, pack::kCodecNone); !st) return st.error();
+  if (auto st = add_gpu_sections(writer, v, labels, pack::kCodecNone, pack::kGradientsStored); !st) return st.error();
   return writer.finish_memory();
 }
 

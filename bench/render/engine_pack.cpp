@@ -153,7 +153,7 @@ Result<std::vector<std::byte>> make_engine_pack(const EnginePackOptions& o) {
                             float(lo),
                             float(hi),
                             bytes_of(v.voxels)};
-  if (auto st = add_gpu_sections(w, stored, {}, pack::kCodecZstd); !st) return st.error();
+  if (auto st = add_gpu_sections(w, stored, {}, pack::kCodecZstd, pack::kGradientsStored); !st) return st.error();
   SectionShape t;
   t.element_type = pack::kElemU8;
   t.rank = 3;

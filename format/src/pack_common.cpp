@@ -97,6 +97,9 @@ std::optional<std::string> check_kind_shape(const pack::SectionEntry& e) {
       if (t == pack::kElemF32 && e.params[pack::kVolumeValueOffset] != 0)
         return "SVOL value offset (params[0]) must be 0 for f32, is " +
                std::to_string(pack::volume_value_offset(e.params));
+      if (e.params[pack::kVolumeGradients] > pack::kGradientsDerived)
+        return "SVOL gradients (params[1]) must be 0 (GRAD section) or 1 (derived), is " +
+               std::to_string(e.params[pack::kVolumeGradients]);
       return need(
           std::isfinite(e.value_range[0]) && std::isfinite(e.value_range[1]) && e.value_range[0] <= e.value_range[1],
           "SVOL value_range must be finite with min <= max");

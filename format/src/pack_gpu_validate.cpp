@@ -87,6 +87,8 @@ Status check_gpu_sections(const PackReader& reader) {
   if (!any) return {};
   auto corrupt = [](const std::string& why) { return make_error(Errc::corrupt, why); };
   if (!volume) return corrupt("LABL, GRAD or BRCK without an SVOL section");
+  if (pack::volume_gradients_derived(volume->params) && first_of(entries, pack::kKindGradients))
+    return corrupt("GRAD section present, but SVOL params[1] says the player derives the gradients");
   if (bool(labels) != bool(mask)) return corrupt("LABL must exist exactly when MASK does (SPEC.md section 8)");
   if (labels && !same_dims(*labels, *volume)) return corrupt("LABL dims differ from SVOL dims");
   const std::array<uint32_t, 3> dims{volume->dims[0], volume->dims[1], volume->dims[2]};

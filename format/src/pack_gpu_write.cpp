@@ -17,7 +17,7 @@ SectionShape voxel_shape(const StoredVolume& v, uint8_t channels) {
 }  // namespace
 
 Status add_gpu_sections(PackWriter& writer, const StoredVolume& volume, std::span<const uint8_t> labels,
-                        pack::Codec codec, uint32_t brick) {
+                        pack::Codec codec, pack::VolumeGradients gradients, uint32_t brick) {
   if (!labels.empty() && labels.size() != volume.voxel_count())
     return make_error(Errc::invalid_argument, "labels cover " + std::to_string(labels.size()) + " voxels, the volume " +
                                                   std::to_string(volume.voxel_count()));
@@ -27,7 +27,7 @@ Status add_gpu_sections(PackWriter& writer, const StoredVolume& volume, std::spa
     s.value_range[1] = float(*std::max_element(labels.begin(), labels.end()));
     if (auto st = writer.add(pack::kKindLabels, 0, s, std::as_bytes(labels), codec); !st) return st;
   }
-  {
+  if (gradients == pack::kGradientsStored) {
     const Gradients g = compute_gradients(norm, volume.dims, volume.spacing);
     SectionShape s = voxel_shape(volume, 4);
     s.params[pack::kGradientMaxMilli] = uint32_t(std::lround(g.max_magnitude * 1000.0f));

@@ -173,6 +173,9 @@ Status PackReader::Impl::parse() {
     if (e.kind == pack::kKindVolume && e.params[pack::kVolumeValueOffset] != 0 &&
         !(h.required_features & pack::kFeatureVolumeOffset))
       return corrupt(where + ": has a value offset but the header does not require the volume-offset feature");
+    if (e.kind == pack::kKindVolume && pack::volume_gradients_derived(e.params) &&
+        !(h.required_features & pack::kFeatureDerivedGradients))
+      return corrupt(where + ": derives its gradients but the header does not require the derived-gradients feature");
     if (e.kind == pack::kKindTiling && e.params[pack::kTilingSpace] == pack::kTilingMetricSpace &&
         !(h.required_features & pack::kFeatureMetricLookup))
       return corrupt(where + ": has a metric lookup but the header does not require the metric-lookup feature");

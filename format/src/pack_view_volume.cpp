@@ -40,6 +40,7 @@ Result<VolumeView> read_volume(const PackReader& reader, ViewOptions options) {
   v.value_min = e->value_range[0];
   v.value_max = e->value_range[1];
   v.value_offset = pack::volume_value_offset(e->params);
+  v.gradients_derived = pack::volume_gradients_derived(e->params);
   v.data = std::move(*data);
   v.entry = *e;
   return v;

@@ -40,6 +40,7 @@ uint64_t features_of(std::span<const pack::SectionEntry> entries) {
     if (e.kind == pack::kKindTiling && e.params[pack::kTilingOrientation] == pack::kTilingOblique)
       f |= pack::kFeatureObliqueTiling;
     if (e.kind == pack::kKindVolume && e.params[pack::kVolumeValueOffset] != 0) f |= pack::kFeatureVolumeOffset;
+    if (e.kind == pack::kKindVolume && pack::volume_gradients_derived(e.params)) f |= pack::kFeatureDerivedGradients;
     if (e.kind == pack::kKindTiling && e.params[pack::kTilingSpace] == pack::kTilingMetricSpace)
       f |= pack::kFeatureMetricLookup;
   }

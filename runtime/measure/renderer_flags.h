@@ -26,5 +26,8 @@ enum {
   /* bit 8 is retired (a historical termination baseline) */
   /* the first surface a ray finds taken where the jittered sample grid hits it, not found again
    * at a quarter step (a fine crosshatch on close-ups and cut faces) */
-  LIMNER_RENDERER_NO_ENTRY_REFINEMENT = 1u << 9
+  LIMNER_RENDERER_NO_ENTRY_REFINEMENT = 1u << 9,
+  /* the shading gradient computed at every sample from the volume (six more fetches), not read
+   * from the gradient texture (stored in the pack or derived once at load) */
+  LIMNER_RENDERER_SHADER_GRADIENTS = 1u << 10
 };

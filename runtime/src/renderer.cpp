@@ -16,6 +16,8 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "gradient_pass.h"
+
 namespace limner::rt {
 namespace {
 
@@ -213,8 +215,13 @@ Status Renderer::upload(const limner_renderer_options& options) {
     value_scale_ = 1;
     value_bias_ = 0;
   }
-  tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients.data(), true, voxels * 4,
-                                  &memory_.gradients);
+  tex_gradient_ =
+      make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients_derived ? nullptr : s.gradients.data(),
+                      true, voxels * 4, &memory_.gradients);
+  if (s.gradients_derived) {
+    const GradientPassInput pass{tex_volume_, tex_gradient_, s.dims, s.spacing, value_scale_, value_bias_};
+    if (auto st = derive_gradients(pass); !st) return st;
+  }
   has_labels_ = s.labels.size() != 0;
   // The boundary field replaces the label texture (its object channel is the labels).
   has_boundary_ = s.boundary.size() != 0 && !(flags_ & LIMNER_RENDERER_NEAREST_OBJECTS);
@@ -303,6 +310,7 @@ Status Renderer::upload(const limner_renderer_options& options) {
   define("LIMNER_JITTER", !(flags_ & LIMNER_RENDERER_NO_JITTER));
   define("LIMNER_CUBE_CACHE", !(flags_ & LIMNER_RENDERER_NO_LOOKUP_CACHE));
   define("LIMNER_REFINE_ENTRY", !(flags_ & (LIMNER_RENDERER_NO_ENTRY_REFINEMENT | LIMNER_RENDERER_NO_JITTER)));
+  if (flags_ & LIMNER_RENDERER_SHADER_GRADIENTS) defines += "#define LIMNER_SHADER_GRADIENTS 1\n";
   defines_ = defines;  // the programs are built on first use: a slice never waits for the volume shader
   return gl_status("texture setup");
 }

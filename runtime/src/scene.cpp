@@ -28,6 +28,7 @@ Status load_volume(const PackReader& reader, Scene& s) {
   s.value_min = lo;
   s.value_max = hi;
   s.value_offset = v->value_offset;
+  s.gradients_derived = v->gradients_derived;
   // u8 and u16 are uploaded as stored (the shader maps texels to normalised values); only f32,
   // which ES cannot filter as R32F, is normalised here.
   if (v->element_type == pack::kElemF32) {
@@ -141,10 +142,16 @@ Status load_gpu_sections(const PackReader& reader, Scene& s) {
     if (!labels) return std::move(labels).error();
     s.labels = std::move(labels->data);
   }
-  if (!reader.find(pack::kKindGradients)) return needs_upgrade(reader, "GRAD");
-  auto gradients = read_gradients(reader, s.dims);
-  if (!gradients) return std::move(gradients).error();
-  s.gradients = std::move(gradients->data);
+  if (s.gradients_derived) {  // the renderer computes them at upload
+    if (reader.find(pack::kKindGradients))
+      return section_error(Errc::corrupt, pack::kKindGradients,
+                           "present, but SVOL params[1] says the player derives the gradients");
+  } else {
+    if (!reader.find(pack::kKindGradients)) return needs_upgrade(reader, "GRAD");
+    auto gradients = read_gradients(reader, s.dims);
+    if (!gradients) return std::move(gradients).error();
+    s.gradients = std::move(gradients->data);
+  }
   if (!reader.find(pack::kKindBricks)) return needs_upgrade(reader, "BRCK");
   auto bricks = read_bricks(reader, s.dims, count);
   if (!bricks) return std::move(bricks).error();

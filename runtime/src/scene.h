@@ -29,8 +29,9 @@ struct Scene {
 
   // LABL (segmented packs): object index + 1 per voxel, 0 = background. Empty when unsegmented.
   SectionData labels;
-  // GRAD: RGBA8 per voxel, uploaded as stored.
+  // GRAD: RGBA8 per voxel, uploaded as stored; empty when SVOL says the renderer derives it.
   SectionData gradients;
+  bool gradients_derived = false;  // SVOL params[1] = 1
   // BRCK: value range and objects per brick, for empty-space skipping.
   BrickGrid bricks;
 

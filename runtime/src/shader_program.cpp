@@ -21,6 +21,7 @@ std::string shader_source(GlslDialect dialect, const char* stage_name, const std
   if (defines.find("LIMNER_BOUNDARY") == std::string::npos) s += "#define LIMNER_BOUNDARY 0\n";
   const std::string name = stage_name;
   if (name == "fullscreen.vert") return s + "#line 1\n" + shaders::fullscreen_vert;
+  if (name == "gradient.frag") return s + "#line 1\n" + shaders::gradient_frag;  // reads the volume only
   s += "#line 1\n";
   s += shaders::contract;  // the Objects block (generated from gpu_layout.h)
   s += "#line 1\n";

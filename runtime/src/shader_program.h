@@ -13,7 +13,8 @@ namespace limner::rt {
 enum class GlslDialect { core330, es300 };
 std::string glsl_prelude(GlslDialect dialect);
 
-// Full source of a stage: prelude + defines + (common.glsl for fragment stages) + the stage file.
+// Full source of a stage: prelude + defines + (contract.glsl and common.glsl for the slice and
+// volume stages) + the stage file.
 // `defines` are "#define NAME VALUE" lines; LIMNER_TF_2D defaults to 0 (1D opacity tables).
 std::string shader_source(GlslDialect dialect, const char* stage_name, const std::string& defines = "");
 

@@ -36,6 +36,7 @@ json features_json(uint64_t bits) {
   if (bits & pack::kFeatureObliqueTiling) names.push_back("oblique-tiling");
   if (bits & pack::kFeatureMetricLookup) names.push_back("metric-lookup");
   if (bits & pack::kFeatureVolumeOffset) names.push_back("volume-offset");
+  if (bits & pack::kFeatureDerivedGradients) names.push_back("derived-gradients");
   if (uint64_t rest = bits & ~pack::kKnownFeatures) names.push_back("0x" + hex64(rest));
   return names;
 }

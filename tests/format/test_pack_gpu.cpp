@@ -49,7 +49,7 @@ std::vector<std::byte> gpu_pack(const std::vector<uint8_t>& volume, const std::v
   const std::vector<uint8_t> fake_vdb(16, 0);
   EXPECT_TRUE(w.add(pack::kKindMask, 0, mask, bytes_of(fake_vdb)).ok());
   const StoredVolume stored{{kX, kY, kZ}, {1, 1, 1}, pack::kElemU8, 0, 180, bytes_of(volume)};
-  EXPECT_TRUE(add_gpu_sections(w, stored, labels, pack::kCodecZstd, 4).ok());
+  EXPECT_TRUE(add_gpu_sections(w, stored, labels, pack::kCodecZstd, pack::kGradientsStored, 4).ok());
   return w.finish_memory();
 }
 

@@ -1,4 +1,5 @@
 // Identifier, versions, features and the structural rules: each failure has its own error code.
+#include "limner/pack_gpu.h"
 #include "limner/pack_views.h"
 #include "test_util.h"
 
@@ -180,6 +181,48 @@ TEST(Version, VolumeOffsetIsARequiredFeature) {
   const auto added = other.add(pack::kKindVolume, 0, fs, test::bytes_of(floats));
   ASSERT_FALSE(added.ok());
   EXPECT_TRUE(contains(added.error().message, "value offset (params[0]) must be 0 for f32")) << added.error().message;
+}
+
+TEST(Version, DerivedGradientsAreARequiredFeature) {
+  // SVOL params[1] = 1: the pack has no GRAD and the player derives it. The writer sets the bit; a
+  // pack without it is corrupt, a GRAD beside the flag fails validation, and params[1] other than
+  // 0 or 1 is refused when added.
+  const std::array<uint32_t, 3> dims{4, 3, 2};
+  std::vector<uint8_t> voxels(24);
+  for (size_t i = 0; i < voxels.size(); ++i) voxels[i] = uint8_t(i * 7);
+  SectionShape vs = test::shape3(pack::kElemU8, 4, 3, 2);
+  vs.value_range[0] = 0, vs.value_range[1] = 161;
+  vs.params[pack::kVolumeGradients] = pack::kGradientsDerived;
+  const StoredVolume stored{dims, {1, 1, 1}, pack::kElemU8, 0, 161, test::bytes_of(voxels)};
+  auto pack_with = [&](pack::VolumeGradients gradients) {
+    PackWriter w;
+    EXPECT_TRUE(w.add(pack::kKindVolume, 0, vs, test::bytes_of(voxels)).ok());
+    EXPECT_TRUE(add_gpu_sections(w, stored, {}, pack::kCodecNone, gradients).ok());
+    return w.finish_memory();
+  };
+  auto b = pack_with(pack::kGradientsDerived);
+  {
+    auto r = PackReader::open_memory(b);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(header_of(b).required_features & pack::kFeatureDerivedGradients);
+    EXPECT_EQ(r->find(pack::kKindGradients), nullptr);
+    EXPECT_TRUE(read_volume(*r)->gradients_derived);
+    EXPECT_TRUE(r->validate().ok());
+  }
+  expect_corrupt_without(b, pack::kFeatureDerivedGradients, "derived-gradients");
+  {
+    auto both = pack_with(pack::kGradientsStored);  // GRAD written, SVOL still says derived
+    auto r = PackReader::open_memory(both);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const auto st = r->validate();
+    ASSERT_FALSE(st.ok());
+    EXPECT_TRUE(contains(st.error().message, "GRAD section present")) << st.error().message;
+  }
+  vs.params[pack::kVolumeGradients] = 2;
+  PackWriter other;
+  const auto added = other.add(pack::kKindVolume, 0, vs, test::bytes_of(voxels));
+  ASSERT_FALSE(added.ok());
+  EXPECT_TRUE(contains(added.error().message, "gradients (params[1])")) << added.error().message;
 }
 
 TEST(Version, LookupAxisScaleKeepsTexelsCubicInMillimetres) {

@@ -91,7 +91,8 @@ TEST(Upgrade, KeepsEverySectionButMaskAndVolumeByteForByteAndAddsTheGpuSections)
     labelled += want != 0;
   }
   EXPECT_GT(labelled, 0u);
-  EXPECT_TRUE(read_gradients(*now, dims).ok());
+  EXPECT_EQ(now->find(pack::kKindGradients), nullptr) << "the player derives GRAD, as from a bake";
+  EXPECT_TRUE(read_volume(*now)->gradients_derived);
   EXPECT_TRUE(read_bricks(*now, dims, objs_entry->dims[0]).ok());
 }
 
@@ -124,9 +125,10 @@ class UpgradeCli : public ::testing::Test {
   std::string err_;
 };
 
-// A 1.2 pack from before SVOL kept integers: f32 Hounsfield units, uncompressed. Upgraded, SVOL
-// alone is rewritten (u16 with an offset, zstd), the values stay, GRAD and BRCK (made from the
-// same normalised values) pass validation unchanged; upgrading again has nothing to do.
+// A 1.2 pack from before SVOL kept integers: f32 Hounsfield units, uncompressed, with GRAD stored.
+// Upgraded, SVOL is rewritten (u16 with an offset, zstd, gradients derived), the values stay, GRAD
+// is dropped, BRCK (made from the same normalised values) passes validation unchanged; upgrading
+// again has nothing to do.
 TEST(Upgrade, StoresAnOlderFloatScanAsItsIntegers) {
   const std::array<uint32_t, 3> dims{12, 10, 8};
   std::vector<float> hu(static_cast<size_t>(dims[0]) * dims[1] * dims[2]);
@@ -138,8 +140,9 @@ TEST(Upgrade, StoresAnOlderFloatScanAsItsIntegers) {
   s.value_range[0] = -1000, s.value_range[1] = 999;
   const auto bytes = std::as_bytes(std::span(hu));
   ASSERT_TRUE(w.add(pack::kKindVolume, 0, s, bytes).ok());
-  ASSERT_TRUE(
-      add_gpu_sections(w, StoredVolume{dims, {1, 1, 1}, pack::kElemF32, -1000, 999, bytes}, {}, pack::kCodecZstd).ok());
+  ASSERT_TRUE(add_gpu_sections(w, StoredVolume{dims, {1, 1, 1}, pack::kElemF32, -1000, 999, bytes}, {},
+                               pack::kCodecZstd, pack::kGradientsStored)
+                  .ok());
   const auto old_bytes = w.finish_memory();
   auto old = PackReader::open_memory(old_bytes);
   ASSERT_TRUE(old.ok()) << old.error().message;
@@ -155,7 +158,9 @@ TEST(Upgrade, StoresAnOlderFloatScanAsItsIntegers) {
   EXPECT_EQ(now->find(pack::kKindVolume)->codec, pack::kCodecZstd);
   const auto stored = v->values<uint16_t>();
   for (size_t i = 0; i < hu.size(); ++i) ASSERT_EQ(float(stored[i] + v->value_offset), hu[i]) << "voxel " << i;
-  EXPECT_EQ(now->find(pack::kKindGradients)->checksum, old->find(pack::kKindGradients)->checksum);
+  EXPECT_TRUE(v->gradients_derived);
+  EXPECT_EQ(now->find(pack::kKindGradients), nullptr);
+  EXPECT_EQ(now->find(pack::kKindBricks)->checksum, old->find(pack::kKindBricks)->checksum);
   auto again = upgrade_pack_memory(*now, pack::kCodecZstd);
   ASSERT_FALSE(again.ok());
   EXPECT_NE(again.error().message.find("nothing to upgrade"), std::string::npos) << again.error().message;

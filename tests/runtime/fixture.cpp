@@ -131,6 +131,8 @@ Fixture make_fixture(const FixtureOptions& o) {
   vol.value_range[0] = 10;
   vol.value_range[1] = 200;
   vol.params[pack::kVolumeValueOffset] = uint32_t(o.value_offset);
+  const pack::VolumeGradients gradients = o.stored_gradients ? pack::kGradientsStored : pack::kGradientsDerived;
+  vol.params[pack::kVolumeGradients] = gradients;
   std::vector<uint8_t> stored_voxels(f.volume.size());
   for (size_t i = 0; i < stored_voxels.size(); ++i) stored_voxels[i] = uint8_t(int32_t(f.volume[i]) - o.value_offset);
   must(w.add(pack::kKindVolume, 0, vol, bytes_of(stored_voxels)));
@@ -143,7 +145,7 @@ Fixture make_fixture(const FixtureOptions& o) {
   const StoredVolume stored{f.dims,        o.spacing, pack::kElemU8, 10, 200, std::as_bytes(std::span(stored_voxels)),
                             o.value_offset};
   must(add_gpu_sections(w, stored, o.segmented ? std::span<const uint8_t>(f.labels) : std::span<const uint8_t>{},
-                        pack::kCodecZstd));
+                        pack::kCodecZstd, gradients));
   SectionShape tile;
   tile.element_type = pack::kElemU8;
   tile.rank = 3;

@@ -31,6 +31,7 @@ struct FixtureOptions {
   bool metric_lookup = false;                    // TILE params[5] = 1: the lookup scaled by the spacing
   std::array<float, 3> spacing{1, 1, 1};         // SVOL and MASK voxel size in mm
   int32_t value_offset = 0;                      // SVOL params[0]: the voxels stored as value - offset, the same values
+  bool stored_gradients = false;                 // a GRAD section (SVOL params[1] = 0), else the player derives it
 };
 
 struct Fixture {

@@ -59,7 +59,7 @@ std::vector<std::byte> shapes_pack(bool with_boundary, bool tamper = false) {
   mask.element_type = pack::kElemBytes, mask.value_range[1] = 0;
   EXPECT_TRUE(w.add(pack::kKindMask, 0, mask, bytes(mask_stream(objects, dims, params)), pack::kCodecZstd).ok());
   const StoredVolume stored{dims, {1, 1, 1}, pack::kElemU8, 0, 255, bytes(volume)};
-  EXPECT_TRUE(add_gpu_sections(w, stored, objects, pack::kCodecZstd).ok());
+  EXPECT_TRUE(add_gpu_sections(w, stored, objects, pack::kCodecZstd, pack::kGradientsStored).ok());
   SectionShape objs;
   objs.element_type = pack::kElemStruct, objs.dims[0] = 4;
   EXPECT_TRUE(w.add(pack::kKindObjects, 0, objs, bytes(params)).ok());

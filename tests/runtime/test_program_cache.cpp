@@ -22,7 +22,8 @@ TEST(ProgramCache, SecondRendererLoadsTheBinariesAndDrawsTheSameFrame) {
   const Image first = render_pack(f.pack, 48, 48, volume);
   size_t entries = 0;
   for (const auto& e : fs::directory_iterator(dir)) entries += e.path().extension() == ".bin";
-  EXPECT_EQ(entries, 1u) << "only the volume program was needed, so only it is built and stored";
+  EXPECT_EQ(entries, 2u) << "only the gradient pass (the fixture derives its gradients) and the volume program were "
+                            "needed, so only they are built and stored";
   const fs::path entry = fs::directory_iterator(dir)->path();
   const auto stored_at = fs::last_write_time(entry);
   const Image second = render_pack(f.pack, 48, 48, volume);

@@ -366,12 +366,13 @@ TEST(Shaders, CompileAsGlslEs300) {
   eglBindAPI(EGL_OPENGL_API);
   if (es == EGL_NO_CONTEXT) GTEST_SKIP() << "no GLES 3.0 context on this EGL";
   ASSERT_TRUE(eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, es));
-  // The shipped variant (every speed-up on, the shader's defaults) and the comparison one (all off).
+  // The shipped variant (every speed-up on, the shader's defaults) and the comparison one (all off,
+  // gradients in the shader); the load-time gradient pass.
   const std::string speedups_off =
       "#define LIMNER_ADAPTIVE_STEP 0\n#define LIMNER_JITTER 0\n#define LIMNER_CUBE_CACHE 0\n"
-      "#define LIMNER_REFINE_ENTRY 0\n";
+      "#define LIMNER_REFINE_ENTRY 0\n#define LIMNER_SHADER_GRADIENTS 1\n";
   for (const std::string& defines : {std::string(), speedups_off})
-    for (const char* stage : {"slice.frag", "volume.frag"}) {
+    for (const char* stage : {"gradient.frag", "slice.frag", "volume.frag"}) {
       auto program = rt::Program::build(rt::shader_source(rt::GlslDialect::es300, "fullscreen.vert"),
                                         rt::shader_source(rt::GlslDialect::es300, stage, defines), stage);
       EXPECT_TRUE(program.ok()) << (program.ok() ? "" : program.error().message);

@@ -57,7 +57,7 @@ Textured textured_pack(const CubeSet& cubes, const Tiling& tiling, int gutter, S
   vs.value_range[0] = 0, vs.value_range[1] = 200;
   EXPECT_TRUE(w.add(pack::kKindVolume, 0, vs, bytes(volume)).ok());
   const StoredVolume stored{{kN, kN, kN}, {1, 1, 1}, pack::kElemU8, 0, 200, bytes(volume)};
-  EXPECT_TRUE(add_gpu_sections(w, stored, {}, pack::kCodecZstd).ok());
+  EXPECT_TRUE(add_gpu_sections(w, stored, {}, pack::kCodecZstd, pack::kGradientsStored).ok());
   SectionShape ts;
   ts.element_type = pack::kElemU8;
   ts.rank = 3;

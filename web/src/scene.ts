@@ -22,7 +22,7 @@ export interface Scene {
   volume16: Uint16Array | null;
   volume16Normalised: boolean;  // true: volume16 already holds normalised values (f32 packs)
   labels: Uint8Array | null;    // LABL: object index + 1 per voxel
-  gradients: Uint8Array;        // GRAD: RGBA8 per voxel
+  gradients: Uint8Array | null; // GRAD: RGBA8 per voxel; null where the renderer derives it (SVOL params[1] = 1)
   bricks: BrickView;            // BRCK
   boundary: Uint8Array | null;  // BNDY: RG8 per voxel
   atlas: AtlasView | null;
@@ -116,8 +116,13 @@ export function loadScene(pack: Pack, phases?: Record<string, number>): Scene {
     labels = readLabels(pack, v.dims, objects.length, nv);
   }
   lap('LABL');
-  if (!pack.find('GRAD')) throw needsUpgrade(pack, 'GRAD');
-  const gradients = readGradients(pack, v.dims, nv)!;
+  let gradients: Uint8Array | null = null;
+  if (v.gradientsDerived) {
+    if (pack.find('GRAD')) throw new PackError('corrupt', 'GRAD section: present, but SVOL params[1] says the player derives the gradients');
+  } else {
+    if (!pack.find('GRAD')) throw needsUpgrade(pack, 'GRAD');
+    gradients = readGradients(pack, v.dims, nv)!;
+  }
   if (!pack.find('BRCK')) throw needsUpgrade(pack, 'BRCK');
   lap('GRAD');
   const bricks = readBricks(pack, v.dims, objects.length, nv)!;
@@ -153,7 +158,7 @@ export function loadScene(pack: Pack, phases?: Record<string, number>): Scene {
 // after upload): every voxel array dropped, and with them the pack's bytes they are views of.
 export function withoutVoxels(s: Scene): Scene {
   return {
-    ...s, volume8: null, volume16: null, labels: null, gradients: new Uint8Array(0), boundary: null,
+    ...s, volume8: null, volume16: null, labels: null, gradients: null, boundary: null,
     atlas: s.atlas && { ...s.atlas, data: new Uint8Array(0) },
     tiling: s.tiling && { ...s.tiling, cubes: new Uint16Array(0) },
   };

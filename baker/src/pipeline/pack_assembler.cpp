@@ -18,6 +18,10 @@ namespace limner::detail {
 
 using nlohmann::json;
 
+// The player derives GRAD from SVOL at load (format/SPEC.md "GRAD"): a quarter of the pack's bytes
+// saved for a pass a GPU runs in milliseconds (docs/format.md).
+constexpr pack::VolumeGradients kGradients = pack::kGradientsDerived;
+
 const PackAssembler::SectionFn PackAssembler::kSections[] = {
     &PackAssembler::add_volume,   &PackAssembler::add_gpu_ready, &PackAssembler::add_mask,
     &PackAssembler::add_boundary, &PackAssembler::add_tiling,    &PackAssembler::add_atlas,
@@ -46,6 +50,7 @@ Status PackAssembler::add_volume() {
   SectionShape s = volume_shape(ev.element_type);
   s.value_range[0] = ev.min, s.value_range[1] = ev.max;
   s.params[pack::kVolumeValueOffset] = uint32_t(ev.offset);
+  s.params[pack::kVolumeGradients] = kGradients;
   report_.volume_bytes = ev.bytes.size();
   const VolumeGrid& g = parts_.in.volume.grid;
   stored_volume_bytes_ = ev.bytes;
@@ -62,7 +67,8 @@ Status PackAssembler::add_volume() {
 Status PackAssembler::add_gpu_ready() {
   const auto t = SteadyClock::now();
   const std::vector<uint8_t> labels(parts_.in.object_of_voxel.begin(), parts_.in.object_of_voxel.end());
-  if (Status st = add_gpu_sections(writer_, stored_volume_, labels, parts_.recipe.settings.compression); !st.ok())
+  if (Status st = add_gpu_sections(writer_, stored_volume_, labels, parts_.recipe.settings.compression, kGradients);
+      !st.ok())
     return st;
   stage_done_("gpu sections", t);
   return {};

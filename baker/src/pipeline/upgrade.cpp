@@ -1,8 +1,9 @@
 // limner-bake upgrade: a 1.0 / 1.1 pack becomes a 1.2 pack without re-synthesis. Every section
 // but MASK and SVOL is copied byte for byte (entry and stored bytes); MASK is rewritten in the
 // per-object form, and LABL, GRAD and BRCK are added (SPEC.md section 5, "1.2"). SVOL is stored as
-// the bake stores it now: an integer scan as its integers, compressed. A 1.2 pack whose SVOL is
-// older (f32 of integers, uncompressed) has its SVOL alone rewritten.
+// the bake stores it now: an integer scan as its integers, compressed, with GRAD left for the
+// player to derive. A 1.2 pack whose SVOL is older (f32 of integers, uncompressed) or that stores
+// GRAD has its SVOL rewritten and GRAD dropped; every other section is copied.
 #include <filesystem>
 #include <map>
 
@@ -72,6 +73,7 @@ Result<VolumeSection> reencoded_volume(const PackReader& old) {
   // The old range: GRAD and BRCK were normalised over it.
   s.shape.value_range[0] = view->value_min, s.shape.value_range[1] = view->value_max;
   s.shape.params[pack::kVolumeValueOffset] = uint32_t(s.encoded.offset);
+  s.shape.params[pack::kVolumeGradients] = pack::kGradientsDerived;  // the bake's choice: GRAD is not stored
   return s;
 }
 
@@ -83,7 +85,7 @@ Result<std::vector<std::byte>> validated(std::vector<std::byte> out) {
   return out;
 }
 
-// A 1.2 pack: SVOL rewritten where its encoding is older, every other section copied.
+// A 1.2 pack: SVOL rewritten where its encoding is older, GRAD dropped, every other section copied.
 Result<std::vector<std::byte>> upgrade_volume_only(const PackReader& old, pack::Codec codec) {
   const pack::SectionEntry* svol = old.find(pack::kKindVolume);
   if (!svol) return make_error(Errc::corrupt, "pack has no SVOL section");
@@ -91,13 +93,14 @@ Result<std::vector<std::byte>> upgrade_volume_only(const PackReader& old, pack::
   auto volume = reencoded_volume(old);
   if (!volume) return std::move(volume).error();
   if (volume->encoded.element_type == svol->element_type && svol->codec == codec &&
-      volume->encoded.offset == pack::volume_value_offset(svol->params))
+      volume->encoded.offset == pack::volume_value_offset(svol->params) && !old.find(pack::kKindGradients))
     return make_error(Errc::invalid_argument, "pack is already format " + std::to_string(old.version_major()) + "." +
                                                   std::to_string(old.version_minor()) +
-                                                  " with GPU-ready sections and its scan stored as the bake "
-                                                  "stores it; nothing to upgrade");
+                                                  " with GPU-ready sections, its scan stored as the bake "
+                                                  "stores it and gradients derived; nothing to upgrade");
   PackWriter writer;
   for (const auto& e : old.sections()) {
+    if (e.kind == pack::kKindGradients) continue;  // the player derives it now
     if (e.kind == pack::kKindVolume) {
       if (auto st = writer.add(e.kind, e.id, volume->shape, volume->encoded.bytes, codec); !st)
         return std::move(st).error();
@@ -159,7 +162,7 @@ Result<std::vector<std::byte>> upgrade_pack_memory(const PackReader& old, pack::
                        volume->shape.value_range[1],
                        volume->encoded.bytes,
                        volume->encoded.offset};
-  if (auto st = add_gpu_sections(writer, v, labels, codec); !st) return std::move(st).error();
+  if (auto st = add_gpu_sections(writer, v, labels, codec, pack::kGradientsDerived); !st) return std::move(st).error();
   return validated(writer.finish_memory());
 }
 

@@ -55,10 +55,11 @@ enum Feature : uint64_t {
   kFeatureObliqueTiling = 1ull << 3,  // (1.2) the tiling's lattice is turned by kObliqueTiling (TILE params[4] = 1)
   kFeatureMetricLookup = 1ull << 4,   // (1.2) the texture lookup scales each axis by its spacing (TILE params[5] = 1)
   kFeatureVolumeOffset = 1ull << 5,   // (1.2) integer SVOL voxels hold value - offset (SVOL params[0] != 0)
+  kFeatureDerivedGradients = 1ull << 6,  // (1.2) no GRAD: the player derives it from SVOL (SVOL params[1] = 1)
 };
-inline constexpr uint64_t kKnownFeatures = (kFeatureVolumeOffset << 1) - 1;  // bits 0..5, every one above
+inline constexpr uint64_t kKnownFeatures = (kFeatureDerivedGradients << 1) - 1;  // bits 0..6, every one above
 static_assert(kKnownFeatures == (kFeatureZstd | kFeatureAtlasGutter | kFeatureObjectMasks | kFeatureObliqueTiling |
-                                 kFeatureMetricLookup | kFeatureVolumeOffset));
+                                 kFeatureMetricLookup | kFeatureVolumeOffset | kFeatureDerivedGradients));
 
 constexpr uint32_t fourcc(char a, char b, char c, char d) {
   return uint32_t(uint8_t(a)) | uint32_t(uint8_t(b)) << 8 | uint32_t(uint8_t(c)) << 16 | uint32_t(uint8_t(d)) << 24;
@@ -189,9 +190,14 @@ static_assert(offsetof(SectionEntry, reserved) == 112);
 // Kind-specific params[] indices.
 // SVOL params[0]: the value offset, an int32 (two's complement): a u8 or u16 voxel s holds the
 // value s + offset, so a CT's int16 Hounsfield units fit u16. 0 for f32.
-enum VolumeParam { kVolumeValueOffset = 0 };
+// SVOL params[1]: where GRAD comes from: 0 the GRAD section, 1 derived by the player from SVOL.
+enum VolumeParam { kVolumeValueOffset = 0, kVolumeGradients = 1 };
+enum VolumeGradients : uint32_t { kGradientsStored = 0, kGradientsDerived = 1 };
 inline constexpr int32_t volume_value_offset(const uint32_t (&params)[6]) {
   return int32_t(params[kVolumeValueOffset]);
+}
+inline constexpr bool volume_gradients_derived(const uint32_t (&params)[6]) {
+  return params[kVolumeGradients] == kGradientsDerived;
 }
 enum AtlasParam { kAtlasSlotSize = 0, kAtlasSetCount = 1, kAtlasColours = 2, kAtlasLayersPerSet = 3, kAtlasGutter = 4 };
 // Gutter texels on each side of a cube in its slot (ATLS params[4]): 0 (1.0 layout) or 1 (1.1).

@@ -82,9 +82,10 @@ Gradients compute_gradients(std::span<const uint16_t> normalised, const std::arr
 BrickGrid compute_bricks(std::span<const uint16_t> normalised, std::span<const uint8_t> labels,
                          const std::array<uint32_t, 3>& dims, uint32_t brick);
 
-// Adds GRAD (always codec none: it is uploaded in place), BRCK and, when `labels` is not empty,
-// LABL (with `codec`) to `writer`.
+// Adds BRCK, GRAD when `gradients` is kGradientsStored (always codec none: it is uploaded in
+// place) and, when `labels` is not empty, LABL (with `codec`) to `writer`. The SVOL section the
+// caller writes must say the same in its params[kVolumeGradients].
 Status add_gpu_sections(PackWriter& writer, const StoredVolume& volume, std::span<const uint8_t> labels,
-                        pack::Codec codec, uint32_t brick = pack::kDefaultBrickSize);
+                        pack::Codec codec, pack::VolumeGradients gradients, uint32_t brick = pack::kDefaultBrickSize);
 
 }  // namespace limner

@@ -30,6 +30,7 @@ struct VolumeView {
   uint8_t element_type = pack::kElemU8;   // u8, u16 or f32
   float value_min = 0, value_max = 0;     // value_range: finite, min <= max
   int32_t value_offset = 0;               // params[0]: a u8/u16 voxel s is the value s + value_offset
+  bool gradients_derived = false;         // params[1] = 1: no GRAD section; the player derives it
   SectionData data;                       // voxel_count() elements of element_type, x fastest
   pack::SectionEntry entry{};             // the table entry it was read from (for messages)
 

@@ -37,8 +37,11 @@ export const FEATURE_OBJECT_MASKS = BigInt(C.kFeatureObjectMasks);
 export const FEATURE_OBLIQUE_TILING = BigInt(C.kFeatureObliqueTiling);
 export const FEATURE_METRIC_LOOKUP = BigInt(C.kFeatureMetricLookup);
 export const FEATURE_VOLUME_OFFSET = BigInt(C.kFeatureVolumeOffset);
+export const FEATURE_DERIVED_GRADIENTS = BigInt(C.kFeatureDerivedGradients);
 // SVOL params[0] as an int32: a u8/u16 voxel s holds the value s + offset (0 for f32).
 export const volumeValueOffset = (params: readonly number[]): number => params[C.kVolumeValueOffset]! | 0;
+// SVOL params[1] = 1: the pack has no GRAD; the player derives it from SVOL.
+export const volumeGradientsDerived = (params: readonly number[]): boolean => params[C.kVolumeGradients] === C.kGradientsDerived;
 export const KNOWN_FEATURES = BigInt(C.kKnownFeatures);
 // TILE params[4] = TILING_OBLIQUE: the lattice is turned by OBLIQUE_TILING / OBLIQUE_TILING_DENOMINATOR
 // (rows) about the volume's centre (SPEC.md "Texture lookup").

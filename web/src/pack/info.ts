@@ -7,7 +7,7 @@
 //   - numbers are JS numbers: u64 fields are exact (the reader refuses sizes above 2^53), floats
 //     are the float32 values as doubles, as nlohmann-json prints them; META's own integers above
 //     2^53 (none are written by the baker) would lose precision in JSON.parse here as in any JS.
-import { elementName, FEATURE_ATLAS_GUTTER, FEATURE_METRIC_LOOKUP, FEATURE_OBJECT_MASKS, FEATURE_OBLIQUE_TILING, FEATURE_VOLUME_OFFSET, FEATURE_ZSTD, KNOWN_FEATURES, cubeCount, cubeFaces } from './format';
+import { elementName, FEATURE_ATLAS_GUTTER, FEATURE_METRIC_LOOKUP, FEATURE_OBJECT_MASKS, FEATURE_OBLIQUE_TILING, FEATURE_VOLUME_OFFSET, FEATURE_DERIVED_GRADIENTS, FEATURE_ZSTD, KNOWN_FEATURES, cubeCount, cubeFaces } from './format';
 import { PackError } from './errors';
 import type { Pack, SectionEntry } from './reader';
 import { ObjectFlags, readAtlas, readObjectTable, readTiling } from './sections';
@@ -22,6 +22,7 @@ function featuresJson(bits: bigint): string[] {
   if (bits & FEATURE_OBLIQUE_TILING) names.push('oblique-tiling');
   if (bits & FEATURE_METRIC_LOOKUP) names.push('metric-lookup');
   if (bits & FEATURE_VOLUME_OFFSET) names.push('volume-offset');
+  if (bits & FEATURE_DERIVED_GRADIENTS) names.push('derived-gradients');
   const rest = bits & ~KNOWN_FEATURES;
   if (rest) names.push('0x' + hex64(rest));
   return names;

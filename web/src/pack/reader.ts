@@ -4,8 +4,8 @@
 // follow format/src/pack_reader.cpp so that both readers name a fault the same way.
 import { PackError, corrupt } from './errors';
 import {
-  CODEC_NONE, CODEC_ZSTD, ENTRY_SIZE, FEATURE_ATLAS_GUTTER, FEATURE_METRIC_LOOKUP, FEATURE_OBLIQUE_TILING, FEATURE_VOLUME_OFFSET, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
-  MAX_HEADER_OR_ENTRY_SIZE, READER_MAJOR, READER_VERSION, SECTION_ALIGNMENT, TILING_METRIC_SPACE, TILING_OBLIQUE,
+  CODEC_NONE, CODEC_ZSTD, ENTRY_SIZE, FEATURE_ATLAS_GUTTER, FEATURE_METRIC_LOOKUP, FEATURE_OBLIQUE_TILING, FEATURE_VOLUME_OFFSET, FEATURE_DERIVED_GRADIENTS, FEATURE_ZSTD, HEADER_SIZE, IDENTIFIER, KNOWN_FEATURES,
+  MAX_HEADER_OR_ENTRY_SIZE, READER_MAJOR, READER_VERSION, SECTION_ALIGNMENT, TILING_METRIC_SPACE, TILING_OBLIQUE, volumeGradientsDerived,
 } from './format';
 import { FileHeader as H } from './contract';
 import { checkEntryShape, readRawEntry, type RawEntry } from './shape';
@@ -176,6 +176,8 @@ export class Pack {
         throw corrupt(`${where}: is oblique but the header does not require the oblique-tiling feature`);
       if (e.kind === 'SVOL' && e.params[0] !== 0 && !(requiredFeatures & FEATURE_VOLUME_OFFSET))
         throw corrupt(`${where}: has a value offset but the header does not require the volume-offset feature`);
+      if (e.kind === 'SVOL' && volumeGradientsDerived(e.params) && !(requiredFeatures & FEATURE_DERIVED_GRADIENTS))
+        throw corrupt(`${where}: derives its gradients but the header does not require the derived-gradients feature`);
       if (e.kind === 'TILE' && e.params[5] === TILING_METRIC_SPACE && !(requiredFeatures & FEATURE_METRIC_LOOKUP))
         throw corrupt(`${where}: has a metric lookup but the header does not require the metric-lookup feature`);
       if (e.offset % SECTION_ALIGNMENT) throw corrupt(`${where}: offset is not a multiple of ${SECTION_ALIGNMENT}`);

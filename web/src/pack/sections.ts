@@ -9,7 +9,7 @@ import {
   atlasLayers, cubeCount, cubeFaces, ELEM_F32, ELEM_STRUCT, ELEM_U16, ELEM_U8, elementSize,
   FEATURE_ATLAS_GUTTER, MAX_ATLAS_GUTTER, MAX_ATLAS_SETS, MAX_ATLAS_SLOT_SIZE, MAX_COLOURS,
   MAX_GRADIENT_BINS, MAX_OBJECTS, MAX_OPACITY_ENTRIES, MAX_OPACITY_TABLES, MAX_TILING_CELLS, MAX_VOLUME_VOXELS,
-  MIN_COLOURS, MIN_OPACITY_ENTRIES, OBJECT_RECORD_SIZE, TILING_METRIC_SPACE, TILING_OBLIQUE, volumeValueOffset,
+  MIN_COLOURS, MIN_OPACITY_ENTRIES, OBJECT_RECORD_SIZE, TILING_METRIC_SPACE, TILING_OBLIQUE, volumeGradientsDerived, volumeValueOffset,
 } from './format';
 import type { Pack } from './reader';
 import { coords, stdFloat } from './util';
@@ -24,6 +24,7 @@ export interface VolumeView {
   valueMin: number;
   valueMax: number;
   valueOffset: number;  // params[0]: a u8/u16 voxel s is the value s + valueOffset
+  gradientsDerived: boolean;  // params[1] = 1: no GRAD; the player derives it
   data: Uint8Array | Uint16Array | Float32Array;
 }
 
@@ -75,7 +76,8 @@ export function readVolume(p: Pack, opts?: ViewOptions): VolumeView {
   const data = t === ELEM_U8 ? bytes : t === ELEM_U16 ? typed(bytes, Uint16Array) : typed(bytes, Float32Array);
   return {
     dims: [e.dims[0], e.dims[1], e.dims[2]], spacing: [...e.spacing], elementType: t === ELEM_U8 ? 'u8' : t === ELEM_U16 ? 'u16' : 'f32',
-    valueMin: lo, valueMax: hi, valueOffset: volumeValueOffset(e.params), data,
+    valueMin: lo, valueMax: hi, valueOffset: volumeValueOffset(e.params),
+    gradientsDerived: volumeGradientsDerived(e.params), data,
   };
 }
 

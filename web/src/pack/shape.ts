@@ -95,6 +95,7 @@ function kindShape(e: RawEntry): string | null {
       if (r) return r;
       for (const s of e.spacing) if (!(Number.isFinite(s) && s > 0)) return 'SVOL spacing must be finite and positive';
       if (t === ELEM_F32 && e.params[0] !== 0) return `SVOL value offset (params[0]) must be 0 for f32, is ${e.params[0]! | 0}`;
+      if (e.params[1]! > 1) return `SVOL gradients (params[1]) must be 0 (GRAD section) or 1 (derived), is ${e.params[1]}`;
       return need(Number.isFinite(e.valueRange[0]) && Number.isFinite(e.valueRange[1]) && e.valueRange[0] <= e.valueRange[1],
         'SVOL value_range must be finite with min <= max');
     }

@@ -6,6 +6,7 @@ import { mat4, vec3 } from 'gl-matrix';
 import { OBLIQUE_TILING, OBLIQUE_TILING_DENOMINATOR, ObjectFlags, lookupAxisScale } from '../pack';
 import { buildValueLut, extent, kValueLutSize, withoutVoxels, type Scene } from '../scene';
 import { kUnits, programDefines, programFor, type Program } from './program';
+import { deriveGradients } from './gradient_pass';
 import { computeSkipDistances, type ObjectActivity } from './skip';
 
 export type Vec3 = [number, number, number];
@@ -166,6 +167,8 @@ export class Renderer {
     }
     const gradient = this.texture3d(gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, s.dims, s.gradients, true);
     this.textureBytes += voxels * 4;
+    if (!s.gradients)
+      deriveGradients(gl, { volume, gradient, dims: s.dims, spacing: s.spacing, valueScale: this.valueScale, valueBias: this.valueBias });
     const boundary = this.hasBoundary
       ? this.texture3d(gl.RG8UI, gl.RG_INTEGER, gl.UNSIGNED_BYTE, s.dims, s.boundary, false)
       : this.texture3d(gl.RG8UI, gl.RG_INTEGER, gl.UNSIGNED_BYTE, one, zero, false);

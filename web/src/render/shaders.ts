@@ -3,6 +3,7 @@
 import common from '../../../shaders/common.glsl?raw';
 import contract from '../../../shaders/contract.glsl?raw';
 import fullscreenVert from '../../../shaders/fullscreen.vert.glsl?raw';
+import gradientFrag from '../../../shaders/gradient.frag.glsl?raw';
 import sliceFrag from '../../../shaders/slice.frag.glsl?raw';
 import volumeFrag from '../../../shaders/volume.frag.glsl?raw';
 
@@ -11,12 +12,13 @@ export const esPrelude =
   '#version 300 es\nprecision highp float;\nprecision highp int;\nprecision highp sampler3D;\n' +
   'precision highp usampler3D;\nprecision highp usampler2D;\n';
 
-export type Stage = 'fullscreen.vert' | 'slice.frag' | 'volume.frag';
+export type Stage = 'fullscreen.vert' | 'gradient.frag' | 'slice.frag' | 'volume.frag';
 
 export function shaderSource(stage: Stage, defines: string): string {
   let s = esPrelude + defines;
   if (!defines.includes('LIMNER_TF_2D')) s += '#define LIMNER_TF_2D 0\n';
   if (!defines.includes('LIMNER_BOUNDARY')) s += '#define LIMNER_BOUNDARY 0\n';
   if (stage === 'fullscreen.vert') return s + '#line 1\n' + fullscreenVert;
+  if (stage === 'gradient.frag') return s + '#line 1\n' + gradientFrag;  // reads the volume only
   return s + '#line 1\n' + contract + '#line 1\n' + common + '#line 1\n' + (stage === 'slice.frag' ? sliceFrag : volumeFrag);
 }
