@@ -2,6 +2,11 @@
 #include <xxhash.h>
 #include <zstd.h>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <new>
@@ -34,10 +39,20 @@ SectionData SectionData::view(std::span<const std::byte> bytes) {
   return d;
 }
 
-SectionData SectionData::owned(std::vector<std::byte> bytes) {
+SectionData SectionData::allocate(size_t size, std::byte*& writable) {
+  constexpr size_t kHugePage = size_t(2) << 20;
+  const bool huge = size >= kHugePage;
+  const std::align_val_t align{huge ? kHugePage : 64};
+  const size_t rounded = huge ? (size / kHugePage + 1) * kHugePage : std::max<size_t>(size, 1);
+  auto* p = static_cast<std::byte*>(::operator new(rounded, align));
+#if defined(__linux__)
+  if (huge) madvise(p, rounded, MADV_HUGEPAGE);  // advice only: a refusal costs nothing but speed
+#endif
   SectionData d;
-  d.owned_ = std::move(bytes);
-  d.view_ = d.owned_;
+  d.owned_ = std::shared_ptr<const std::byte>(
+      p, [align](const std::byte* b) { ::operator delete(const_cast<std::byte*>(b), align); });
+  d.view_ = {p, size};
+  writable = p;
   return d;
 }
 

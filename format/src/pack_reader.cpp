@@ -343,18 +343,19 @@ Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool ver
                       name + ": zstd blocks cannot produce raw_size " + std::to_string(section.raw_size));
   if (section.raw_size > SIZE_MAX / 2)
     return make_error(Errc::out_of_memory, name + ": raw_size " + std::to_string(section.raw_size) + " is too large");
-  std::vector<std::byte> out;
+  SectionData out;
+  std::byte* writable = nullptr;
   try {
-    out.resize(size_t(section.raw_size));
+    out = SectionData::allocate(size_t(section.raw_size), writable);
   } catch (const std::bad_alloc&) {
     return make_error(Errc::out_of_memory, name + ": cannot allocate " + std::to_string(section.raw_size) + " bytes");
   }
-  const size_t got = ZSTD_decompress(out.data(), out.size(), stored->data(), stored->size());
+  const size_t got = ZSTD_decompress(writable, out.size(), stored->data(), stored->size());
   if (ZSTD_isError(got)) return make_error(Errc::corrupt, name + ": zstd: " + ZSTD_getErrorName(got));
   if (got != section.raw_size)
     return make_error(Errc::corrupt, name + ": decoded " + std::to_string(got) + " bytes, raw_size is " +
                                          std::to_string(section.raw_size));
-  return SectionData::owned(std::move(out));
+  return out;
 }
 
 Status PackReader::validate() const {

@@ -8,8 +8,8 @@
 
 #include "gl_env.h"
 #include "gradient_pass.h"
-#include "renderer_flags.h"
 #include "limner/pack_gpu.h"
+#include "renderer_flags.h"
 
 namespace limner::test {
 namespace {

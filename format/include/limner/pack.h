@@ -26,26 +26,19 @@ struct SectionShape {
 };
 
 // Decoded bytes of a section: either a view into the mapped file (codec none) or an owned buffer.
+// The bytes never change once decoded, so copies share the buffer.
 class SectionData {
  public:
   SectionData() = default;
-  // Copies re-point the view at their own buffer (a defaulted copy would dangle into the source).
-  SectionData(const SectionData& other) { *this = other; }
-  SectionData& operator=(const SectionData& other) {
-    if (this != &other) {
-      owned_ = other.owned_;
-      view_ = other.is_view() ? other.view_ : std::span<const std::byte>(owned_);
-    }
-    return *this;
-  }
-  SectionData(SectionData&&) noexcept = default;  // a moved vector keeps its buffer, so the view stays valid
-  SectionData& operator=(SectionData&&) noexcept = default;
   static SectionData view(std::span<const std::byte> bytes);
-  static SectionData owned(std::vector<std::byte> bytes);
+  // `size` bytes, not initialised, 64-byte aligned, for a decoder to fill through `writable`.
+  // Buffers of megabytes ask the OS for huge pages: decoding into fresh memory was mostly page
+  // faults (bench/gradients' profile of a 27 M-voxel pack). Throws std::bad_alloc.
+  static SectionData allocate(size_t size, std::byte*& writable);
   std::span<const std::byte> bytes() const { return view_; }
   const void* data() const { return view_.data(); }
   size_t size() const { return view_.size(); }
-  bool is_view() const { return owned_.empty() && !view_.empty(); }
+  bool is_view() const { return !owned_ && !view_.empty(); }
 
   template <class T>
   std::span<const T> as() const {  // caller checked element_type; data is 64-byte aligned
@@ -53,7 +46,7 @@ class SectionData {
   }
 
  private:
-  std::vector<std::byte> owned_;
+  std::shared_ptr<const std::byte> owned_;
   std::span<const std::byte> view_;
 };
 
