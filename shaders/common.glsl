@@ -143,12 +143,12 @@ float opacity_at(ObjectGpu ob, float value, float gradient_magnitude) {
   return texture(u_tf, coord).r * ob.shading.z;
 }
 
-// The shading gradient at a volume point (texture coordinates), as GRAD encodes it.
-#ifdef LIMNER_SHADER_GRADIENTS
-// Central differences of the filtered volume at every sample, six more fetches: the comparison
-// of bench/gradients against the texture the renderer derives once at load.
+// The shading gradient at a volume point (texture coordinates), as GRAD encodes it, from central
+// differences of the filtered volume: six fetches. A slice takes it (one sample a pixel, so the
+// gradient texture is not needed until the first volume frame); the volume, with hundreds of
+// samples a pixel, reads the gradient texture, unless bench/gradients' switch says otherwise.
 float volume_value(vec3 uvw) { return texture(u_volume, uvw).r * u_value_scale_bias.x + u_value_scale_bias.y; }
-vec4 gradient_at(vec3 uvw) {
+vec4 gradient_from_volume(vec3 uvw) {
   vec3 d = u_inv_dims;
   vec3 g = 0.5 * vec3(volume_value(uvw + vec3(d.x, 0.0, 0.0)) - volume_value(uvw - vec3(d.x, 0.0, 0.0)),
                       volume_value(uvw + vec3(0.0, d.y, 0.0)) - volume_value(uvw - vec3(0.0, d.y, 0.0)),
@@ -157,6 +157,8 @@ vec4 gradient_at(vec3 uvw) {
   float l = length(world);
   return vec4((l > 0.0 ? world / l : vec3(0.0)) * 0.5 + 0.5, min(length(g), 1.0));
 }
+#ifdef LIMNER_SHADER_GRADIENTS
+vec4 gradient_at(vec3 uvw) { return gradient_from_volume(uvw); }
 #else
 vec4 gradient_at(vec3 uvw) { return texture(u_gradient, uvw); }
 #endif

@@ -33,7 +33,7 @@ void main() {
     ambient = objects[k].shading.x;
     diffuse = objects[k].shading.y;
   }
-  vec4 g = gradient_at(p * u_inv_dims);
+  vec4 g = gradient_from_volume(p * u_inv_dims);
   vec3 n = -(g.rgb * 2.0 - 1.0);  // outward from denser material, like a surface normal
   // Relief (paper 5.1) as an emboss: a slope facing the light is lighter and one facing away
   // darker by as much, so a textured region keeps its example's mean brightness (a Lambert term

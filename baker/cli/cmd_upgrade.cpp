@@ -1,6 +1,7 @@
 // limner-bake upgrade OLD.limner NEW.limner [--force]: a pack of format 1.0 / 1.1 becomes 1.2
-// (GPU-ready sections, per-object MASK, SVOL as the bake stores it now) without re-synthesis; other
-// sections stay byte-identical. A 1.2 pack with an older SVOL gets that section alone rewritten.
+// (GPU-ready sections, per-object MASK, SVOL as the bake stores it now, GRAD left to the player)
+// without re-synthesis; other sections stay byte-identical. A 1.2 pack with an older SVOL or a
+// GRAD section gets SVOL rewritten and GRAD dropped.
 #include <cstdio>
 #include <memory>
 
@@ -20,11 +21,14 @@ int run_upgrade(const UpgradeArgs& a) {
   options.force = a.force;
   auto report = upgrade_pack(a.in, a.out, options);
   if (!report) return fail(report.error());
-  std::string written;
-  for (const auto& k : report->written) written += (written.empty() ? "" : ", ") + k;
-  std::printf("%s: format 1.2 (%s written, every other section copied), %.1f -> %.1f MiB\n", a.out.c_str(),
-              written.c_str(), double(report->old_bytes) / (1024.0 * 1024.0),
-              double(report->new_bytes) / (1024.0 * 1024.0));
+  auto listed = [](const std::vector<std::string>& kinds, const char* what) {
+    std::string text;
+    for (const auto& k : kinds) text += (text.empty() ? "" : ", ") + k;
+    return text.empty() ? text : text + " " + what + ", ";
+  };
+  std::printf("%s: format 1.2 (%s%severy other section copied), %.1f -> %.1f MiB\n", a.out.c_str(),
+              listed(report->written, "written").c_str(), listed(report->dropped, "dropped").c_str(),
+              double(report->old_bytes) / (1024.0 * 1024.0), double(report->new_bytes) / (1024.0 * 1024.0));
   return kExitOk;
 }
 

@@ -8,13 +8,14 @@
 //              fetches at every sample instead of one gradient fetch.
 //
 // For stored and derived it writes both packs beside each other (the input pack's GRAD or its
-// absence decides nothing) and prints the pack bytes, the open to first slice frame in a fresh
-// process (median of --runs, warm shader caches) and the renderer's creation alone (upload plus
-// the pass). For all three it prints the median frame time of slices and volumes (--frames each,
-// camera or plane moving) at --size.
+// absence decides nothing) and prints the pack bytes, the open to first slice and to first volume
+// frame at 512x512 in a fresh process (medians of --runs, warm shader caches) and the renderer's
+// creation alone. Slices compute their gradients in the shader either way; the derived pack's
+// pass runs before its first volume frame. For all three it prints the median frame time of
+// slices and volumes (--frames each, camera or plane moving) at --size.
 //
 //   gradients_bench PACK [--runs N] [--frames N] [--size S] [--dir DIR]
-//   gradients_bench --child PACK                       (one open; prints seconds)
+//   gradients_bench --child PACK | --child-volume PACK (one open; prints seconds)
 #include <unistd.h>
 
 #include <algorithm>
@@ -64,8 +65,8 @@ void write_variant(const limner::PackReader& in, bool stored, const std::string&
     if (auto st = writer.add_stored(e, *bytes); !st) fail(st.error().message);
   }
   if (stored) {
-    const StoredVolume v{volume->dims,      volume->spacing, volume->element_type,
-                         volume->value_min, volume->value_max, volume->bytes(), volume->value_offset};
+    const StoredVolume v{volume->dims,      volume->spacing, volume->element_type, volume->value_min,
+                         volume->value_max, volume->bytes(), volume->value_offset};
     const Gradients g = compute_gradients(normalised_values(v), v.dims, v.spacing);
     SectionShape s;
     s.element_type = pack::kElemU8, s.channels = 4, s.rank = 3;
@@ -100,12 +101,12 @@ struct Session {
   }
 };
 
-// One fresh process: open, first slice frame read back; prints the seconds from main's start.
-int child(const std::string& path) {
+// One fresh process: open, first frame read back; prints the seconds from main's start.
+int child(const std::string& path, bool volume) {
   const auto t = Clock::now();
   const int size = 512;
   Session s(path, size, 0);
-  limner_set_mode(s.renderer, LIMNER_MODE_SLICE);
+  limner_set_mode(s.renderer, volume ? LIMNER_MODE_VOLUME : LIMNER_MODE_SLICE);
   std::vector<uint8_t> pixels(size_t(size) * size * 4);
   limner_render(s.renderer, size, size);
   limner_headless_read_rgba(s.headless, pixels.data());
@@ -118,13 +119,13 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Median whole-process open to first slice, and of the renderer's creation, over `runs`.
-std::pair<double, double> open_times(const char* self, const std::string& path, int runs) {
+// Median whole-process open to first frame, and of the renderer's creation, over `runs`.
+std::pair<double, double> open_times(const char* self, const std::string& path, bool volume, int runs) {
   std::vector<double> total, create;
   for (int r = 0; r <= runs; ++r) {  // run 0 primes the shader caches
     std::string command = "'";
     command += self;
-    command += "' --child '";
+    command += volume ? "' --child-volume '" : "' --child '";
     command += path;
     command += "'";
     FILE* p = popen(command.c_str(), "r");
@@ -166,13 +167,19 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) fail(a + " needs a value");
       return std::string(argv[++i]);
     };
-    if (a == "--child" && i + 1 < argc) return child(argv[i + 1]);
-    if (a == "--runs") runs = std::max(1, std::atoi(next().c_str()));
-    else if (a == "--frames") frames = std::max(1, std::atoi(next().c_str()));
-    else if (a == "--size") size = std::max(16, std::atoi(next().c_str()));
-    else if (a == "--dir") dir = next();
-    else if (pack.empty() && a[0] != '-') pack = a;
-    else fail("usage: gradients_bench PACK [--runs N] [--frames N] [--size S] [--dir DIR]");
+    if ((a == "--child" || a == "--child-volume") && i + 1 < argc) return child(argv[i + 1], a == "--child-volume");
+    if (a == "--runs")
+      runs = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--frames")
+      frames = std::max(1, std::atoi(next().c_str()));
+    else if (a == "--size")
+      size = std::max(16, std::atoi(next().c_str()));
+    else if (a == "--dir")
+      dir = next();
+    else if (pack.empty() && a[0] != '-')
+      pack = a;
+    else
+      fail("usage: gradients_bench PACK [--runs N] [--frames N] [--size S] [--dir DIR]");
   }
   if (pack.empty()) fail("usage: gradients_bench PACK [--runs N] [--frames N] [--size S] [--dir DIR]");
   auto reader = limner::PackReader::open(pack);
@@ -187,8 +194,9 @@ int main(int argc, char** argv) {
   const double voxels = double(svol->dims[0]) * svol->dims[1] * svol->dims[2];
   std::printf("%s: %ux%ux%u voxels, %d runs, %d frames of %dx%d, llvmpipe unless the GL says otherwise\n\n",
               pack.c_str(), svol->dims[0], svol->dims[1], svol->dims[2], runs, frames, size, size);
-  std::printf("| gradients | pack MB | bytes / voxel | open to first slice (s) | renderer creation (s) | slice ms | "
-              "volume ms |\n|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "| gradients | pack MB | bytes / voxel | open to first slice (s) | open to first volume (s) | renderer "
+      "creation (s) | slice ms | volume ms |\n|---|---:|---:|---:|---:|---:|---:|---:|\n");
   struct Row {
     const char* name;
     const std::string* path;
@@ -203,11 +211,12 @@ int main(int argc, char** argv) {
     const double slice = frame_ms(*r.path, LIMNER_MODE_SLICE, r.flags, size, frames);
     const double volume = frame_ms(*r.path, LIMNER_MODE_VOLUME, r.flags, size, frames);
     if (r.opens) {
-      const auto [open, create] = open_times(argv[0], *r.path, runs);
-      std::printf("| %s | %.1f | %.2f | %.3f | %.3f | %.1f | %.1f |\n", r.name, bytes / 1e6, bytes / voxels, open,
-                  create, slice, volume);
+      const auto [open_slice, create] = open_times(argv[0], *r.path, false, runs);
+      const double open_volume = open_times(argv[0], *r.path, true, runs).first;
+      std::printf("| %s | %.1f | %.2f | %.3f | %.3f | %.3f | %.1f | %.1f |\n", r.name, bytes / 1e6, bytes / voxels,
+                  open_slice, open_volume, create, slice, volume);
     } else {
-      std::printf("| %s | %.1f | %.2f | as derived | as derived | %.1f | %.1f |\n", r.name, bytes / 1e6,
+      std::printf("| %s | %.1f | %.2f | as derived | as derived | as derived | %.1f | %.1f |\n", r.name, bytes / 1e6,
                   bytes / voxels, slice, volume);
     }
     std::fflush(stdout);

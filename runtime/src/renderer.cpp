@@ -215,13 +215,13 @@ Status Renderer::upload(const limner_renderer_options& options) {
     value_scale_ = 1;
     value_bias_ = 0;
   }
-  tex_gradient_ =
-      make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients_derived ? nullptr : s.gradients.data(),
-                      true, voxels * 4, &memory_.gradients);
-  if (s.gradients_derived) {
-    const GradientPassInput pass{tex_volume_, tex_gradient_, s.dims, s.spacing, value_scale_, value_bias_};
-    if (auto st = derive_gradients(pass); !st) return st;
-  }
+  // Derived gradients wait for the first volume frame (ensure_gradients): slices compute theirs.
+  gradients_pending_ = s.gradients_derived;
+  if (gradients_pending_)
+    tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, one, zero4, true, 0, nullptr);
+  else
+    tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients.data(), true, voxels * 4,
+                                    &memory_.gradients);
   has_labels_ = s.labels.size() != 0;
   // The boundary field replaces the label texture (its object channel is the labels).
   has_boundary_ = s.boundary.size() != 0 && !(flags_ & LIMNER_RENDERER_NEAREST_OBJECTS);
@@ -313,6 +313,20 @@ Status Renderer::upload(const limner_renderer_options& options) {
   if (flags_ & LIMNER_RENDERER_SHADER_GRADIENTS) defines += "#define LIMNER_SHADER_GRADIENTS 1\n";
   defines_ = defines;  // the programs are built on first use: a slice never waits for the volume shader
   return gl_status("texture setup");
+}
+
+Status Renderer::ensure_gradients() {
+  if (!gradients_pending_ || (flags_ & LIMNER_RENDERER_SHADER_GRADIENTS)) return {};
+  const Scene& s = scene_;
+  glDeleteTextures(1, &tex_gradient_);
+  const uint64_t bytes = s.voxel_count() * 4;
+  tex_gradient_ =
+      make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, nullptr, true, bytes, &memory_.gradients);
+  memory_.total += bytes;
+  gradients_pending_ = false;
+  if (auto st = derive_gradients({tex_volume_, tex_gradient_, s.dims, s.spacing, value_scale_, value_bias_}); !st)
+    return st;
+  return gl_status("deriving the gradients");
 }
 
 Status Renderer::ensure_program(Program& program, const char* fragment_stage) {
@@ -489,6 +503,8 @@ Status Renderer::render(int width, int height) {
     return st;
   if (objects_dirty_) update_objects();
   if (skip_dirty_ && view.mode == LIMNER_MODE_VOLUME) update_skip_grid();
+  if (view.mode == LIMNER_MODE_VOLUME)
+    if (auto st = ensure_gradients(); !st) return st;
   glViewport(0, 0, width, height);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);

@@ -75,6 +75,7 @@ class Renderer {
   bool tf_2d() const { return scene_.tf_gradient_bins > 1; }  // value x gradient tables
   void bind_common(Program& program, Vec3 light_world);
   Status ensure_program(Program& program, const char* fragment_stage);
+  Status ensure_gradients();  // derives the gradient texture before the first volume frame
   GLuint make_texture_3d(GLenum internal, GLenum format, GLenum type, const std::array<uint32_t, 3>& dims,
                          const void* data, bool linear, uint64_t bytes, uint64_t* counter);
 
@@ -85,7 +86,8 @@ class Renderer {
   bool skip_dirty_ = true;                // the skip grid lags activity_ (see update_skip_grid)
   std::vector<ObjectActivity> activity_;  // per object, as update_objects last found it
   bool has_labels_ = false;
-  bool has_boundary_ = false;  // BNDY uploaded: smooth object outlines
+  bool has_boundary_ = false;       // BNDY uploaded: smooth object outlines
+  bool gradients_pending_ = false;  // SVOL says derived, and no volume frame has needed them yet
   float value_scale_ = 1, value_bias_ = 0;
   float min_value_ = 0;
 

@@ -31,6 +31,7 @@ struct UpgradeOptions {
 struct UpgradeReport {
   uint64_t old_bytes = 0, new_bytes = 0;
   std::vector<std::string> written;  // the sections made anew (FourCCs)
+  std::vector<std::string> dropped;  // the old sections the new pack leaves out (GRAD: derived now)
 };
 // Nothing is written unless the whole upgraded pack validates; the output appears atomically.
 Result<UpgradeReport> upgrade_pack(const std::string& in, const std::string& out, const UpgradeOptions& options);

@@ -186,6 +186,8 @@ Result<UpgradeReport> upgrade_pack(const std::string& in, const std::string& out
     if (!before || before->checksum != e.checksum || before->codec != e.codec)
       r.written.push_back(fourcc_string(e.kind));
   }
+  for (const auto& e : old->sections())
+    if (!reread->find(e.kind, e.id)) r.dropped.push_back(fourcc_string(e.kind));
   return r;
 }
 

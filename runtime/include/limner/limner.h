@@ -229,7 +229,7 @@ LIMNER_API limner_status limner_render(limner_renderer* renderer, int width, int
 /* GPU texture memory the renderer allocated, section by section, in bytes. */
 typedef struct limner_memory_report {
   uint64_t volume;    /* SVOL scalar texture */
-  uint64_t gradients; /* precomputed gradients */
+  uint64_t gradients; /* shading gradients: GRAD, or derived at the first volume frame (0 until then) */
   uint64_t labels;    /* MASK densified to object indices, or the BNDY boundary field (2 bytes a voxel) */
   uint64_t tiling;    /* TILE */
   uint64_t atlas;     /* ATLS */

@@ -87,6 +87,7 @@ export class Renderer {
   private readonly tf2d: boolean;
   private readonly hasBoundary: boolean;
   private readonly hasLabels: boolean;
+  private gradientsPending = false;  // SVOL says derived, and no volume frame has needed them yet
   readonly scene: Scene;  // geometry, objects and tables; the voxel arrays live on the GPU only
 
   constructor(private gl: WebGL2RenderingContext, scene: Scene) {
@@ -111,6 +112,18 @@ export class Renderer {
   }
 
   markObjectsDirty(): void { this.objectsDirty = true; }
+
+  // The gradient texture, derived from the volume texture before the first volume frame.
+  private ensureGradients(): void {
+    if (!this.gradientsPending) return;
+    const gl = this.gl, s = this.scene;
+    gl.deleteTexture(this.tex.gradient);
+    this.tex.gradient = this.texture3d(gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, s.dims, null, true);
+    this.textureBytes += s.dims[0] * s.dims[1] * s.dims[2] * 4;
+    this.gradientsPending = false;
+    deriveGradients(gl, { volume: this.tex.volume, gradient: this.tex.gradient, dims: s.dims, spacing: s.spacing,
+      valueScale: this.valueScale, valueBias: this.valueBias });
+  }
 
   // Frees the pack's textures and buffers (another pack replaces this one; programs are kept).
   dispose(): void {
@@ -165,10 +178,12 @@ export class Renderer {
       this.valueBias = s.volume16Normalised ? 0 : (s.valueOffset - s.valueMin) / range;
       this.textureBytes += voxels * 2;
     }
-    const gradient = this.texture3d(gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, s.dims, s.gradients, true);
-    this.textureBytes += voxels * 4;
-    if (!s.gradients)
-      deriveGradients(gl, { volume, gradient, dims: s.dims, spacing: s.spacing, valueScale: this.valueScale, valueBias: this.valueBias });
+    // Derived gradients wait for the first volume frame (ensureGradients): slices compute theirs.
+    this.gradientsPending = s.gradients === null;
+    const gradient = this.gradientsPending
+      ? this.texture3d(gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, one, zero, true)
+      : this.texture3d(gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, s.dims, s.gradients, true);
+    if (!this.gradientsPending) this.textureBytes += voxels * 4;
     const boundary = this.hasBoundary
       ? this.texture3d(gl.RG8UI, gl.RG_INTEGER, gl.UNSIGNED_BYTE, s.dims, s.boundary, false)
       : this.texture3d(gl.RG8UI, gl.RG_INTEGER, gl.UNSIGNED_BYTE, one, zero, false);
@@ -351,6 +366,7 @@ export class Renderer {
     const p = this.program(v.mode === 'slice' ? 'slice.frag' : 'volume.frag');
     if (this.objectsDirty) this.updateObjects();
     if (this.skipDirty && v.mode === 'volume') this.updateSkipGrid();
+    if (v.mode === 'volume') this.ensureGradients();
     gl.viewport(0, 0, width, height);
     gl.disable(gl.DEPTH_TEST);
     gl.disable(gl.BLEND);

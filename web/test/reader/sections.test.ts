@@ -143,6 +143,30 @@ describe('the volume offset (SVOL params[0], feature bit 5)', () => {
   });
 });
 
+describe('derived gradients (SVOL params[1], feature bit 6)', () => {
+  const svol = (params: number[]): SectionSpec => ({
+    kind: 'SVOL', elementType: 1, rank: 3, dims: [3, 1, 1], valueRange: [0, 2], params, payload: new Uint8Array([0, 1, 2]),
+  });
+  const bit = BigInt(C.kFeatureDerivedGradients);
+
+  it('is read as the volume view says, and named as limner-play info names it', async () => {
+    const b = await makePack([svol([0, C.kGradientsDerived])], { requiredFeatures: bit });
+    const file = writeTemp(tempDir(), 'derived.limner', b);
+    const p = await Pack.open(b, file);
+    expect(readVolume(p).gradientsDerived).toBe(true);
+    const [cpp] = cppInfoMany([file]);
+    expect(packInfo(p)).toEqual(cpp);
+    expect(JSON.stringify(packInfo(p))).toContain('derived-gradients');
+  });
+
+  it('is corrupt without the feature bit, and params[1] above 1 is refused', async () => {
+    const e = await error(async () => Pack.open(await makePack([svol([0, 1])], { requiredFeatures: 0n })));
+    expect(e.message).toContain('derives its gradients but the header does not require the derived-gradients feature');
+    const f = await error(async () => Pack.open(await makePack([svol([0, 2])], { requiredFeatures: bit })));
+    expect(f.message).toContain('SVOL gradients (params[1]) must be 0 (GRAD section) or 1 (derived), is 2');
+  });
+});
+
 // A 4x4x4 u8 volume, a MASK stand-in, LABL, and BRCK with brick size 2 (2x2x2 bricks).
 function gpuPack(brck: { payload: Uint8Array; entries: number }, opts: { labl?: boolean; bndy?: Uint8Array } = {}): Promise<Uint8Array> {
   const sections: SectionSpec[] = [
