@@ -111,15 +111,6 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Scene scene, const limner_ren
   r->set_orbit(60.0f, 25.0f, 1.0f);  // three-quarter view from +x, +y (front right in RAS data)
   r->set_plane_axis(2, 0.5f);
   if (auto st = r->upload(options); !st) return st.error();
-  // The voxel arrays live on the GPU now; keep only what updates need.
-  auto& s = r->scene_;
-  s.volume = {};
-  s.volume_norm = {};
-  s.labels = {};
-  s.gradients = {};
-  s.boundary = {};
-  s.tiling = {};
-  s.atlas = {};
   return r;
 }
 
@@ -182,8 +173,11 @@ GLuint Renderer::make_texture_3d(GLenum internal, GLenum format, GLenum type, co
   return t;
 }
 
+// Each voxel array is freed as soon as the GPU has its copy, so the process never holds every
+// decoded section and every texture at once (llvmpipe's textures are process memory too); only
+// what later updates need stays in scene_.
 Status Renderer::upload(const limner_renderer_options& options) {
-  const Scene& s = scene_;
+  Scene& s = scene_;
   GLint max3d = 0;
   glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3d);
   auto fits = [&](const std::array<uint32_t, 3>& d) {
@@ -215,6 +209,8 @@ Status Renderer::upload(const limner_renderer_options& options) {
     value_scale_ = 1;
     value_bias_ = 0;
   }
+  s.volume = {};
+  s.volume_norm = {};
   // Derived gradients wait for the first volume frame (ensure_gradients): slices compute theirs.
   gradients_pending_ = s.gradients_derived;
   if (gradients_pending_)
@@ -222,9 +218,11 @@ Status Renderer::upload(const limner_renderer_options& options) {
   else
     tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients.data(), true, voxels * 4,
                                     &memory_.gradients);
+  s.gradients = {};
   has_labels_ = s.labels.size() != 0;
   // The boundary field replaces the label texture (its object channel is the labels).
   has_boundary_ = s.boundary.size() != 0 && !(flags_ & LIMNER_RENDERER_NEAREST_OBJECTS);
+  if (has_boundary_) s.labels = {};
   if (has_boundary_)
     tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.boundary.data(), false,
                                     voxels * 2, &memory_.labels);
@@ -235,6 +233,8 @@ Status Renderer::upload(const limner_renderer_options& options) {
                                   &memory_.labels);
   else
     tex_labels_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 1, &memory_.labels);
+  s.boundary = {};
+  s.labels = {};
   if (!s.tiling.empty()) {
     const uint64_t cells = s.tiling.size();
     if (pack::cube_count(s.colours) <= 256) {
@@ -247,6 +247,8 @@ Status Renderer::upload(const limner_renderer_options& options) {
     }
     tex_atlas_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.atlas_dims, s.atlas.data(), true,
                                  s.atlas.size(), &memory_.atlas);
+    s.tiling = {};
+    s.atlas = {};
   } else {
     tex_tiling_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 1, &memory_.tiling);
     tex_atlas_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, one, zero4, true, 4, &memory_.atlas);
