@@ -1,4 +1,4 @@
-// limner-bake bake RECIPE.json --out PACK.limner [--threads N] [--force] [--reuse OLD.limner]
+// limner-bake bake RECIPE.json --out PACK.limner [--threads N] [--force] [--reuse OLD.limner] [--max-dim N]
 #include <tbb/global_control.h>
 
 #include <atomic>
@@ -18,7 +18,7 @@ extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 struct BakeArgs {
   std::string recipe, out, reuse;
-  int threads = 0;
+  int threads = 0, max_dim = 0;
   bool force = false, check_only = false, quiet = false;
 };
 
@@ -37,6 +37,7 @@ int run_bake(const BakeArgs& a) {
   options.reuse = a.reuse;
   options.force = a.force;
   options.threads = a.threads;
+  options.max_dim = a.max_dim;
   options.quiet = a.quiet;
   options.cancel = &g_interrupted;
   auto previous = std::signal(SIGINT, on_sigint);
@@ -45,6 +46,10 @@ int run_bake(const BakeArgs& a) {
   if (!report.ok()) {
     return fail(report.error());  // cancelled: 130
   }
+  if (report->level != std::array<int64_t, 3>{1, 1, 1} && !a.quiet)
+    std::fprintf(stderr, "bake: a smaller level: %lldx%lldx%lld voxels, the scan's downsampled %lldx%lldx%lld\n",
+                 (long long)report->dims[0], (long long)report->dims[1], (long long)report->dims[2],
+                 (long long)report->level[0], (long long)report->level[1], (long long)report->level[2]);
   int baked = 0, reused = 0, borrowed = 0;
   for (const auto& o : report->objects) {
     baked += o.source == "baked", reused += o.source == "reused", borrowed += o.source == "cubes_from";
@@ -70,6 +75,10 @@ void register_bake(CLI::App& app, ExitCode& exit_code) {
   cmd->add_option("recipe", args->recipe, "Recipe JSON file (see docs/pipeline.md)")->required();
   cmd->add_option("--out,-o", args->out, "Output pack (.limner); refused if it exists, unless --force");
   cmd->add_option("--threads,-j", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--max-dim", args->max_dim,
+                  "A smaller level: the scan and labels downsampled by whole factors until no axis exceeds N voxels "
+                  "(for browsers and machines with smaller 3D textures)")
+      ->check(CLI::Range(16, 65535));
   cmd->add_flag("--force,-f", args->force, "Overwrite the output pack");
   cmd->add_option("--reuse", args->reuse,
                   "Reuse unchanged objects' cubes from this pack (default: the existing --out pack)")

@@ -184,8 +184,11 @@ Status Renderer::upload(const limner_renderer_options& options) {
     return d[0] <= uint32_t(max3d) && d[1] <= uint32_t(max3d) && d[2] <= uint32_t(max3d);
   };
   if (!fits(s.dims) || (s.atlas.size() != 0 && (!fits(s.atlas_dims) || !fits(s.tiling_dims))))
-    return make_error(Errc::gl_error, "a volume, tiling or atlas dimension exceeds this GL's GL_MAX_3D_TEXTURE_SIZE " +
-                                          std::to_string(max3d));
+    return make_error(
+        Errc::gl_error,
+        "the volume " + std::to_string(s.dims[0]) + "x" + std::to_string(s.dims[1]) + "x" + std::to_string(s.dims[2]) +
+            " (or its tiling or atlas) exceeds this GL's GL_MAX_3D_TEXTURE_SIZE " + std::to_string(max3d) +
+            "; bake a smaller level with `limner-bake bake RECIPE " + "--max-dim " + std::to_string(max3d) + "`");
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   const uint64_t voxels = s.voxel_count();
   const std::array<uint32_t, 3> one{1, 1, 1};

@@ -283,6 +283,49 @@ TEST(Volume, CropCopiesTheBoxAndShiftsTheAffine) {
 
 // A linear function of position in mm stays exact under trilinear resampling, away from the
 // clamped border: the cubic voxels show the same field at their own centres.
+// --max-dim: whole factors per axis, block means (rounded for integer scans) and majorities, the
+// grid's spacing and affine on the blocks' centres; an axis that fits keeps factor 1.
+TEST(Volume, DownsampleAveragesBlocksAndKeepsTheGridInMillimetres) {
+  Volume v;
+  v.grid.dims = {5, 4, 2};  // x: blocks of 2, 2 and a partial 1; y: 2 and 2; z fits
+  v.grid.spacing = {0.5f, 1, 3};
+  v.grid.affine = {{{0.5, 0, 0, 10}, {0, 1, 0, 20}, {0, 0, 3, 30}}};
+  v.stored_type = VoxelType::i16;
+  for (int64_t z = 0; z < 2; ++z)
+    for (int64_t y = 0; y < 4; ++y)
+      for (int64_t x = 0; x < 5; ++x) v.data.push_back(float(x + 10 * y + 100 * z));
+  const auto f = downsample_factors(v.grid, 3);
+  EXPECT_EQ(f, (std::array<int64_t, 3>{2, 2, 1}));
+  EXPECT_EQ(downsample_factors(v.grid, 0), (std::array<int64_t, 3>{1, 1, 1}));
+  const Volume d = downsample(v, f);
+  EXPECT_EQ(d.grid.dims, (std::array<int64_t, 3>{3, 2, 2}));
+  EXPECT_EQ(d.grid.spacing, (std::array<float, 3>{1, 2, 3}));
+  // block (0,0,0): x 0..1, y 0..1 -> mean of 0, 1, 10, 11 = 5.5 -> 6 (rounded: an i16 scan)
+  EXPECT_EQ(d.data[size_t(d.grid.index(0, 0, 0))], 6.0f);
+  // block (2,1,1): x 4, y 2..3, z 1 -> mean of 124, 134 = 129 (the partial block's own voxels)
+  EXPECT_EQ(d.data[size_t(d.grid.index(2, 1, 1))], 129.0f);
+  // voxel (0,0,0)'s centre is the centre of old voxels 0..1: origin + 0.5 old voxels on x and y
+  EXPECT_DOUBLE_EQ(d.grid.affine[0][3], 10.25);
+  EXPECT_DOUBLE_EQ(d.grid.affine[1][3], 20.5);
+  EXPECT_DOUBLE_EQ(d.grid.affine[2][3], 30.0);
+  EXPECT_DOUBLE_EQ(d.grid.affine[0][0], 1.0);
+  v.stored_type = VoxelType::f32;
+  EXPECT_EQ(downsample(v, f).data[0], 5.5f);  // a float scan keeps the exact mean
+
+  LabelVolume l;
+  l.grid = v.grid;
+  l.labels.assign(size_t(v.grid.voxel_count()), 0);
+  l.labels[size_t(v.grid.index(0, 0, 0))] = 7;  // one of four: background wins the block
+  for (int64_t x = 2; x < 4; ++x) l.labels[size_t(v.grid.index(x, 0, 0))] = 3;  // two of four tie with 0
+  l.labels[size_t(v.grid.index(3, 1, 0))] = 3;                                  // three of four
+  const LabelVolume dl = downsample_labels(l, f);
+  EXPECT_EQ(dl.grid.dims, d.grid.dims);
+  EXPECT_EQ(dl.labels[size_t(dl.grid.index(0, 0, 0))], 0);
+  EXPECT_EQ(dl.labels[size_t(dl.grid.index(1, 0, 0))], 3);
+  l.labels[size_t(v.grid.index(3, 1, 0))] = 0;  // now 3 and 0 tie: the smaller label
+  EXPECT_EQ(downsample_labels(l, f).labels[size_t(dl.grid.index(1, 0, 0))], 0);
+}
+
 TEST(Volume, ResampleIsotropicKeepsTheFieldInMillimetres) {
   Volume v;
   v.grid.dims = {8, 8, 4};

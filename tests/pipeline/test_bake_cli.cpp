@@ -1,12 +1,16 @@
 // limner-bake bake on bad sample input: one line naming the field and the file, exit 1, no pack.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 
+#include "limner/pack.h"
+#include "limner/pack_views.h"
 #include "limner/volume.h"
 
 namespace limner {
@@ -51,12 +55,12 @@ class BakeCli : public ::testing::Test {
 
   // Bakes a one-object recipe with `sample` as the object's sample; returns the exit code and
   // leaves stderr in err_.
-  int bake(const std::string& sample, int cube_size = 4) {
+  int bake(const std::string& sample, int cube_size = 4, const std::string& options = "") {
     std::ofstream(path("r.json")) << R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "objects": [
         {"name": "a", "label": 1, "cube_size": )"
                                   << cube_size << R"(, "sample": )" << sample << "}]}";
     const std::string cmd = std::string(LIMNER_BAKE) + " bake " + path("r.json") + " --out " + path("out.limner") +
-                            " >" + path("stdout.txt") + " 2>" + path("stderr.txt");
+                            " " + options + " >" + path("stdout.txt") + " 2>" + path("stderr.txt");
     const int rc = std::system(cmd.c_str());
     std::ifstream e(path("stderr.txt"));
     std::stringstream ss;
@@ -123,6 +127,24 @@ TEST_F(BakeCli, VolumeSmallerThanTwoCubes) {
 TEST_F(BakeCli, TheSameInputsBakeWhenTheyFit) {
   EXPECT_EQ(bake(R"({"volume": "rgb.nii.gz", "labels": "lab.nii.gz"})"), 0) << err_;
   EXPECT_TRUE(fs::exists(path("out.limner")));
+}
+
+// --max-dim 16 on the 32x20x20 scan: factors 2, 2, 2, a 16x10x10 pack at twice the spacing, the
+// level in META, and a box given on the scan's voxels halved with it (it would exceed the level).
+TEST_F(BakeCli, MaxDimBakesASmallerLevel) {
+  ASSERT_EQ(bake(R"({"box": [8, 0, 0, 24, 20, 20]})", 4, "--max-dim 16"), 0) << err_;
+  EXPECT_NE(err_.find("a smaller level: 16x10x10 voxels"), std::string::npos) << err_;
+  auto reader = PackReader::open(path("out.limner"));
+  ASSERT_TRUE(reader.ok()) << reader.error().message;
+  auto v = read_volume(*reader);
+  ASSERT_TRUE(v.ok());
+  EXPECT_EQ(v->dims, (std::array<uint32_t, 3>{16, 10, 10}));
+  EXPECT_EQ(v->spacing, (std::array<float, 3>{2, 2, 2}));
+  auto meta = reader->read(*reader->find(pack::kKindMeta));
+  ASSERT_TRUE(meta.ok());
+  const auto json = nlohmann::json::parse(std::string(reinterpret_cast<const char*>(meta->data()), meta->size()));
+  EXPECT_EQ(json["volume"]["level"], nlohmann::json::parse("[2, 2, 2]")) << json["volume"].dump();
+  EXPECT_TRUE(reader->validate().ok());
 }
 
 }  // namespace

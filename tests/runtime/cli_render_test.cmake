@@ -20,7 +20,7 @@ function(run_play expect_ok label)
   endif()
 endfunction()
 
-foreach(variant segmented unsegmented truncated corrupt objs_stride_192 objects_256)
+foreach(variant segmented unsegmented truncated corrupt objs_stride_192 objects_256 wide)
   execute_process(COMMAND ${FIXTURE} ${WORK}/${variant}.limner ${variant} RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "fixture ${variant} failed")
@@ -67,6 +67,12 @@ run_play(FALSE "missing pack" ${WORK}/missing.limner --out ${WORK}/bad3.png)
 run_play(FALSE "bad size" ${WORK}/segmented.limner --size 0x5 --out ${WORK}/bad4.png)
 run_play(FALSE "unknown object" ${WORK}/segmented.limner --hide nothing --out ${WORK}/bad5.png)
 run_play(FALSE "bad cut" ${WORK}/segmented.limner --cut "w>3" --out ${WORK}/bad6.png)
+# A volume over GL_MAX_3D_TEXTURE_SIZE: one message naming the limit and the bake's smaller level.
+execute_process(COMMAND ${PLAY} render ${WORK}/wide.limner --size 32x32 --out ${WORK}/bad9.png RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "8300x2x2 .*GL_MAX_3D_TEXTURE_SIZE [0-9]+; bake a smaller level with `limner-bake bake RECIPE --max-dim [0-9]+`")
+  message(FATAL_ERROR "render of a too wide volume: expected the limit and --max-dim named, got ${rc}: ${err}")
+endif()
 # The format's golden packs: 1.0 and 1.1 lack the GPU-ready sections, so render refuses them
 # naming `limner-bake upgrade`, and renders what upgrade makes of them; a newer major or an
 # unknown required feature is refused with a message.

@@ -42,6 +42,7 @@ struct BakeOptions {
   std::string reuse;                          // previous pack to reuse cubes from; empty = `out` if it exists
   bool force = false;                         // overwrite `out`
   int threads = 0;                            // 0 = all cores
+  int max_dim = 0;                            // > 0: a smaller level, no axis over max_dim voxels
   bool progress = true;                       // bars on a terminal, one line per stage otherwise
   bool quiet = false;                         // no stage lines at all (tests)
   const std::atomic<bool>* cancel = nullptr;  // set (e.g. by SIGINT) to stop: Errc::cancelled
@@ -71,10 +72,12 @@ struct BakeReport {
   std::vector<ObjectReport> objects;
   std::vector<std::pair<std::string, double>> stage_seconds;  // in order
   uint64_t pack_bytes = 0;
-  uint64_t atlas_bytes = 0;           // raw RGBA texels of all cube sets
-  uint64_t full_texture_bytes = 0;    // the same textures at full volume resolution (RGBA8)
-  uint64_t volume_bytes = 0;          // raw scalar volume as stored in the pack
-  std::vector<std::string> warnings;  // e.g. a carried view names an object the bake removed
+  uint64_t atlas_bytes = 0;               // raw RGBA texels of all cube sets
+  uint64_t full_texture_bytes = 0;        // the same textures at full volume resolution (RGBA8)
+  uint64_t volume_bytes = 0;              // raw scalar volume as stored in the pack
+  std::array<int64_t, 3> dims{};          // the pack's volume grid
+  std::array<int64_t, 3> level{1, 1, 1};  // source voxels per pack voxel on each axis (--max-dim)
+  std::vector<std::string> warnings;      // e.g. a carried view names an object the bake removed
 };
 
 // Bakes `recipe` into options.out. Never leaves a partial pack at options.out.

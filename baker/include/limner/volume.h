@@ -79,4 +79,13 @@ Volume crop(const Volume& volume, const Box& box);
 // keeps at least min_side voxels. A volume whose spacings agree within 1% comes back unchanged.
 Volume resample_isotropic(const Volume& volume, int64_t min_side);
 
+// A smaller level (downsample.cpp): per-axis integer factors ceil(d / max_dim), so that no axis
+// exceeds max_dim (1 where it fits; all 1 for max_dim <= 0).
+std::array<int64_t, 3> downsample_factors(const VolumeGrid& grid, int64_t max_dim);
+// Block means over factor blocks (an axis's last block may be partial), rounded for integer
+// scans; spacing times the factor, voxel centres at the blocks' centres.
+Volume downsample(const Volume& volume, const std::array<int64_t, 3>& factors);
+// Each block's most frequent label (background included; ties: the smaller label).
+LabelVolume downsample_labels(const LabelVolume& labels, const std::array<int64_t, 3>& factors);
+
 }  // namespace limner

@@ -180,7 +180,9 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
 
   auto t = SteadyClock::now();
   Inputs in;
-  if (auto s = detail::load_inputs(recipe, in); !s.ok()) return s.error();
+  if (auto s = detail::load_inputs(recipe, in, options.max_dim); !s.ok()) return s.error();
+  report.dims = in.volume.grid.dims;
+  report.level = in.level;
   if (auto s = detail::hash_inputs(recipe, in); !s.ok()) return s.error();
   clock.done("load", t);
   if (is_cancelled()) return cancelled();

@@ -56,6 +56,19 @@ const LabelVolume* sample_labels(const Recipe& recipe, size_t index, const Input
 
 // What the sample of object `index` needs of its volume: a given box inside it, and every side
 // at least two cubes (the only refusal left for `auto`).
+// An object's recipe box on the voxels it samples: a box on the recipe's own scan is given in the
+// scan's voxels, so a smaller level (--max-dim) divides it by the level's factors.
+Box sample_box(const ObjectSpec& o, const Inputs& in) {
+  Box b = o.sample.box;
+  if (!o.sample.volume.empty()) return b;
+  for (size_t a = 0; a < 3; ++a) {
+    const int64_t end = (b.origin[a] + b.size[a] + in.level[a] - 1) / in.level[a];
+    b.origin[a] /= in.level[a];
+    b.size[a] = end - b.origin[a];
+  }
+  return b;
+}
+
 Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
   const ObjectSpec& o = recipe.objects[index];
   if (!o.cubes_from_pack.empty()) return {};
@@ -79,7 +92,7 @@ Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
                             fs::path(o.sample.labels.empty() ? recipe.labels : o.sample.labels).filename().string());
   }
   if (o.sample.kind == SampleSpec::Kind::box) {
-    const Box& b = o.sample.box;
+    const Box b = sample_box(o, in);
     for (size_t a = 0; a < 3; ++a)
       if (b.origin[a] + b.size[a] > d[a])
         return make_error(Errc::bad_input, tag + ".sample.box: " + box_string(b) + " exceeds " + file + " (" + dims +
@@ -99,7 +112,7 @@ Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
   return {};
 }
 
-Status load_inputs(const Recipe& recipe, Inputs& in) {
+Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim) {
   std::vector<std::string> problems;
   auto vol = read_volume(recipe.volume);
   if (!vol.ok()) return vol.error();
@@ -113,6 +126,14 @@ Status load_inputs(const Recipe& recipe, Inputs& in) {
     if (!lab.ok()) return lab.error();
     in.labels = std::move(*lab);
     if (auto s = check_same_grid(in.volume.grid, recipe.volume, in.labels.grid, recipe.labels); !s.ok()) return s;
+  }
+  in.level = downsample_factors(in.volume.grid, max_dim);
+  if (in.level != std::array<int64_t, 3>{1, 1, 1}) {
+    in.volume = downsample(in.volume, in.level);
+    minmax(in.volume, in.vmin, in.vmax);
+    if (!in.labels.labels.empty()) in.labels = downsample_labels(in.labels, in.level);
+  }
+  if (!recipe.labels.empty()) {
     // Source label -> object; every label of the recipe must occur.
     std::map<int32_t, uint16_t> object_of_label;
     for (size_t i = 0; i < recipe.objects.size(); ++i)
@@ -210,6 +231,7 @@ uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inpu
     key["labels"] = h(o.sample.labels.empty() ? (o.sample.volume.empty() ? recipe.labels : "") : o.sample.labels);
     if (o.example) key["example"] = h(o.example->image) + h(o.example->mask);
   }
+  if (in.level != std::array<int64_t, 3>{1, 1, 1}) key["level"] = in.level;  // a smaller level's samples differ
   const std::string s = key.dump();
   return xxhash64(s.data(), s.size(), 0x4C494D4E);
 }
@@ -319,7 +341,7 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   w.report.example_seconds = seconds_since(t);
   t = Clock::now();
 
-  Box box = o.sample.box;  // inside the volume and large enough: check_sample
+  Box box = sample_box(o, in);  // inside the volume and large enough: check_sample
   if (o.sample.kind != SampleSpec::Kind::box) {
     const SampleChoice choice = select_sample(recipe, index, in, sv, slo, shi, example ? &*example : nullptr);
     if (choice.box.voxel_count() == 0 && !working)  // check_sample refused such volumes unless a solid may serve

@@ -226,7 +226,8 @@ Status PackAssembler::add_meta() {
   meta["volume"] = {{"dims", in.volume.grid.dims},
                     {"spacing", in.volume.grid.spacing},
                     {"affine", in.volume.grid.affine},
-                    {"stored_type", voxel_type_name(in.volume.stored_type)}};
+                    {"stored_type", voxel_type_name(in.volume.stored_type)},
+                    {"level", in.level}};  // the source's voxels per pack voxel on each axis (--max-dim)
   const SharedTiling& t = parts_.tiling;
   meta["tiling"] = {{"dims", t.dims},
                     {"colours", t.colours},

@@ -50,6 +50,7 @@ struct Inputs {
   std::map<std::string, LabelVolume> other_labels;
   std::map<std::string, std::unique_ptr<SampleCells>> sample_cells;  // by sample volume path (auto objects)
   float vmin = 0, vmax = 0;
+  std::array<int64_t, 3> level{1, 1, 1};  // the scan and labels downsampled by these factors (--max-dim)
 };
 
 struct ObjectWork {
@@ -65,7 +66,7 @@ struct ObjectWork {
 std::string object_tag(const Recipe& r, size_t i);
 void minmax(const Volume& v, float& lo, float& hi);
 // Reads the volumes and labels; every recipe label must occur (all missing ones are listed).
-Status load_inputs(const Recipe& recipe, Inputs& in);
+Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim = 0);
 Status hash_inputs(const Recipe& recipe, Inputs& in);
 // Hash of what determines an object's cubes: its input files, cube settings, shared settings.
 uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inputs& in);

@@ -107,7 +107,8 @@ export class Renderer {
     this.vao = gl.createVertexArray()!;
     this.defines = programDefines(this.tf2d, this.hasBoundary);
     const err = gl.getError();
-    if (err === gl.OUT_OF_MEMORY) throw new Error('out of GPU memory uploading the pack');
+    if (err === gl.OUT_OF_MEMORY)
+      throw new Error(`out of GPU memory uploading the pack (${this.textureBytes} bytes of textures); bake a smaller level with \`limner-bake bake RECIPE --max-dim N\``);
     if (err !== gl.NO_ERROR) throw new Error(`WebGL error 0x${err.toString(16)} during texture upload`);
   }
 
@@ -151,7 +152,8 @@ export class Renderer {
     const max3d = gl.getParameter(gl.MAX_3D_TEXTURE_SIZE) as number;
     const fits = (d: readonly number[]) => d.every((x) => x <= max3d);
     if (!fits(s.dims) || (s.atlas && (!fits(s.atlas.dims) || !fits(s.tiling!.dims))))
-      throw new Error(`a volume, tiling or atlas dimension exceeds this browser's MAX_3D_TEXTURE_SIZE ${max3d}`);
+      throw new Error(`the volume ${s.dims.join('x')} (or its tiling or atlas) exceeds this browser's MAX_3D_TEXTURE_SIZE ${max3d}; ` +
+        `bake a smaller level with \`limner-bake bake RECIPE --max-dim ${max3d}\``);
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
     const voxels = s.dims[0] * s.dims[1] * s.dims[2];
     const one = [1, 1, 1], zero = new Uint8Array(4);

@@ -222,6 +222,25 @@ if (fs.existsSync(sharedData) && fs.existsSync(bake)) {
 } else {
   say(`note  no ../shared/data or limner-bake: the u16, f32 and value-range cases are skipped`);
 }
+// A volume wider than the software rasterisers' MAX_3D_TEXTURE_SIZE (8300 voxels along x), and its smaller level from
+// limner-bake's --max-dim 2048: the first is refused with the option named, the second opens.
+const widePacks = [];
+if (fs.existsSync(bake)) {
+  const [X, Y, Z] = [8300, 8, 8];
+  const voxels = new Uint8Array(X * Y * Z);
+  for (let i = 0; i < voxels.length; ++i) voxels[i] = 40 + ((i * 7919) % 97) + ((i % X) % 64 < 32 ? 80 : 0);
+  fs.writeFileSync(path.join(tmp, 'wide.raw'), voxels);
+  fs.writeFileSync(path.join(tmp, 'wide.json'), JSON.stringify({ dims: [X, Y, Z], type: 'uint8', byte_order: 'little', spacing: [1, 1, 1] }));
+  const recipe = path.join(tmp, 'wide_recipe.json');
+  fs.writeFileSync(recipe, JSON.stringify({
+    volume: path.join(tmp, 'wide.raw'),  // render_scale 64: the turned lattice of so long a volume stays small
+    objects: [{ name: 'bright', value_range: [100, 255], sample: { box: [0, 0, 0, 40, 8, 8] }, cube_size: 4, render_scale: 64 }],
+    settings: { seed: 3, edges: 'none' },
+  }));
+  await run(bake, ['bake', recipe, '--out', path.join(packs, 'wide.limner'), '--force', '--quiet']);
+  await run(bake, ['bake', recipe, '--out', path.join(packs, 'wide_level.limner'), '--force', '--quiet', '--max-dim', '2048']);
+  widePacks.push('wide.limner', 'wide_level.limner');
+}
 for (const p of otherPacks) for (const args of [['--mode', 'slice'], ['--mode', 'volume']]) native(args, S512, path.join(packs, p));
 if (otherPacks.includes('engine_values.limner')) native(['--mode', 'volume', '--hide', 'housing'], S512, path.join(packs, 'engine_values.limner'));
 if (otherPacks.length) native([], [640, 480], path.join(packs, 'ct_i16.limner'));
@@ -361,6 +380,7 @@ try {
     { name: 'not a pack', file: 'notapack.limner', word: /not_a_pack/ },
     { name: 'a format 1.0 pack', file: 'golden_v1_0.limner', word: /unsupported_version: pack format 1\.0 .*limner-bake upgrade/ },
     { name: 'missing URL (404)', file: 'missing.limner', word: null },
+    ...(widePacks.length ? [{ name: 'a volume wider than MAX_3D_TEXTURE_SIZE', file: 'wide.limner', word: /8300x8x8 .*MAX_3D_TEXTURE_SIZE \d+; bake a smaller level with `limner-bake bake RECIPE --max-dim \d+`/ }] : []),
   ];
   for (const b of broken) {
     const page = await browser.newPage({ width: 800, height: 600 });
@@ -467,6 +487,13 @@ try {
     const { page, image } = await openAt([['mode', 'volume'], ['hide', 'housing']], S512, name, 'engine_values.limner');
     await page.close();
     if (image) judge(`${name} 512x512`, image, await native(['--mode', 'volume', '--hide', 'housing'], S512, path.join(packs, 'engine_values.limner')), VOLUME);
+  }
+
+  if (widePacks.length) {  // the smaller level opens and draws as limner-play draws it
+    const name = 'wide_level.limner (--max-dim 2048) slice';
+    const { page, image } = await openAt([['mode', 'slice'], ['plane', 'z=0.5']], S512, name, 'wide_level.limner');
+    await page.close();
+    if (image) judge(`${name} 512x512`, image, await native(['--mode', 'slice', '--plane', 'z=0.5'], S512, path.join(packs, 'wide_level.limner')), SLICE);
   }
 
   // 9. A saved view: view=NAME against limner-play render --view NAME; an unknown name is an error.
