@@ -39,7 +39,8 @@ void for_each_block(const VolumeGrid& in, const VolumeGrid& out, const std::arra
         block.clear();
         for (int64_t k = z * f[2]; k < std::min(in.dims[2], (z + 1) * f[2]); ++k)
           for (int64_t j = y * f[1]; j < std::min(in.dims[1], (y + 1) * f[1]); ++j)
-            for (int64_t i = x * f[0]; i < std::min(in.dims[0], (x + 1) * f[0]); ++i) block.push_back(in.index(i, j, k));
+            for (int64_t i = x * f[0]; i < std::min(in.dims[0], (x + 1) * f[0]); ++i)
+              block.push_back(in.index(i, j, k));
         fn(out.index(x, y, z), block);
       }
   });
