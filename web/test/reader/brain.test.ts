@@ -84,7 +84,11 @@ describe('brain sample pack', () => {
     const labels = readLabels(p, v.dims, objects.length)!;
     expect(labels.length).toBe(voxels);
     expect(Math.max(...new Set(labels))).toBeLessThanOrEqual(objects.length);
-    expect(readGradients(p, v.dims)!.length).toBe(4 * voxels);
+    // The bake leaves GRAD to the player (SVOL params[1] = 1); an older pack stores it.
+    const gradients = readGradients(p, v.dims);
+    if (v.gradientsDerived) expect(gradients).toBeNull();
+    else expect(gradients!.length).toBe(4 * voxels);
+    expect(v.gradientsDerived).toBe(info.required_features.includes('derived-gradients'));
     const bricks = readBricks(p, v.dims, objects.length)!;
     const b = section('BRCK');
     expect(bricks.dims).toEqual(b.dims);
