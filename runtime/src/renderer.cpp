@@ -324,14 +324,15 @@ Status Renderer::ensure_gradients() {
   if (!gradients_pending_ || (flags_ & LIMNER_RENDERER_SHADER_GRADIENTS)) return {};
   const Scene& s = scene_;
   glDeleteTextures(1, &tex_gradient_);
+  tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, nullptr, true, 0, nullptr);
+  if (auto st = derive_gradients({tex_volume_, tex_gradient_, s.dims, s.spacing, value_scale_, value_bias_}); !st)
+    return st;  // still pending: every volume frame reports it rather than shading with an empty texture
+  if (auto st = gl_status("deriving the gradients"); !st) return st;
   const uint64_t bytes = s.voxel_count() * 4;
-  tex_gradient_ =
-      make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, nullptr, true, bytes, &memory_.gradients);
+  memory_.gradients = bytes;
   memory_.total += bytes;
   gradients_pending_ = false;
-  if (auto st = derive_gradients({tex_volume_, tex_gradient_, s.dims, s.spacing, value_scale_, value_bias_}); !st)
-    return st;
-  return gl_status("deriving the gradients");
+  return {};
 }
 
 Status Renderer::ensure_program(Program& program, const char* fragment_stage) {

@@ -18,8 +18,8 @@ namespace limner::detail {
 
 using nlohmann::json;
 
-// The player derives GRAD from SVOL at load (format/SPEC.md "GRAD"): a quarter of the pack's bytes
-// saved for a pass a GPU runs in milliseconds (docs/format.md).
+// The player derives GRAD from SVOL at load (format/SPEC.md "GRAD"): stored, it was most of a
+// pack's bytes, and a GPU derives it in one pass (docs/format.md).
 constexpr pack::VolumeGradients kGradients = pack::kGradientsDerived;
 
 const PackAssembler::SectionFn PackAssembler::kSections[] = {

@@ -32,8 +32,8 @@ class SectionData {
   SectionData() = default;
   static SectionData view(std::span<const std::byte> bytes);
   // `size` bytes, not initialised, 64-byte aligned, for a decoder to fill through `writable`.
-  // Buffers of megabytes ask the OS for huge pages: decoding into fresh memory was mostly page
-  // faults (bench/gradients' profile of a 27 M-voxel pack). Throws std::bad_alloc.
+  // Buffers of megabytes ask the OS for huge pages: decoding into fresh memory is otherwise
+  // mostly page faults (docs/format.md). Throws std::bad_alloc.
   static SectionData allocate(size_t size, std::byte*& writable);
   std::span<const std::byte> bytes() const { return view_; }
   const void* data() const { return view_.data(); }

@@ -120,10 +120,10 @@ export class Renderer {
     const gl = this.gl, s = this.scene;
     gl.deleteTexture(this.tex.gradient);
     this.tex.gradient = this.texture3d(gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, s.dims, null, true);
+    deriveGradients(gl, { volume: this.tex.volume, gradient: this.tex.gradient, dims: s.dims, spacing: s.spacing,
+      valueScale: this.valueScale, valueBias: this.valueBias });  // throws: still pending, reported again
     this.textureBytes += s.dims[0] * s.dims[1] * s.dims[2] * 4;
     this.gradientsPending = false;
-    deriveGradients(gl, { volume: this.tex.volume, gradient: this.tex.gradient, dims: s.dims, spacing: s.spacing,
-      valueScale: this.valueScale, valueBias: this.valueBias });
   }
 
   // Frees the pack's textures and buffers (another pack replaces this one; programs are kept).
