@@ -1,8 +1,10 @@
 // Pieces of the writers: entries from shapes, zstd compression, the header.
 #include <zstd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <new>
+#include <thread>
 
 #include "pack_internal.h"
 
@@ -31,6 +33,12 @@ Result<std::vector<std::byte>> zstd_compress(std::span<const std::byte> bytes, i
     if (!cctx) return make_error(Errc::out_of_memory, "zstd: cannot create a compression context");
     ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, level);
     ZSTD_CCtx_setParameter(cctx, ZSTD_c_contentSizeFlag, 1);
+    // Large sections on every core: zstd's jobs do not depend on the worker count, so the bytes are
+    // the same on any machine with any core count. Small ones stay single-threaded, as written
+    // before. A libzstd without threads refuses the parameter and compresses on one.
+    constexpr size_t kThreadedFrom = size_t(8) << 20;
+    if (bytes.size() >= kThreadedFrom)
+      ZSTD_CCtx_setParameter(cctx, ZSTD_c_nbWorkers, int(std::clamp(std::thread::hardware_concurrency(), 1u, 8u)));
     const size_t n = ZSTD_compress2(cctx, out.data(), out.size(), bytes.data(), bytes.size());
     ZSTD_freeCCtx(cctx);
     if (ZSTD_isError(n)) return make_error(Errc::invalid_argument, std::string("zstd: ") + ZSTD_getErrorName(n));

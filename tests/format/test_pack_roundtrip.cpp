@@ -1,6 +1,7 @@
 // Every section kind survives a write and a read, raw and zstd, in memory and on disk.
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 
 #include "test_util.h"
@@ -229,6 +230,29 @@ TEST(Writer, RefusesInconsistentSections) {
   EXPECT_EQ(w.add(pack::kKindVolume, 0, shape3(pack::kElemU8, 5, 2, 1), bytes_of(v)).error().code,
             Errc::invalid_argument)
       << "(kind, id) must be unique";
+}
+
+// A section of megabytes is compressed on several threads: it reads back exactly, and writing it
+// again gives the same bytes.
+TEST(Writer, LargeZstdSectionsReadBackAndWriteTheSameBytes) {
+  std::vector<uint8_t> v(size_t(12) << 20);  // over the threaded size
+  uint32_t x = 12345;
+  for (size_t i = 0; i < v.size(); ++i) x = x * 1664525u + 1013904223u, v[i] = uint8_t((x >> 28) + i / 4096 % 7);
+  auto write = [&] {
+    PackWriter w;
+    EXPECT_TRUE(w.add(pack::kKindVolume, 0, shape3(pack::kElemU8, 4096, 1024, 3), bytes_of(v), pack::kCodecZstd).ok());
+    return w.finish_memory();
+  };
+  const auto a = write(), b = write();
+  EXPECT_EQ(a, b);
+  auto r = PackReader::open_memory(a);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const auto* e = r->find(pack::kKindVolume);
+  EXPECT_LT(e->stored_size, v.size() * 7 / 10);  // 4 random bits a byte: compressed toward half
+  auto back = r->read(*e);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->size(), v.size());
+  EXPECT_EQ(std::memcmp(back->data(), v.data(), v.size()), 0);
 }
 
 TEST(Writer, EmptyPackIsValid) {
