@@ -1,7 +1,7 @@
 // GRAD derived at load (SPEC.md "GRAD", SVOL params[1] = 1), the WebGL2 twin of
 // runtime/src/gradient_pass.cpp: one draw per z layer into the gradient texture, reading the
 // volume texture as uploaded, with shaders/gradient.frag.glsl.
-import { shaderSource } from './shaders';
+import { programFor } from './program';
 
 export interface GradientPassInput {
   volume: WebGLTexture;    // R8 or R16 (or R16F), as uploaded for rendering
@@ -12,14 +12,6 @@ export interface GradientPassInput {
   valueBias: number;
 }
 
-function compile(gl: WebGL2RenderingContext, type: number, source: string, name: string): WebGLShader {
-  const sh = gl.createShader(type)!;
-  gl.shaderSource(sh, source);
-  gl.compileShader(sh);
-  if (!gl.getShaderParameter(sh, gl.COMPILE_STATUS)) throw new Error(`GLSL compile error in ${name}: ${gl.getShaderInfoLog(sh)}`);
-  return sh;
-}
-
 // Leaves the framebuffer, viewport, program and vertex array bound as they were.
 export function deriveGradients(gl: WebGL2RenderingContext, input: GradientPassInput): void {
   const saved = {
@@ -28,29 +20,21 @@ export function deriveGradients(gl: WebGL2RenderingContext, input: GradientPassI
     vertexArray: gl.getParameter(gl.VERTEX_ARRAY_BINDING) as WebGLVertexArrayObject | null,
     viewport: gl.getParameter(gl.VIEWPORT) as Int32Array,
   };
-  const vs = compile(gl, gl.VERTEX_SHADER, shaderSource('fullscreen.vert', ''), 'fullscreen.vert.glsl');
-  const fs = compile(gl, gl.FRAGMENT_SHADER, shaderSource('gradient.frag', ''), 'gradient.frag.glsl');
-  const program = gl.createProgram()!;
-  gl.attachShader(program, vs);
-  gl.attachShader(program, fs);
-  gl.linkProgram(program);
-  gl.deleteShader(vs);
-  gl.deleteShader(fs);
-  if (!gl.getProgramParameter(program, gl.LINK_STATUS)) throw new Error(`GLSL link error in gradient.frag.glsl: ${gl.getProgramInfoLog(program)}`);
+  const program = programFor(gl, 'gradient.frag', '').ready();  // cached with the renderer's programs
   const framebuffer = gl.createFramebuffer()!, vertexArray = gl.createVertexArray()!;
   const [X, Y, Z] = input.dims as [number, number, number];
   try {
     gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, framebuffer);
     gl.bindVertexArray(vertexArray);
-    gl.useProgram(program);
+    gl.useProgram(program.id);
     gl.activeTexture(gl.TEXTURE0);
     gl.bindTexture(gl.TEXTURE_3D, input.volume);
-    gl.uniform1i(gl.getUniformLocation(program, 'u_volume'), 0);
-    gl.uniform2f(gl.getUniformLocation(program, 'u_value_scale_bias'), input.valueScale, input.valueBias);
-    gl.uniform3i(gl.getUniformLocation(program, 'u_volume_size'), X, Y, Z);
+    gl.uniform1i(program.u('u_volume'), 0);
+    gl.uniform2f(program.u('u_value_scale_bias'), input.valueScale, input.valueBias);
+    gl.uniform3i(program.u('u_volume_size'), X, Y, Z);
     const sp = input.spacing;
-    gl.uniform3f(gl.getUniformLocation(program, 'u_inv_spacing'), 1 / sp[0]!, 1 / sp[1]!, 1 / sp[2]!);
-    const layer = gl.getUniformLocation(program, 'u_layer');
+    gl.uniform3f(program.u('u_inv_spacing'), 1 / sp[0]!, 1 / sp[1]!, 1 / sp[2]!);
+    const layer = program.u('u_layer');
     gl.viewport(0, 0, X, Y);
     gl.disable(gl.BLEND);
     gl.disable(gl.DEPTH_TEST);
@@ -69,6 +53,5 @@ export function deriveGradients(gl: WebGL2RenderingContext, input: GradientPassI
     gl.viewport(saved.viewport[0]!, saved.viewport[1]!, saved.viewport[2]!, saved.viewport[3]!);
     gl.deleteFramebuffer(framebuffer);
     gl.deleteVertexArray(vertexArray);
-    gl.deleteProgram(program);
   }
 }

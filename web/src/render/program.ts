@@ -29,7 +29,8 @@ export class Program {
     for (const [sh] of this.shaders) gl.attachShader(this.id, sh);
     gl.linkProgram(this.id);
   }
-  // Throws the compile or link log on failure; binds the Objects block once.
+  // Throws the compile or link log on failure; binds the Objects block once (every stage but the
+  // gradient pass, which reads the volume only).
   ready(): this {
     if (this.checked) return this;
     const gl = this.gl;
@@ -41,8 +42,8 @@ export class Program {
     for (const [sh] of this.shaders) gl.deleteShader(sh);
     this.shaders = [];
     const block = gl.getUniformBlockIndex(this.id, 'Objects');
-    if (block === gl.INVALID_INDEX) throw new Error('shader lacks the Objects uniform block');
-    gl.uniformBlockBinding(this.id, block, 0);
+    if (block !== gl.INVALID_INDEX) gl.uniformBlockBinding(this.id, block, 0);
+    else if (this.stage !== 'gradient.frag') throw new Error('shader lacks the Objects uniform block');
     this.checked = true;
     return this;
   }
@@ -61,7 +62,7 @@ export function programDefines(tf2d: boolean, boundary: boolean): string {
 }
 
 const programs = new WeakMap<WebGL2RenderingContext, Map<string, Program>>();
-export function programFor(gl: WebGL2RenderingContext, stage: 'slice.frag' | 'volume.frag', defines: string): Program {
+export function programFor(gl: WebGL2RenderingContext, stage: Exclude<Stage, 'fullscreen.vert'>, defines: string): Program {
   let cache = programs.get(gl);
   if (!cache) programs.set(gl, (cache = new Map()));
   const key = `${stage}\n${defines}`;
