@@ -1,7 +1,7 @@
 // A zero-dependency static server for the web player: web/dist at / and packs at /packs/.
 // Used by scripts/serve, the browser tests (test/browser/run.mjs) and bench/web/run.mjs.
 //
-//   node web/serve.mjs [--host 127.0.0.1] [--port 8765] [--dist DIR] [PACK_OR_DIR...]
+//   node web/serve.mjs [--host 127.0.0.1] [--port 8765] [--dist DIR] [--rate MB_PER_S] [PACK_OR_DIR...]
 //
 // Each PACK is served as /packs/<its file name>; a directory serves every file in it the same way.
 // Responses carry Content-Length (the player shows download progress from it), are never
@@ -66,8 +66,10 @@ function send(res, status, text) {
   res.end(body);
 }
 
-// Returns an http.Server (not yet listening). options: { dist, packs: [file or dir...], log(line) }.
-export function createServer({ dist = defaultDist, packs = [], log = null } = {}) {
+// Returns an http.Server (not yet listening). options: { dist, packs: [file or dir...], log(line),
+// rate (pack bytes per second, 0 = unlimited: a school network, for bench/web), hold (pack name ->
+// { at, release }: see sendPaced; for the browser tests) }.
+export function createServer({ dist = defaultDist, packs = [], log = null, rate = 0, hold = {} } = {}) {
   const root = path.resolve(dist);
   const findPack = packResolver(packs);
   return http.createServer((req, res) => {
@@ -132,11 +134,44 @@ export function createServer({ dist = defaultDist, packs = [], log = null } = {}
     res.writeHead(status, headers);
     done(status);
     if (req.method === 'HEAD' || st.size === 0) return res.end();
+    const held = hold[path.basename(file)];
+    if (pathname.startsWith('/packs/') && (rate > 0 || held)) return void sendPaced(res, file, start, end, rate, held);
     const stream = fs.createReadStream(file, { start, end, highWaterMark: 1 << 20 });  // 1 MiB reads: 64 KiB ones made a 43 MB pack take ~1 s on loopback
     stream.on('error', () => res.destroy());
     res.on('close', () => stream.destroy());
     stream.pipe(res);
   });
+}
+
+// A pack's bytes [start, end] at `rate` bytes per second (0: as fast as they go), and with
+// `held` = { at, release }: the first `at` bytes, then a wait for `release`, a promise of 'rest'
+// (send the others) or 'close' (drop the connection, as a network that fails would).
+async function sendPaced(res, file, start, end, rate, held) {
+  const chunk = 64 << 10;
+  const buf = Buffer.alloc(chunk);
+  const t0 = Date.now();
+  let fh = null;
+  try {
+    fh = await fs.promises.open(file, 'r');
+    for (let pos = start, sent = 0; pos <= end && !res.destroyed; ) {
+      if (held && sent === held.at) {
+        if ((await held.release) === 'close') return void res.destroy();
+      }
+      const limit = held && sent < held.at ? held.at - sent : chunk;
+      const { bytesRead } = await fh.read(buf, 0, Math.min(chunk, limit, end - pos + 1), pos);
+      if (bytesRead === 0) break;
+      if (!res.write(Buffer.from(buf.subarray(0, bytesRead)))) await new Promise((r) => res.once('drain', r));
+      pos += bytesRead;
+      sent += bytesRead;
+      const due = rate > 0 ? t0 + (sent / rate) * 1000 : 0;
+      if (due > Date.now()) await new Promise((r) => setTimeout(r, due - Date.now()));
+    }
+    res.end();
+  } catch {
+    res.destroy();
+  } finally {
+    await fh?.close();
+  }
 }
 
 // Starts a server; resolves to { server, url, port, close() }. port 0 picks a free one.
@@ -166,6 +201,7 @@ async function main(argv) {
   let port = 8765;
   let dist = defaultDist;
   let quiet = false;
+  let rate = 0;
   const packs = [];
   for (let i = 0; i < argv.length; ++i) {
     const a = argv[i];
@@ -173,8 +209,9 @@ async function main(argv) {
     else if (a === '--port') port = Number(argv[++i]);
     else if (a === '--dist') dist = argv[++i];
     else if (a === '--quiet') quiet = true;
+    else if (a === '--rate') rate = Number(argv[++i]) * 1e6;
     else if (a === '-h' || a === '--help') {
-      console.log('usage: node web/serve.mjs [--host 127.0.0.1] [--port 8765] [--dist DIR] [--quiet] [PACK_OR_DIR...]');
+      console.log('usage: node web/serve.mjs [--host 127.0.0.1] [--port 8765] [--dist DIR] [--quiet] [--rate MB_PER_S] [PACK_OR_DIR...]');
       return;
     } else packs.push(a);
   }
@@ -184,7 +221,7 @@ async function main(argv) {
   }
   let s;
   try {
-    s = await startServer({ host, port, dist, packs, log: quiet ? null : (line) => console.log(line) });
+    s = await startServer({ host, port, dist, packs, rate, log: quiet ? null : (line) => console.log(line) });
   } catch (e) {
     console.error(`serve: ${e.code === 'EADDRINUSE' ? `${host}:${port} is in use (--port N picks another)` : e.message}`);
     process.exit(1);

@@ -42,8 +42,9 @@ pack::SectionEntry entry_from_shape(uint32_t kind, uint32_t id, const SectionSha
 // Compresses `bytes` as one zstd frame with its content size.
 Result<std::vector<std::byte>> zstd_compress(std::span<const std::byte> bytes, int level);
 
-// The 128-byte header for a pack whose table holds `count` entries at `table_offset`.
-pack::FileHeader make_header(uint64_t table_offset, uint32_t count, uint64_t required_features,
+// The 128-byte header for a pack of `file_size` bytes whose table holds `count` entries at
+// `table_offset`.
+pack::FileHeader make_header(uint64_t table_offset, uint32_t count, uint64_t file_size, uint64_t required_features,
                              uint64_t table_checksum);
 
 // Header checksum: bytes [0,120) and, for a newer minor with a larger header, [128, header_size).

@@ -50,7 +50,7 @@ Result<std::vector<std::byte>> zstd_compress(std::span<const std::byte> bytes, i
   }
 }
 
-pack::FileHeader make_header(uint64_t table_offset, uint32_t count, uint64_t required_features,
+pack::FileHeader make_header(uint64_t table_offset, uint32_t count, uint64_t file_size, uint64_t required_features,
                              uint64_t table_checksum) {
   pack::FileHeader h{};
   std::memcpy(h.identifier, pack::kIdentifier, sizeof(h.identifier));
@@ -60,7 +60,7 @@ pack::FileHeader make_header(uint64_t table_offset, uint32_t count, uint64_t req
   h.entry_size = sizeof(pack::SectionEntry);
   h.table_offset = table_offset;
   h.section_count = count;
-  h.file_size = table_offset + uint64_t(count) * sizeof(pack::SectionEntry);
+  h.file_size = file_size;
   h.required_features = required_features;
   h.table_checksum = table_checksum;
   h.header_checksum = header_checksum(std::as_bytes(std::span(&h, 1)));

@@ -71,14 +71,32 @@ struct PackWriter::Impl {
   std::vector<pack::SectionEntry> entries;  // offsets assigned by layout()
   std::vector<std::vector<std::byte>> stored;
 
-  // Places the sections after the header on 64-byte boundaries; returns the table offset.
-  uint64_t layout() {
-    uint64_t at = sizeof(pack::FileHeader);
-    for (auto& e : entries) {
-      e.offset = align_up(at, pack::kSectionAlignment);
-      at = e.offset + e.stored_size;
+  // The table right after the header, then the sections in stream order (pack::kStreamOrder) on
+  // 64-byte boundaries, so that a reader of a download finds the table in its first bytes and a
+  // first picture's sections before MASK and META. The table keeps the order of add().
+  struct Layout {
+    uint64_t table_offset = 0;
+    uint64_t file_size = 0;
+  };
+  Layout layout() {
+    Layout l;
+    l.table_offset = align_up(sizeof(pack::FileHeader), pack::kSectionAlignment);
+    uint64_t at = l.table_offset + entries.size() * sizeof(pack::SectionEntry);
+    std::vector<size_t> order(entries.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return pack::stream_rank(entries[a].kind) < pack::stream_rank(entries[b].kind);
+    });
+    for (const size_t i : order) {
+      entries[i].offset = align_up(at, pack::kSectionAlignment);
+      at = entries[i].offset + entries[i].stored_size;
     }
-    return align_up(at, pack::kSectionAlignment);
+    l.file_size = at;
+    return l;
+  }
+  pack::FileHeader header(const Layout& l, std::span<const std::byte> table) const {
+    return detail::make_header(l.table_offset, uint32_t(entries.size()), l.file_size, features_of(entries),
+                               xxhash64(table.data(), table.size()));
   }
 };
 
@@ -123,30 +141,28 @@ Status PackWriter::add_json(uint32_t kind, uint32_t id, std::string_view json, p
 }
 
 std::vector<std::byte> PackWriter::finish_memory() {
-  const uint64_t table_offset = impl_->layout();
+  const Impl::Layout l = impl_->layout();
   const std::vector<std::byte> table = table_bytes(impl_->entries);
-  const pack::FileHeader h = detail::make_header(table_offset, uint32_t(impl_->entries.size()),
-                                                 features_of(impl_->entries), xxhash64(table.data(), table.size()));
+  const pack::FileHeader h = impl_->header(l, table);
   std::vector<std::byte> out(h.file_size);
   std::memcpy(out.data(), &h, sizeof(h));
+  if (!table.empty()) std::memcpy(out.data() + l.table_offset, table.data(), table.size());
   for (size_t i = 0; i < impl_->entries.size(); ++i)
     if (!impl_->stored[i].empty())
       std::memcpy(out.data() + impl_->entries[i].offset, impl_->stored[i].data(), impl_->stored[i].size());
-  if (!table.empty()) std::memcpy(out.data() + table_offset, table.data(), table.size());
   return out;
 }
 
 Status PackWriter::write_file(const std::string& path) {
-  const uint64_t table_offset = impl_->layout();
+  const Impl::Layout l = impl_->layout();
   const std::vector<std::byte> table = table_bytes(impl_->entries);
-  const pack::FileHeader h = detail::make_header(table_offset, uint32_t(impl_->entries.size()),
-                                                 features_of(impl_->entries), xxhash64(table.data(), table.size()));
+  const pack::FileHeader h = impl_->header(l, table);
   auto file = detail::TempFile::create(path);
   if (!file) return std::move(file).error();
   if (Status s = file->write_at(0, std::as_bytes(std::span(&h, 1))); !s) return s;
+  if (Status s = file->write_at(l.table_offset, table); !s) return s;
   for (size_t i = 0; i < impl_->entries.size(); ++i)
     if (Status s = file->write_at(impl_->entries[i].offset, impl_->stored[i]); !s) return s;
-  if (Status s = file->write_at(table_offset, table); !s) return s;
   if (Status s = file->set_size(h.file_size); !s) return s;
   return file->commit();
 }
@@ -257,7 +273,9 @@ Status PackStreamWriter::commit() {
   if (Status s = impl_->usable("commit"); !s) return s;
   const uint64_t table_offset = align_up(impl_->cursor, pack::kSectionAlignment);
   const std::vector<std::byte> table = table_bytes(impl_->entries);
-  const pack::FileHeader h = detail::make_header(table_offset, uint32_t(impl_->entries.size()),
+  // Sections are written as they come, so the table goes last here (PackWriter puts it first).
+  const uint64_t file_size = table_offset + table.size();
+  const pack::FileHeader h = detail::make_header(table_offset, uint32_t(impl_->entries.size()), file_size,
                                                  features_of(impl_->entries), xxhash64(table.data(), table.size()));
   if (Status s = impl_->file.write_at(table_offset, table); !s) return s;
   if (Status s = impl_->file.write_at(0, std::as_bytes(std::span(&h, 1))); !s) return s;

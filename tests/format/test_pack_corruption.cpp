@@ -34,7 +34,8 @@ TEST(Corruption, EverySingleByteChangeOfHeaderAndTableIsCaught) {
   const pack::FileHeader h = test::header_of(good);
   std::vector<uint64_t> positions;
   for (uint64_t i = 0; i < sizeof(pack::FileHeader); ++i) positions.push_back(i);
-  for (uint64_t i = h.table_offset; i < good.size(); ++i) positions.push_back(i);
+  const uint64_t table_end = h.table_offset + uint64_t(h.section_count) * h.entry_size;
+  for (uint64_t i = h.table_offset; i < table_end; ++i) positions.push_back(i);
   size_t tried = 0;
   for (uint64_t pos : positions) {
     for (int v = 0; v < 256; ++v) {
@@ -58,7 +59,8 @@ TEST(Corruption, ResealedChangesAreStructurallyCheckedNeverCrash) {
   size_t refused = 0, accepted = 0;
   const int values[] = {0x00, 0x01, 0x02, 0x04, 0x08, 0x10, 0x20, 0x40, 0x7F, 0x80, 0xC0, 0xFE, 0xFF};
   for (uint64_t pos = 0; pos < good.size(); ++pos) {
-    const bool in_header = pos < 120, in_table = pos >= h.table_offset;
+    const bool in_header = pos < 120,
+               in_table = pos >= h.table_offset && pos < h.table_offset + uint64_t(h.section_count) * h.entry_size;
     if (!in_header && !in_table) continue;
     for (int v : values) {
       if (std::byte(v) == good[pos]) continue;

@@ -179,18 +179,37 @@ TEST_P(RoundTrip, EveryKindOnDiskBothWriters) {
   }
   ASSERT_TRUE(w.write_file(a).ok());
   ASSERT_TRUE(s->commit().ok());
-  EXPECT_EQ(test::read_file(a), test::read_file(b)) << "the two writers lay out the same pack";
   EXPECT_EQ(test::read_file(a), w.finish_memory());
+  // PackWriter: the table right after the header, the sections in stream order behind it.
+  // PackStreamWriter: the sections as they came, the table last. The same sections either way.
   auto r = PackReader::open(a, ReaderOptions{.verify_checksums = true});
+  auto rs = PackReader::open(b, ReaderOptions{.verify_checksums = true});
   ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_TRUE(rs.ok()) << rs.error().message;
   EXPECT_EQ(r->path(), a);
   EXPECT_TRUE(r->validate().ok());
+  EXPECT_TRUE(rs->validate().ok());
+  EXPECT_EQ(r->header().table_offset, sizeof(pack::FileHeader));
+  EXPECT_GT(rs->header().table_offset, rs->sections().back().offset);
+  uint64_t previous_offset = 0;
+  uint32_t previous_rank = 0;
+  for (const auto& kind : pack::kStreamOrder)
+    for (const auto& e : r->sections())
+      if (e.kind == kind) {
+        EXPECT_GE(e.offset, previous_offset) << fourcc_string(e.kind) << " id " << e.id << " is out of stream order";
+        EXPECT_GE(pack::stream_rank(e.kind), previous_rank);
+        previous_offset = e.offset, previous_rank = pack::stream_rank(e.kind);
+      }
   for (size_t i = 0; i < all.size(); ++i) {
-    const pack::SectionEntry* e = r->find(all[i].kind, uint32_t(i));
-    ASSERT_NE(e, nullptr);
-    auto data = r->read(*e);
-    ASSERT_TRUE(data.ok());
-    EXPECT_EQ(std::memcmp(data->data(), all[i].bytes.data(), data->size()), 0) << all[i].name;
+    for (const PackReader* reader : {&*r, &*rs}) {
+      const pack::SectionEntry* e = reader->find(all[i].kind, uint32_t(i));
+      ASSERT_NE(e, nullptr);
+      EXPECT_EQ(e->checksum, r->sections()[i].checksum) << all[i].name;
+      auto data = reader->read(*e);
+      ASSERT_TRUE(data.ok());
+      ASSERT_EQ(data->size(), all[i].bytes.size());
+      EXPECT_EQ(std::memcmp(data->data(), all[i].bytes.data(), data->size()), 0) << all[i].name;
+    }
   }
   std::filesystem::remove_all(dir);
 }

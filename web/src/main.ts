@@ -25,7 +25,7 @@ let quality = 1;
 let interacting = false;
 let lastFullMs = 0;
 let scheduled = false;
-let firstFrameMs = 0, loadMs = 0;
+let firstFrameMs = 0, loadMs = 0, wholeMs = 0;  // wholeMs: when the last byte of the pack was in and checked
 const phases: Record<string, number> = {};  // ms per loading phase, for bench/web
 function phase(name: string, since: number): number { const now = performance.now(); phases[name] = now - since; return now; }
 const gl = canvas.getContext('webgl2', { antialias: false, depth: false, stencil: false, alpha: true, premultipliedAlpha: false, preserveDrawingBuffer: true });
@@ -119,8 +119,10 @@ function changedBriefly(): void {
 
 // The URL's render options apply to the pack the URL names; a dropped or chosen pack opens with
 // its own defaults (its objects may have other names).
+let loads = 0;  // start() calls so far: a pack's late download result is for that pack only
 async function start(source: { url?: string; file?: File }): Promise<void> {
   const t0 = performance.now();
+  const generation = ++loads;
   document.body.classList.remove('empty');
   choose.hidden = true;
   renderer?.dispose();
@@ -131,9 +133,10 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
   document.title = 'limner';
   try {
     if (!gl) throw new Error('this browser has no WebGL2 (needed to draw packs)');
-    const { bytes, name } = source.url ? await fetchPack(source.url, progress) : await readFile(source.file!, progress);
+    const arriving = source.url ? await fetchPack(source.url, progress) : await readFile(source.file!, progress);
+    const name = arriving.name;
     let t = phase('fetch', t0);
-    const scene = await openScene(bytes, name, progress, phases);
+    const scene = await openScene(arriving, progress, phases);
     t = phase('open+decode', t);
     showStatus('uploading…');
     await new Promise((r) => setTimeout(r, 0));
@@ -152,7 +155,16 @@ async function start(source: { url?: string; file?: File }): Promise<void> {
     const err = gl.getError();
     if (err !== gl.NO_ERROR) throw new Error(`WebGL error 0x${err.toString(16)} during the first frame`);
     firstFrameMs = performance.now();
-    showStatus(scene.viewsError ? `views not shown: ${scene.viewsError}` : '');
+    const settled = () => showStatus(scene.viewsError ? `views not shown: ${scene.viewsError}` : '');
+    settled();
+    // The first picture may come before the end of the file (MASK, META): the rest is checked as it lands.
+    arriving.rest.then(() => {
+      if (generation !== loads) return;  // another pack was opened since
+      wholeMs = performance.now();
+      settled();
+    }, (e: unknown) => {
+      if (generation === loads) fail(e instanceof Error ? e.message : String(e));
+    });
     if (page.ui) {
       gui = buildPanel(renderer, { changed: changedBriefly, openFile: () => picker.click(), shareLink: () => void shareLink(), setQuality: (q) => { quality = q; requestDraw(); } },
         (m) => showStatus(m));
@@ -212,9 +224,9 @@ const hook = {
     if (!renderer) throw new Error('no pack loaded');
     return currentLink();
   },
-  stats(): { firstFrameMs: number; loadMs: number; textureBytes: number; jsHeapBytes: number | null; phases: Record<string, number> } {
+  stats(): { firstFrameMs: number; wholeMs: number; loadMs: number; textureBytes: number; jsHeapBytes: number | null; phases: Record<string, number> } {
     const memory = (performance as unknown as { memory?: { usedJSHeapSize: number } }).memory;
-    return { firstFrameMs, loadMs, textureBytes: renderer?.textureBytes ?? 0, jsHeapBytes: memory ? memory.usedJSHeapSize : null, phases: { ...phases } };
+    return { firstFrameMs, wholeMs, loadMs, textureBytes: renderer?.textureBytes ?? 0, jsHeapBytes: memory ? memory.usedJSHeapSize : null, phases: { ...phases } };
   },
 };
 (window as unknown as { limner: typeof hook }).limner = hook;

@@ -6,6 +6,8 @@ import {
   readGradients, readBricks, readBoundary, readViews,
   type ObjectRecord, type AtlasView, type TilingView, type BrickView, type NamedView,
 } from './pack';
+import { kKindMask, kStreamOrder } from './pack/contract';
+import { fourccString } from './pack/util';
 
 export const kValueLutSize = 1024;  // value -> object lookup for value-range objects (as the runtime)
 
@@ -78,8 +80,19 @@ function normaliseF32(data: Float32Array, lo: number, hi: number): Uint16Array {
   return out;
 }
 
-// Reads and checks everything the player draws (every section checksum included, as the C API
-// does at open). Errors are PackErrors naming the section and the field or byte.
+/**
+ * The kinds loadScene reads: the stream order up to MASK (SPEC.md "Streaming"). A download can be
+ * drawn once these have arrived; MASK, META and kinds this reader does not know are never drawn.
+ */
+export const SCENE_KINDS: ReadonlySet<string> = new Set(kStreamOrder.slice(0, kStreamOrder.indexOf(kKindMask)).map(fourccString));
+
+/** The checksums of the sections loadScene does not read (the C API checks every one at open). */
+export function verifyUndrawn(pack: Pack): void {
+  for (const e of pack.entries) if (!SCENE_KINDS.has(e.kind)) pack.verify(e);
+}
+
+// Reads and checks everything the player draws, the checksums of those sections included (the
+// rest: verifyUndrawn). Errors are PackErrors naming the section and the field or byte.
 export function loadScene(pack: Pack, phases?: Record<string, number>): Scene {
   let t = performance.now();
   const lap = (name: string) => {
@@ -87,7 +100,7 @@ export function loadScene(pack: Pack, phases?: Record<string, number>): Scene {
     if (phases) phases[name] = now - t;
     t = now;
   };
-  pack.verifyAll();  // every section once; the views below skip their own check
+  for (const e of pack.entries) if (SCENE_KINDS.has(e.kind)) pack.verify(e);  // once; the views below skip it
   lap('verify checksums');
   const nv = { verify: false };
   const v = readVolume(pack, nv);

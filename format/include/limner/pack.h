@@ -97,7 +97,8 @@ struct WriterOptions {
   int zstd_level = 9;
 };
 
-// Builds a pack. Sections are appended in order; write_file is atomic (temp file, fsync, rename).
+// Builds a pack: the table (in the order of add) right after the header, then the sections in
+// stream order (pack::kStreamOrder). write_file is atomic (temp file, fsync, rename).
 class PackWriter {
  public:
   explicit PackWriter(WriterOptions options = {});

@@ -330,6 +330,28 @@ static_assert(sizeof(BoundaryTexel) == 2);
 static_assert(offsetof(BoundaryTexel, object) == 0);
 static_assert(offsetof(BoundaryTexel, margin_mixed) == 1);
 
+// ---- Stream order (SPEC.md section 6 "Streaming") ----
+// The order in which the writer places sections after the table, so that a player reading the
+// file front to back has what its first picture needs before MASK and META, which no player reads.
+// The largest come first: a player decodes each section while the next ones arrive.
+inline constexpr uint32_t kStreamOrder[] = {
+    kKindVolume, kKindGradients, kKindBoundary, kKindLabels, kKindBricks, kKindTiling,
+    kKindAtlas,  kKindObjects,   kKindOpacity,  kKindViews,  kKindMask,   kKindMeta,
+};
+// A kind's place in kStreamOrder; kinds this version does not know go just before MASK.
+constexpr uint32_t stream_rank(uint32_t kind) {
+  constexpr uint32_t unknown = 10;  // the index of kKindMask
+  uint32_t i = 0;
+  for (const uint32_t k : kStreamOrder) {
+    if (k == kind) return i < unknown ? i : i + 1;
+    ++i;
+  }
+  return unknown;
+}
+static_assert(stream_rank(kKindVolume) == 0 && stream_rank(kKindViews) < stream_rank(fourcc('X', 'X', 'X', 'X')) &&
+              stream_rank(fourcc('X', 'X', 'X', 'X')) < stream_rank(kKindMask) &&
+              stream_rank(kKindMask) < stream_rank(kKindMeta));
+
 // ---- 1.2: GPU-ready sections ----
 // LABL: u8, 1 channel, rank 3, dims = SVOL dims. GRAD: u8, 4 channels, rank 3, dims = SVOL dims;
 // params[0] = the largest |gradient| before clamping, in 1/1000 (informational).

@@ -80,6 +80,7 @@ export const kKindBoundary = 1497648706;
 export const kBoundaryMixed = 128;
 export const kBoundaryMarginMask = 127;
 export const kBoundarySigmaMilli = 0;
+export const kStreamOrder = [1280267859, 1145131591, 1497648706, 1279410508, 1262703170, 1162627412, 1397511233, 1397375567, 1313231951, 1464158550, 1263747405, 1096041805] as const;
 export const kGradientMaxMilli = 0;
 export const kBrickSize = 0;
 export const kBrickObjectEntries = 1;

@@ -237,11 +237,25 @@ export class Pack {
     return this.bytes.subarray(e.offset, e.offset + e.storedSize);
   }
 
+  private readonly verified = new Set<number>();           // entry indexes whose checksum held
+  private readonly decodedAhead = new Map<number, Uint8Array>();  // by decodeAhead, until taken by decode
+
+  /**
+   * Verifies and decodes `e` now, for a later decode() to take: a download decodes each section
+   * as it arrives, while the next ones are still on their way.
+   */
+  decodeAhead(e: SectionEntry): void {
+    if (this.decodedAhead.has(e.index) || e.codec !== CODEC_ZSTD) return;
+    this.decodedAhead.set(e.index, this.decode(e));
+  }
+
   /** xxHash64 of the stored bytes against the entry's checksum. */
   verify(e: SectionEntry): void {
+    if (this.entries[e.index] === e && this.verified.has(e.index)) return;
     const h = xxh64(this.stored(e));
     if (h !== e.checksum)
       throw new PackError('checksum_mismatch', `${this.describe(e)}: checksum is ${hex0x(e.checksum)} but the stored bytes hash to ${hex0x(h)}`);
+    if (this.entries[e.index] === e) this.verified.add(e.index);
   }
 
   /** Every section's checksum, in table order. */
@@ -254,6 +268,11 @@ export class Pack {
    * (codec none; may be unaligned) or a new buffer of exactly rawSize bytes (zstd).
    */
   decode(e: SectionEntry, opts: { verify?: boolean } = {}): Uint8Array {
+    const ahead = this.entries[e.index] === e ? this.decodedAhead.get(e.index) : undefined;
+    if (ahead) {
+      this.decodedAhead.delete(e.index);  // handed over once: the scene owns it now
+      return ahead;
+    }
     const name = this.describe(e);
     const stored = this.stored(e);
     if (opts.verify ?? true) this.verify(e);

@@ -246,7 +246,27 @@ if (otherPacks.includes('engine_values.limner')) native(['--mode', 'volume', '--
 if (otherPacks.length) native([], [640, 480], path.join(packs, 'ct_i16.limner'));
 native(['--view', 'lesson'], S512, viewed);
 
-const server = await startServer({ dist, packs: [packs] });
+// Streaming: the brain pack served up to the first byte of MASK or META (which no player draws;
+// the writer puts them last), then held until the test releases it: with the rest, or by dropping
+// the connection.
+const drawnEnd = (() => {
+  const b = fs.readFileSync(brain);
+  const tableAt = Number(b.readBigUInt64LE(32)), count = b.readUInt32LE(40), entrySize = b.readUInt32LE(20);
+  let end = b.length;
+  for (let i = 0; i < count; ++i) {
+    const e = tableAt + i * entrySize;
+    if (['MASK', 'META'].includes(b.toString('latin1', e, e + 4))) end = Math.min(end, Number(b.readBigUInt64LE(e + 16)));
+  }
+  return end;
+})();
+const releases = {};
+const hold = {};
+for (const name of ['held.limner', 'held_cut.limner']) {
+  fs.symlinkSync(brain, path.join(packs, name));
+  hold[name] = { at: drawnEnd, release: new Promise((r) => { releases[name] = r; }) };
+}
+
+const server = await startServer({ dist, packs: [packs], hold });
 const base = server.url;
 const browser = await launchChromium({ origin: base.replace(/\/$/, '') });
 say(`server ${base}, ${path.basename(play)} and Chromium ready; pack ${brain} (${(size / 1e6).toFixed(1)} MB)`);
@@ -400,6 +420,37 @@ try {
       } else pass(b.name, `'${r.title}', shown on the page`);
     }
     await page.close();
+  }
+
+  // 4b. A streamed pack is drawn once its drawn sections are in, before MASK and META arrive, and
+  // as it is drawn from the whole file; a download that then fails is reported on the page.
+  {
+    const params = [['mode', 'slice']];
+    const whole = await openAt(params, [256, 256], 'streamed: the whole file');
+    const held = await openAt(params, [256, 256], 'streamed: held before MASK', 'held.limner');
+    const stats = held.image && await held.page.evaluate(() => window.limner.stats());
+    if (whole.image && held.image) {
+      const c = compare(held.image, whole.image, 0);
+      const what = `${drawnEnd} of ${size} bytes in (${(100 * drawnEnd / size).toFixed(0)}%), wholeMs ${stats.wholeMs}; against the whole file: max |d| ${c.max}`;
+      if (stats.wholeMs === 0 && c.max === 0) pass('streamed: drawn before MASK and META arrive', what);
+      else fail('streamed: drawn before MASK and META arrive', what);
+      releases['held.limner']('rest');
+      const after = await held.page.waitForFunction(() => window.limner.stats().wholeMs > 0 || document.title !== 'limner: ready', null, { timeout: 30000 })
+        .then(() => held.page.title(), () => 'timed out');
+      if (after === 'limner: ready') pass('streamed: the rest arrives and checks', `title '${after}'`);
+      else fail('streamed: the rest arrives and checks', `title '${after}'`);
+    } else releases['held.limner']('rest');
+    const cut = await openAt(params, [256, 256], 'streamed: cut after the drawn sections', 'held_cut.limner');
+    if (cut.image) {
+      releases['held_cut.limner']('close');
+      const title = await cut.page.waitForFunction(() => document.title.startsWith('limner: error'), null, { timeout: 30000 })
+        .then(() => cut.page.title(), () => cut.page.title());
+      const shown = await cut.page.evaluate(() => document.body.innerText);
+      const word = new RegExp(`held_cut\\.limner: the download stopped at byte ${drawnEnd} of ${size}`);
+      if (word.test(title) && shown.includes(title.replace(/^limner: error:\s*/, ''))) pass('streamed: a download cut after the picture', `'${title}', shown on the page`);
+      else fail('streamed: a download cut after the picture', `title '${title}' does not match ${word} or is not shown (body '${shown.slice(0, 160)}')`);
+    } else releases['held_cut.limner']('close');
+    for (const p of [whole.page, held.page, cut.page]) await p.close();
   }
 
   // 5. ui=0: only a canvas of exactly size CSS pixels at the top-left, at device pixel ratio 1.

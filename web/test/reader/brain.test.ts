@@ -6,6 +6,7 @@ import {
   Pack, PackError, packInfo, readAtlas, readBoundary, readBricks, readGradients, readLabels, readObjects, readOpacity,
   readTiling, readViews, readVolume,
 } from '../../src/pack';
+import { SCENE_KINDS } from '../../src/scene';
 import { brainPackPath, cppInfo, readBytes } from './helpers';
 
 type Section = { kind: string; dims: number[]; params: number[]; raw_size: number; element_type: string; channels: number; value_range: number[] };
@@ -32,6 +33,30 @@ describe('brain sample pack', () => {
   it('every checksum holds and every section decodes to raw_size', () => {
     p.verifyAll();
     for (const e of p.entries) expect(p.decode(e, { verify: false }).length, e.kind).toBe(e.rawSize);
+  });
+
+  it('is laid out to stream: the table after the header, MASK and META after every drawn section', () => {
+    expect(p.tableOffset).toBe(128);
+    const start = (kind: string) => p.find(kind)!.offset;
+    for (const e of p.entries)
+      if (!['MASK', 'META'].includes(e.kind)) expect(e.offset + e.storedSize, e.kind).toBeLessThanOrEqual(Math.min(start('MASK'), start('META')));
+    expect(start('MASK')).toBeLessThan(start('META'));
+    expect([...SCENE_KINDS]).toEqual(['SVOL', 'GRAD', 'BNDY', 'LABL', 'BRCK', 'TILE', 'ATLS', 'OBJS', 'OTFN', 'VIEW']);
+  });
+
+  it('decodeAhead hands its bytes to one decode; a damaged section still fails there', async () => {
+    const q = await Pack.open(bytes, path);
+    const svol = q.find('SVOL')!;
+    const fresh = p.decode(svol);
+    q.decodeAhead(svol);
+    const ahead = q.decode(svol);
+    expect(Buffer.from(ahead).equals(Buffer.from(fresh))).toBe(true);
+    expect(q.decode(svol)).not.toBe(ahead);  // taken once; the next decode is its own
+    const damaged = bytes.slice();
+    damaged[p.find('ATLS')!.offset + 100] ^= 0xff;
+    const d = await Pack.open(damaged, path);
+    expect(() => d.decodeAhead(d.find('ATLS')!)).toThrow(/checksum/);
+    expect(() => d.decode(d.find('ATLS')!)).toThrow(/ATLS id 0.*checksum is/);
   });
 
   it('damaged large zstd payloads (the WebAssembly decoder) decode to raw_size or fail as corrupt', async () => {
