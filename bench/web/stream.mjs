@@ -79,21 +79,20 @@ for (const [i, [label, bytes]] of Object.entries(layouts).entries()) {
 const server = await startServer({ dist, packs: [dir], rate });
 const browser = await launchChromium({ origin: server.url.replace(/\/$/, ''), webgl });
 const median = (a) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
-const rows = [];
+const samples = Object.fromEntries(Object.keys(layouts).map((label) => [label, { first: [], whole: [] }]));
 try {
-  for (const [label, bytes] of Object.entries(layouts)) {
-    const first = [], whole = [];
-    for (let r = 0; r <= runs; ++r) {
+  // The layouts alternate tab by tab, so that neither gets a warmer browser; run 0 warms up.
+  for (let r = 0; r <= runs; ++r) {
+    for (const label of Object.keys(layouts)) {
       const page = await browser.newPage({ width: 512, height: 512 });
       const url = playerUrl(server.url, [['pack', `packs/${files[label]}`], ['mode', 'slice'], ['size', '512x512'], ['ui', '0']]);
       const res = await openPlayer(page, url, { timeout: 600000 });
       if (!res.ready) throw new Error(`${label}: ${res.title}`);
       await page.waitForFunction(() => window.limner.stats().wholeMs > 0, null, { timeout: 600000 });
       const s = await page.evaluate(() => window.limner.stats());
-      if (r > 0) first.push(s.firstFrameMs), whole.push(s.wholeMs);
+      if (r > 0) samples[label].first.push(s.firstFrameMs), samples[label].whole.push(s.wholeMs);
       await page.close();
     }
-    rows.push({ label, share: drawnShare(bytes), first: median(first), whole: median(whole) });
   }
 } finally {
   await browser.close();
@@ -103,5 +102,7 @@ try {
 console.log(`${path.basename(pack)}, ${(original.length / 1e6).toFixed(1)} MB served at ${(rate / 1e6).toFixed(1)} MB/s; Chromium (${webgl}); slice 512x512; medians of ${runs} tabs`);
 console.log('| layout | bytes before the first slice can be drawn | first slice (ms) | whole file in and checked (ms) | first slice - whole file (ms) |');
 console.log('|---|---:|---:|---:|---:|');
-for (const r of rows)
-  console.log(`| ${r.label} | ${(100 * r.share).toFixed(0)}% | ${r.first.toFixed(0)} | ${r.whole.toFixed(0)} | ${(r.first - r.whole).toFixed(0)} |`);
+for (const [label, bytes] of Object.entries(layouts)) {
+  const first = median(samples[label].first), whole = median(samples[label].whole);
+  console.log(`| ${label} | ${(100 * drawnShare(bytes)).toFixed(0)}% | ${first.toFixed(0)} | ${whole.toFixed(0)} | ${(first - whole).toFixed(0)} |`);
+}
