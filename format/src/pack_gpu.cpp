@@ -15,9 +15,10 @@ std::string dims_text(const uint32_t* d) {
   return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
 }
 
-// The entry's shape for a per-voxel u8 section with `channels`, then its decoded payload.
-Result<SectionData> read_voxel_section(const PackReader& reader, uint32_t kind, uint8_t channels,
-                                       const std::array<uint32_t, 3>& dims) {
+}  // namespace
+
+Result<const pack::SectionEntry*> voxel_section_entry(const PackReader& reader, uint32_t kind, uint8_t channels,
+                                                      const std::array<uint32_t, 3>& dims) {
   const auto* e = reader.find(kind);
   if (!e) return make_error(Errc::not_found, "pack has no " + name_of(kind));
   if (e->element_type != pack::kElemU8 || e->channels != channels || e->rank != 3)
@@ -32,10 +33,29 @@ Result<SectionData> read_voxel_section(const PackReader& reader, uint32_t kind, 
   if (e->raw_size != bytes)
     return fault(kind,
                  "raw_size " + std::to_string(e->raw_size) + " is not " + std::to_string(bytes) + " (dims x channels)");
-  auto data = reader.read(*e, /*verify_checksum=*/true);
+  return e;
+}
+
+Status check_labels(std::span<const uint8_t> texels, uint32_t object_count, uint64_t first) {
+  for (size_t n = 0; n < texels.size(); ++n)
+    if (texels[n] > object_count)
+      return fault(pack::kKindLabels, "byte " + std::to_string(first + n) + " names object " +
+                                          std::to_string(texels[n]) + " of " + std::to_string(object_count));
+  return {};
+}
+
+namespace {
+
+// The entry's shape for a per-voxel u8 section with `channels`, then its decoded payload.
+Result<SectionData> read_voxel_section(const PackReader& reader, uint32_t kind, uint8_t channels,
+                                       const std::array<uint32_t, 3>& dims) {
+  auto e = voxel_section_entry(reader, kind, channels, dims);
+  if (!e) return std::move(e).error();
+  auto data = reader.read(**e, /*verify_checksum=*/true);
   if (!data) return std::move(data).error();
-  if (data->size() != bytes)
-    return fault(kind, "decoded " + std::to_string(data->size()) + " bytes, expected " + std::to_string(bytes));
+  if (data->size() != (*e)->raw_size)
+    return fault(kind,
+                 "decoded " + std::to_string(data->size()) + " bytes, expected " + std::to_string((*e)->raw_size));
   return data;
 }
 
@@ -53,11 +73,7 @@ Result<LabelsView> read_labels(const PackReader& reader, const std::array<uint32
   auto data = read_voxel_section(reader, pack::kKindLabels, 1, volume_dims);
   if (!data) return std::move(data).error();
   LabelsView view{volume_dims, std::move(*data)};
-  const auto texels = view.texels();
-  for (size_t i = 0; i < texels.size(); ++i)
-    if (texels[i] > object_count)
-      return fault(pack::kKindLabels, "byte " + std::to_string(i) + " names object " + std::to_string(texels[i]) +
-                                          " of " + std::to_string(object_count));
+  if (Status s = check_labels(view.texels(), object_count, 0); !s) return std::move(s).error();
   return view;
 }
 

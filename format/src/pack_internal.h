@@ -39,6 +39,13 @@ Status check_gpu_sections(const PackReader& reader);
 // Fills an entry from a shape (offset, sizes and checksum are left to the caller).
 pack::SectionEntry entry_from_shape(uint32_t kind, uint32_t id, const SectionShape& shape, pack::Codec codec);
 
+// The checks on a zstd section's frame before anything is allocated (SPEC.md section 6): one
+// frame, its content size recorded and equal to raw_size, blocks that can produce that many bytes.
+Status check_zstd_frame(std::span<const std::byte> stored, uint64_t raw_size, const std::string& name);
+// A SectionStream over stored bytes that passed those checks (pack_stream.cpp).
+Result<SectionStream> make_section_stream(std::span<const std::byte> stored, bool zstd, uint64_t raw_size,
+                                          std::string name);
+
 // Compresses `bytes` as one zstd frame with its content size.
 Result<std::vector<std::byte>> zstd_compress(std::span<const std::byte> bytes, int level);
 

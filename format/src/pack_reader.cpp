@@ -326,21 +326,7 @@ Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool ver
   }
   if (section.codec != pack::kCodecZstd)
     return make_error(Errc::corrupt, name + ": unknown codec " + std::to_string(section.codec));
-  const unsigned long long content = ZSTD_getFrameContentSize(stored->data(), stored->size());
-  if (content == ZSTD_CONTENTSIZE_ERROR) return make_error(Errc::corrupt, name + ": stored bytes are not a zstd frame");
-  if (content == ZSTD_CONTENTSIZE_UNKNOWN)
-    return make_error(Errc::corrupt, name + ": zstd frame does not record its content size");
-  if (content != section.raw_size)
-    return make_error(Errc::corrupt, name + ": zstd frame holds " + std::to_string(content) +
-                                         " bytes but raw_size is " + std::to_string(section.raw_size));
-  const size_t frame = ZSTD_findFrameCompressedSize(stored->data(), stored->size());
-  if (ZSTD_isError(frame) || frame != stored->size())
-    return make_error(Errc::corrupt, name + ": stored bytes are not exactly one zstd frame");
-  // The block headers bound what the frame can produce: refuse before allocating an absurd size.
-  const unsigned long long bound = ZSTD_decompressBound(stored->data(), stored->size());
-  if (bound == ZSTD_CONTENTSIZE_ERROR || bound < section.raw_size)
-    return make_error(Errc::corrupt,
-                      name + ": zstd blocks cannot produce raw_size " + std::to_string(section.raw_size));
+  if (Status s = detail::check_zstd_frame(*stored, section.raw_size, name); !s) return std::move(s).error();
   if (section.raw_size > SIZE_MAX / 2)
     return make_error(Errc::out_of_memory, name + ": raw_size " + std::to_string(section.raw_size) + " is too large");
   SectionData out;
@@ -356,6 +342,32 @@ Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool ver
     return make_error(Errc::corrupt, name + ": decoded " + std::to_string(got) + " bytes, raw_size is " +
                                          std::to_string(section.raw_size));
   return out;
+}
+
+Result<SectionStream> PackReader::stream(const pack::SectionEntry& section, bool verify_checksum) const {
+  const std::string name = impl_->name(section);
+  auto stored = stored_bytes(impl_->bytes, section, name);
+  if (!stored) return std::move(stored).error();
+  if (verify_checksum)
+    if (Status s = verify(section); !s) return std::move(s).error();
+  if (section.codec == pack::kCodecNone && section.raw_size != section.stored_size)
+    return make_error(Errc::corrupt, name + ": codec none but raw_size != stored_size");
+  if (section.codec != pack::kCodecNone && section.codec != pack::kCodecZstd)
+    return make_error(Errc::corrupt, name + ": unknown codec " + std::to_string(section.codec));
+  if (section.codec == pack::kCodecZstd)
+    if (Status s = detail::check_zstd_frame(*stored, section.raw_size, name); !s) return std::move(s).error();
+  return detail::make_section_stream(*stored, section.codec == pack::kCodecZstd, section.raw_size, name);
+}
+
+void PackReader::release_pages(const pack::SectionEntry& section) const {
+  if (!impl_->map) return;  // open_memory: the caller's bytes
+  auto stored = stored_bytes(impl_->bytes, section, impl_->name(section));
+  if (!stored || stored->empty()) return;
+  // Whole pages inside the stored bytes only: a neighbouring section may be in use.
+  const auto page = uintptr_t(sysconf(_SC_PAGESIZE));
+  const auto first = (uintptr_t(stored->data()) + page - 1) / page * page;
+  const auto last = (uintptr_t(stored->data()) + stored->size()) / page * page;
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
 }
 
 Status PackReader::validate() const {

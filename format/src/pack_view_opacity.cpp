@@ -64,21 +64,27 @@ Result<BoundaryView> read_boundary(const PackReader& reader, const VolumeView& v
   if (b.max_object > objects.count())
     return view_error(*e, "BNDY names object " + std::to_string(b.max_object) + " but OBJS holds " +
                               std::to_string(objects.count()) + " objects (value_range max, entry byte 84)");
+  b.entry = *e;
+  if (!options.decode) return b;
   auto data = detail::read_view_section(reader, pack::kKindBoundary, options, e);
   if (!data) return std::move(data).error();
   b.data = std::move(*data);
-  b.entry = *e;
-  const auto texels = b.texels();
-  for (size_t i = 0; i < texels.size(); ++i) {
-    const pack::BoundaryTexel t = texels[i];
+  if (Status s = check_boundary_texels(b, b.texels(), 0); !s) return std::move(s).error();
+  return b;
+}
+
+Status check_boundary_texels(const BoundaryView& b, std::span<const pack::BoundaryTexel> texels, uint64_t first) {
+  for (size_t n = 0; n < texels.size(); ++n) {
+    const pack::BoundaryTexel t = texels[n];
+    const uint64_t i = first + n;
     const auto at = [&] { return "voxel " + std::to_string(i) + " (payload byte " + std::to_string(2 * i) + ")"; };
     if (t.object > b.max_object)
-      return view_error(*e, at() + ": object " + std::to_string(t.object) + " exceeds value_range max " +
-                                std::to_string(b.max_object));
+      return view_error(b.entry, at() + ": object " + std::to_string(t.object) + " exceeds value_range max " +
+                                     std::to_string(b.max_object));
     if ((t.margin_mixed & pack::kBoundaryMarginMask) == 0)
-      return view_error(*e, at() + ": margin is 0 (must be 1..127)");
+      return view_error(b.entry, at() + ": margin is 0 (must be 1..127)");
   }
-  return b;
+  return {};
 }
 
 Status check_boundary_mixed_flags(const BoundaryView& b) {

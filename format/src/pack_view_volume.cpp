@@ -10,9 +10,8 @@ namespace limner {
 using detail::view_error;
 
 Result<VolumeView> read_volume(const PackReader& reader, ViewOptions options) {
-  const pack::SectionEntry* e = nullptr;
-  auto data = detail::read_view_section(reader, pack::kKindVolume, options, e);
-  if (!data) return std::move(data).error();
+  const pack::SectionEntry* e = reader.find(pack::kKindVolume);
+  if (!e) return make_error(Errc::not_found, "pack has no SVOL section");
   const uint8_t t = e->element_type;
   if ((t != pack::kElemU8 && t != pack::kElemU16 && t != pack::kElemF32) || e->channels != 1 || e->rank != 3)
     return view_error(*e, "element type (entry byte 9) must be u8, u16 or f32 with 1 channel, rank 3");
@@ -41,8 +40,11 @@ Result<VolumeView> read_volume(const PackReader& reader, ViewOptions options) {
   v.value_max = e->value_range[1];
   v.value_offset = pack::volume_value_offset(e->params);
   v.gradients_derived = pack::volume_gradients_derived(e->params);
-  v.data = std::move(*data);
   v.entry = *e;
+  if (!options.decode) return v;
+  auto data = detail::read_view_section(reader, pack::kKindVolume, options, e);
+  if (!data) return std::move(data).error();
+  v.data = std::move(*data);
   return v;
 }
 

@@ -196,15 +196,13 @@ Status Renderer::upload(const limner_renderer_options& options) {
 
   // The volume as stored; the shader maps a texel t to the normalised value t * scale + bias.
   const double range = double(s.value_max) - s.value_min;
-  if (s.element_type == pack::kElemU8) {
-    tex_volume_ =
-        make_texture_3d(GL_R8, GL_RED, GL_UNSIGNED_BYTE, s.dims, s.volume.data(), true, voxels, &memory_.volume);
-    value_scale_ = float(255.0 / range);
-    value_bias_ = float((double(s.value_offset) - s.value_min) / range);
-  } else if (s.element_type == pack::kElemU16) {
-    tex_volume_ =
-        make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume.data(), true, voxels * 2, &memory_.volume);
-    value_scale_ = float(65535.0 / range);
+  if (s.element_type == pack::kElemU8 || s.element_type == pack::kElemU16) {
+    const bool u8 = s.element_type == pack::kElemU8;
+    auto t = stream_texture_3d(*s.volume_entry, u8 ? GL_R8 : GL_R16, GL_RED, u8 ? GL_UNSIGNED_BYTE : GL_UNSIGNED_SHORT,
+                               u8 ? 1 : 2, true, &memory_.volume, {});
+    if (!t) return std::move(t).error();
+    tex_volume_ = *t;
+    value_scale_ = float((u8 ? 255.0 : 65535.0) / range);
     value_bias_ = float((double(s.value_offset) - s.value_min) / range);
   } else {
     tex_volume_ = make_texture_3d(GL_R16, GL_RED, GL_UNSIGNED_SHORT, s.dims, s.volume_norm.data(), true, voxels * 2,
@@ -212,32 +210,18 @@ Status Renderer::upload(const limner_renderer_options& options) {
     value_scale_ = 1;
     value_bias_ = 0;
   }
-  s.volume = {};
   s.volume_norm = {};
   // Derived gradients wait for the first volume frame (ensure_gradients): slices compute theirs.
   gradients_pending_ = s.gradients_derived;
-  if (gradients_pending_)
+  if (gradients_pending_) {
     tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, one, zero4, true, 0, nullptr);
-  else
-    tex_gradient_ = make_texture_3d(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, s.dims, s.gradients.data(), true, voxels * 4,
-                                    &memory_.gradients);
-  s.gradients = {};
-  has_labels_ = s.labels.size() != 0;
-  // The boundary field replaces the label texture (its object channel is the labels).
-  has_boundary_ = s.boundary.size() != 0 && !(flags_ & LIMNER_RENDERER_NEAREST_OBJECTS);
-  if (has_boundary_) s.labels = {};
-  if (has_boundary_)
-    tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.boundary.data(), false,
-                                    voxels * 2, &memory_.labels);
-  else
-    tex_boundary_ = make_texture_3d(GL_RG8UI, GL_RG_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 0, nullptr);
-  if (has_labels_ && !has_boundary_)
-    tex_labels_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, s.dims, s.labels.data(), false, voxels,
-                                  &memory_.labels);
-  else
-    tex_labels_ = make_texture_3d(GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, one, zero4, false, 1, &memory_.labels);
-  s.boundary = {};
-  s.labels = {};
+  } else {
+    auto t =
+        stream_texture_3d(*s.gradients_entry, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, 4, true, &memory_.gradients, {});
+    if (!t) return std::move(t).error();
+    tex_gradient_ = *t;
+  }
+  if (auto st = upload_objects_field(); !st) return st;
   if (!s.tiling.empty()) {
     const uint64_t cells = s.tiling.size();
     if (pack::cube_count(s.colours) <= 256) {
@@ -297,6 +281,9 @@ Status Renderer::upload(const limner_renderer_options& options) {
   memory_.objects = sizeof(GpuObjectBlock);
   glGenVertexArrays(1, &vao_);
 
+  // The reader and its entries need not outlive the renderer's creation.
+  s.reader = nullptr;
+  s.volume_entry = s.labels_entry = s.gradients_entry = nullptr;
   memory_.total = memory_.volume + memory_.gradients + memory_.labels + memory_.tiling + memory_.atlas +
                   memory_.objects + memory_.opacity + memory_.bricks;
   std::set<uint32_t> sets;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -37,6 +38,12 @@ struct ViewState {
   Vec3 ellipsoid_center{0}, ellipsoid_radii{1, 1, 1};
   float ellipsoid_falloff = 0.2f;
   bool ellipsoid_enabled = false;
+};
+
+// A second per-voxel section read in step with the one streamed into a texture (renderer_voxels.cpp).
+struct SlabCompanion {
+  const pack::SectionEntry* entry = nullptr;
+  uint32_t voxel_bytes = 1;
 };
 
 class Renderer {
@@ -78,6 +85,16 @@ class Renderer {
   Status ensure_gradients();  // derives the gradient texture before the first volume frame
   GLuint make_texture_3d(GLenum internal, GLenum format, GLenum type, const std::array<uint32_t, 3>& dims,
                          const void* data, bool linear, uint64_t bytes, uint64_t* counter);
+  // renderer_voxels.cpp: a per-voxel section streamed into a new texture of the volume's dims.
+  // With a companion (a second section read in step, slab for slab, on its own thread), `check`
+  // sees both slabs, then the first voxel of the slab, before the upload.
+  using SlabCheck = std::function<Status(std::span<const std::byte> slab, std::span<const std::byte> companion,
+                                         uint64_t first_voxel)>;
+  Result<GLuint> stream_texture_3d(const pack::SectionEntry& entry, GLenum internal, GLenum format, GLenum type,
+                                   uint32_t voxel_bytes, bool linear, uint64_t* counter, const SlabCheck& check,
+                                   SlabCompanion companion = {});
+  Status upload_objects_field();           // LABL or BNDY, each checked against the other
+  Error pack_error(const Error& e) const;  // named with the pack's path, as load_scene's errors are
 
   Scene scene_;
   BrickGrid bricks_;

@@ -18,7 +18,7 @@ Error section_error(Errc code, uint32_t kind, const std::string& what) {
 }
 
 Status load_volume(const PackReader& reader, Scene& s) {
-  auto v = read_volume(reader);
+  auto v = read_volume(reader, ViewOptions{.decode = false});  // the entry's shape
   if (!v) return v.error();
   s.dims = v->dims;
   s.spacing = v->spacing;
@@ -29,14 +29,17 @@ Status load_volume(const PackReader& reader, Scene& s) {
   s.value_max = hi;
   s.value_offset = v->value_offset;
   s.gradients_derived = v->gradients_derived;
-  // u8 and u16 are uploaded as stored (the shader maps texels to normalised values); only f32,
-  // which ES cannot filter as R32F, is normalised here.
-  if (v->element_type == pack::kElemF32) {
-    StoredVolume stored{s.dims, s.spacing, v->element_type, lo, hi, v->bytes()};
-    s.volume_norm = normalised_values(stored);
-  } else {
-    s.volume = std::move(v->data);
+  // u8 and u16 are streamed into the texture as stored (the shader maps texels to normalised
+  // values); only f32, which ES cannot filter as R32F, is read whole and normalised here.
+  s.reader = &reader;
+  if (v->element_type != pack::kElemF32) {
+    s.volume_entry = reader.find(pack::kKindVolume);
+    return {};
   }
+  auto whole = read_volume(reader);
+  if (!whole) return whole.error();
+  StoredVolume stored{s.dims, s.spacing, whole->element_type, lo, hi, whole->bytes()};
+  s.volume_norm = normalised_values(stored);
   return {};
 }
 
@@ -131,16 +134,16 @@ Error needs_upgrade(const PackReader& reader, const std::string& what) {
                                                    name + " NEW.limner` to add it without re-baking");
 }
 
-// LABL, GRAD and BRCK: decompressed and shape-checked, then uploaded as they are.
+// LABL and GRAD: shape-checked (the renderer streams and checks their payloads); BRCK decoded.
 Status load_gpu_sections(const PackReader& reader, Scene& s) {
   const auto count = uint32_t(s.objects.size());
   bool segmented = false;
   for (const auto& o : s.objects) segmented |= !(o.flags & pack::kObjectByValueRange);
   if (segmented || reader.find(pack::kKindMask)) {
     if (!reader.find(pack::kKindLabels)) return needs_upgrade(reader, "LABL");
-    auto labels = read_labels(reader, s.dims, count);
+    auto labels = voxel_section_entry(reader, pack::kKindLabels, 1, s.dims);
     if (!labels) return std::move(labels).error();
-    s.labels = std::move(labels->data);
+    s.labels_entry = *labels;
   }
   if (s.gradients_derived) {  // the renderer computes them at upload
     if (reader.find(pack::kKindGradients))
@@ -148,9 +151,9 @@ Status load_gpu_sections(const PackReader& reader, Scene& s) {
                            "present, but SVOL params[1] says the player derives the gradients");
   } else {
     if (!reader.find(pack::kKindGradients)) return needs_upgrade(reader, "GRAD");
-    auto gradients = read_gradients(reader, s.dims);
+    auto gradients = voxel_section_entry(reader, pack::kKindGradients, 4, s.dims);
     if (!gradients) return std::move(gradients).error();
-    s.gradients = std::move(gradients->data);
+    s.gradients_entry = *gradients;
   }
   if (!reader.find(pack::kKindBricks)) return needs_upgrade(reader, "BRCK");
   auto bricks = read_bricks(reader, s.dims, count);
@@ -159,7 +162,8 @@ Status load_gpu_sections(const PackReader& reader, Scene& s) {
   return {};
 }
 
-// The boundary field, read and shape-checked (read_boundary); checked against LABL once both are in.
+// The boundary field's entry, shape-checked (read_boundary); its payload is streamed and checked,
+// against LABL too, by the renderer.
 Status read_boundary_field(const PackReader& reader, Scene& s) {
   if (!reader.find(pack::kKindBoundary)) return {};
   VolumeView volume;  // read_boundary checks the BNDY dims against these; SVOL is loaded already
@@ -170,25 +174,11 @@ Status read_boundary_field(const PackReader& reader, Scene& s) {
     if (!o) return o.error();
     objects = std::move(*o);
   }
-  auto b = read_boundary(reader, volume, objects);  // dims, object bytes <= value_range max <= count, margins 1..127
+  auto b = read_boundary(reader, volume, objects, ViewOptions{.decode = false});  // dims, value_range max <= count
   if (!b) return b.error();
-  s.boundary = std::move(b->data);
-  return {};
-}
-
-// Byte 0 must be LABL's object: a field that disagrees would draw other objects' outlines.
-Status check_boundary_field(const Scene& s) {
-  if (s.boundary.size() == 0) return {};
-  if (s.labels.size() == 0)
+  if (!reader.find(pack::kKindLabels))
     return section_error(Errc::corrupt, pack::kKindBoundary, "present but the pack has no LABL section");
-  const auto texels = s.boundary.as<pack::BoundaryTexel>();
-  const auto labels = s.labels.as<uint8_t>();
-  for (size_t i = 0; i < s.voxel_count(); ++i)
-    if (texels[i].object != labels[i])
-      return section_error(Errc::corrupt, pack::kKindBoundary,
-                           "voxel " + std::to_string(i) + " (byte " + std::to_string(2 * i) + "): object " +
-                               std::to_string(texels[i].object) + ", but LABL says object " +
-                               std::to_string(labels[i]));
+  s.boundary = std::move(*b);
   return {};
 }
 
@@ -218,14 +208,14 @@ Result<Scene> load_scene(const PackReader& reader) {
     auto st = step(reader, s);
     if (!st) return st.error();
   }
-  // Decompression is most of the load: the per-voxel sections on a second thread, the atlas and
-  // the boundary field here. Each step fills its own fields of `s`.
+  // The bricks on a second thread, the atlas and the tiling here (the per-voxel sections are
+  // streamed by the renderer). Each step fills its own fields of `s`.
   Status gpu;
   std::thread worker([&] {
     try {
       gpu = load_gpu_sections(reader, s);
     } catch (const std::bad_alloc&) {  // nothing may escape a thread; the caller reports it
-      gpu = make_error(Errc::out_of_memory, "out of memory decoding LABL, GRAD or BRCK");
+      gpu = make_error(Errc::out_of_memory, "out of memory decoding BRCK");
     }
   });
   Status here = load_atlas_and_tiling(reader, s);
@@ -233,7 +223,6 @@ Result<Scene> load_scene(const PackReader& reader) {
   worker.join();
   if (!gpu) return gpu.error();
   if (!here) return here.error();
-  if (auto st = check_boundary_field(s); !st) return st.error();
   build_value_lut(s, nullptr);
   return s;
 }

@@ -1,15 +1,17 @@
-// CPU side of a loaded pack: every section the renderer uses, decoded, validated and in the
-// layout the GPU textures take. No GL here, so tests and tools can use it directly.
+// CPU side of a loaded pack: every section the renderer uses, validated and in the layout the GPU
+// textures take, but for the per-voxel ones, which the renderer streams. No GL here.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "limner/pack.h"
 #include "limner/pack_format.h"
 #include "limner/pack_gpu.h"
+#include "limner/pack_views.h"
 #include "limner/result.h"
 
 namespace limner::rt {
@@ -24,19 +26,21 @@ struct Scene {
   int32_t value_offset = 0;  // SVOL params[0]: a u8/u16 texel s is the value s + value_offset
   float value_min = 0, value_max = 1;
   uint8_t element_type = pack::kElemU8;
-  SectionData volume;                 // u8 / u16 as stored (a view of the mapped file when codec none)
   std::vector<uint16_t> volume_norm;  // f32 packs only: normalised to 0..65535 (ES has no filterable R32F)
 
-  // LABL (segmented packs): object index + 1 per voxel, 0 = background. Empty when unsegmented.
-  SectionData labels;
-  // GRAD: RGBA8 per voxel, uploaded as stored; empty when SVOL says the renderer derives it.
-  SectionData gradients;
-  bool gradients_derived = false;  // SVOL params[1] = 1
+  // The per-voxel sections are streamed into their textures by the renderer (Renderer::upload),
+  // a slab at a time, so that the process never holds one decoded. Here: their entries, shape-
+  // checked, and the reader they are in, which must live until the renderer is created.
+  const PackReader* reader = nullptr;
+  const pack::SectionEntry* volume_entry = nullptr;     // SVOL u8 / u16 (f32: volume_norm)
+  const pack::SectionEntry* labels_entry = nullptr;     // LABL (segmented packs): object index + 1, 0 = none
+  const pack::SectionEntry* gradients_entry = nullptr;  // GRAD: RGBA8, unless the renderer derives it
+  bool gradients_derived = false;                       // SVOL params[1] = 1
+  // BNDY (optional): object index + 1 and kBoundaryMixed | margin per voxel (RG8). Its entry and
+  // max_object; `data` stays empty. Its object bytes must equal LABL's (checked as both stream).
+  std::optional<BoundaryView> boundary;
   // BRCK: value range and objects per brick, for empty-space skipping.
   BrickGrid bricks;
-
-  // BNDY (optional): object index + 1 and kBoundaryMixed | margin per voxel, as stored (RG8).
-  SectionData boundary;
 
   // TILE
   std::array<uint32_t, 3> tiling_dims{};
@@ -66,7 +70,8 @@ struct Scene {
   size_t index(uint32_t x, uint32_t y, uint32_t z) const { return (size_t(z) * dims[1] + y) * dims[0] + x; }
 };
 
-// Reads and checks everything (section checksums included). Errors name the section and field.
+// Reads and checks everything but the per-voxel payloads, which the renderer checks as it streams
+// them (section checksums included). Errors name the section and field.
 Result<Scene> load_scene(const PackReader& reader);
 
 // Value -> object table over the objects shown: `visible` per object, or the pack's visible flags

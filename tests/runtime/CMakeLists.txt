@@ -9,7 +9,7 @@ target_link_libraries(make_runtime_fixture PRIVATE limner_runtime_fixture limner
 
 add_executable(limner_runtime_tests test_runtime.cpp test_slice_reference.cpp test_std140.cpp test_outline.cpp test_seamless.cpp
                                     test_object_table.cpp test_program_cache.cpp
-                                    test_bricks.cpp test_gradient_pass.cpp)
+                                    test_bricks.cpp test_gradient_pass.cpp test_voxel_stream.cpp)
 target_link_libraries(limner_runtime_tests PRIVATE limner_runtime_core limner_renderer_flags limner_runtime_fixture limner_baker limner_warnings
                                                    GTest::gtest_main OpenGL::OpenGL OpenGL::EGL)
 target_include_directories(limner_runtime_tests PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src

@@ -152,11 +152,19 @@ TEST(Outline, FieldThatDisagreesWithTheMaskIsRefusedNamingTheSection) {
   limner_pack* p = nullptr;
   ASSERT_EQ(limner_pack_open_memory(pack.data(), pack.size(), &p), LIMNER_OK);
   gl_context(8, 8);
-  limner_renderer* r = nullptr;
-  EXPECT_NE(limner_renderer_create(p, nullptr, &r), LIMNER_OK);
-  EXPECT_NE(std::string(limner_last_error()).find("BNDY section: voxel 1000"), std::string::npos)
-      << limner_last_error();
-  limner_renderer_destroy(r);
+  // Whichever of the two is uploaded (the field, or the labels with the nearest-objects switch),
+  // the other is read beside it and the disagreement found.
+  for (const uint32_t flags : {0u, uint32_t(LIMNER_RENDERER_NEAREST_OBJECTS)}) {
+    limner_renderer_options options{};
+    options.flags = flags;
+    limner_renderer* r = nullptr;
+    EXPECT_NE(limner_renderer_create(p, &options, &r), LIMNER_OK);
+    EXPECT_NE(
+        std::string(limner_last_error()).find("BNDY section: voxel 1000 (byte 2000): object 3, but LABL says object 0"),
+        std::string::npos)
+        << limner_last_error();
+    limner_renderer_destroy(r);
+  }
   limner_pack_close(p);
 }
 

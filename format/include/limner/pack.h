@@ -50,6 +50,24 @@ class SectionData {
   std::span<const std::byte> view_;
 };
 
+// A section decoded front to back in pieces (PackReader::stream), so that a large section can be
+// checked and uploaded without holding all of it decoded. Its frame is checked as read() checks it.
+class SectionStream {
+ public:
+  SectionStream(SectionStream&&) noexcept;
+  SectionStream& operator=(SectionStream&&) noexcept;
+  ~SectionStream();
+  // The next out.size() bytes (at most remaining()); Errc::corrupt when the frame is damaged.
+  Status read(std::span<std::byte> out);
+  uint64_t remaining() const;
+
+  struct Impl;  // format/src/pack_stream.cpp
+  explicit SectionStream(std::unique_ptr<Impl> impl);
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 struct ReaderOptions {
   bool verify_checksums = false;  // verify every section's checksum at open (header and table always are)
 };
@@ -82,6 +100,11 @@ class PackReader {
   Result<std::span<const std::byte>> stored_view(const pack::SectionEntry& section) const;
   // Decoded payload: a view for codec none, a fresh buffer for zstd (checks raw_size).
   Result<SectionData> read(const pack::SectionEntry& section, bool verify_checksum = false) const;
+  // The same, in pieces: the frame header's checks now, the decoded bytes as the caller reads.
+  Result<SectionStream> stream(const pack::SectionEntry& section, bool verify_checksum = false) const;
+  // Lets the OS drop the mapped pages of a section's stored bytes (after it is decoded and no
+  // view of it is kept): advice, for the process's memory; a later read maps them in again.
+  void release_pages(const pack::SectionEntry& section) const;
   Status verify(const pack::SectionEntry& section) const;  // xxHash64 of stored bytes
   // Full check: everything open() checks, every checksum, every section decodes to raw_size,
   // and the shape of known kinds is consistent with raw_size.

@@ -47,6 +47,13 @@ std::array<uint32_t, 3> brick_grid_dims(const std::array<uint32_t, 3>& volume_di
 Result<LabelsView> read_labels(const PackReader& reader, const std::array<uint32_t, 3>& volume_dims,
                                uint32_t object_count);
 Result<GradientsView> read_gradients(const PackReader& reader, const std::array<uint32_t, 3>& volume_dims);
+
+// For a caller that streams a per-voxel section (PackReader::stream) instead of reading it whole:
+// the LABL (1 channel) or GRAD (4 channels) entry, its shape checked as read_labels and
+// read_gradients check it, and LABL's payload rule on the texels of voxels [first, first + size).
+Result<const pack::SectionEntry*> voxel_section_entry(const PackReader& reader, uint32_t kind, uint8_t channels,
+                                                      const std::array<uint32_t, 3>& volume_dims);
+Status check_labels(std::span<const uint8_t> texels, uint32_t object_count, uint64_t first);
 Result<BrickGrid> read_bricks(const PackReader& reader, const std::array<uint32_t, 3>& volume_dims,
                               uint32_t object_count);
 

@@ -21,6 +21,9 @@ namespace limner {
 // How a read_x() reads its section's bytes.
 struct ViewOptions {
   bool verify_checksum = true;  // xxHash64 of the stored bytes before decoding (validate has done it)
+  // read_volume and read_boundary only: false checks the entry and leaves `data` empty, for a
+  // caller that streams the payload (PackReader::stream) and checks it piece by piece.
+  bool decode = true;
 };
 
 // SVOL: the scalar volume.
@@ -128,5 +131,8 @@ struct BoundaryView {
 Result<BoundaryView> read_boundary(const PackReader& reader, const VolumeView& volume, const ObjectTable& objects,
                                    ViewOptions options = {});
 Status check_boundary_mixed_flags(const BoundaryView& boundary);
+// BNDY's payload rules (object <= max_object, margin 1..127) on the texels of voxels
+// [first, first + texels.size()); read_boundary applies them to the whole payload.
+Status check_boundary_texels(const BoundaryView& boundary, std::span<const pack::BoundaryTexel> texels, uint64_t first);
 
 }  // namespace limner
