@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "limner/boundary_lookup.h"
@@ -119,22 +120,59 @@ struct Field {
   float stored_margin(size_t i) const { return float(quantise(margin[i] + bias[i])); }
 };
 
+// The trilinear weights of the 8 cell corners at each measuring point of each octant of a voxel's
+// box: the same for every voxel, so computed once.
+struct PointWeights {
+  float w[8][kPoints3 / 8][8];  // [octant][point in the octant's cell][corner]
+};
+const PointWeights& point_weights() {
+  static const PointWeights table = [] {
+    PointWeights p{};
+    constexpr int kHalf = kPoints / 2;
+    for (int octant = 0; octant < 8; ++octant)
+      for (int k = 0; k < kHalf * kHalf * kHalf; ++k) {
+        float t[3];
+        const int kk[3] = {k % kHalf, (k / kHalf) % kHalf, k / (kHalf * kHalf)};
+        for (int a = 0; a < 3; ++a) {
+          const int local = ((octant >> a) & 1) ? kk[a] : kk[a] + kHalf;  // index within the cell
+          t[a] = (float(local) + 0.5f) / kPoints;
+        }
+        for (int c = 0; c < 8; ++c)
+          p.w[octant][k][c] =
+              ((c & 1) ? t[0] : 1 - t[0]) * (((c >> 1) & 1) ? t[1] : 1 - t[1]) * ((c >> 2) ? t[2] : 1 - t[2]);
+      }
+    return p;
+  }();
+  return table;
+}
+
 // Who wins each measuring point in voxel v's box, with the margins as the pack stores them.
 Occupancy occupancy(const Field& f, int x, int y, int z) {
   const Grid& g = f.g;
   const uint8_t own = f.objects[g.at(x, y, z)];
+  // The 3 x 3 x 3 voxels around v (clamped at the faces), each read and quantised once.
+  uint8_t o27[27];
+  float m27[27];
+  for (int dz = 0; dz < 3; ++dz)
+    for (int dy = 0; dy < 3; ++dy)
+      for (int dx = 0; dx < 3; ++dx) {
+        const size_t i = g.clamped(x - 1 + dx, y - 1 + dy, z - 1 + dz);
+        o27[(dz * 3 + dy) * 3 + dx] = f.objects[i];
+        m27[(dz * 3 + dy) * 3 + dx] = f.stored_margin(i);
+      }
+  const PointWeights& weights = point_weights();
   Occupancy occ;
   for (int octant = 0; octant < 8; ++octant) {
-    const int b[3] = {x - 1 + (octant & 1), y - 1 + ((octant >> 1) & 1), z - 1 + (octant >> 2)};
+    const int b[3] = {octant & 1, (octant >> 1) & 1, octant >> 2};  // the cell's low corner in the 3^3 block
     uint8_t o[8];
     float m[8], signed_own[8];  // with two objects, the winner is the sign of sum w * signed_own
     bool one = true;
     int objects_seen = 1;
     uint8_t other = own;
     for (int c = 0; c < 8; ++c) {
-      const size_t i = g.clamped(b[0] + (c & 1), b[1] + ((c >> 1) & 1), b[2] + (c >> 2));
-      o[c] = f.objects[i];
-      m[c] = f.stored_margin(i);
+      const int n = ((b[2] + (c >> 2)) * 3 + b[1] + ((c >> 1) & 1)) * 3 + b[0] + (c & 1);
+      o[c] = o27[n];
+      m[c] = m27[n];
       one = one && o[c] == own;
       signed_own[c] = o[c] == own ? m[c] : -m[c];
       if (o[c] != own && o[c] != other) other = o[c], ++objects_seen;
@@ -146,14 +184,7 @@ Occupancy occupancy(const Field& f, int x, int y, int z) {
       continue;
     }
     for (int k = 0; k < kHalf * kHalf * kHalf; ++k) {
-      float w[8], t[3];
-      const int kk[3] = {k % kHalf, (k / kHalf) % kHalf, k / (kHalf * kHalf)};
-      for (int a = 0; a < 3; ++a) {
-        const int local = ((octant >> a) & 1) ? kk[a] : kk[a] + kHalf;  // index within the cell
-        t[a] = (float(local) + 0.5f) / kPoints;
-      }
-      for (int c = 0; c < 8; ++c)
-        w[c] = ((c & 1) ? t[0] : 1 - t[0]) * (((c >> 1) & 1) ? t[1] : 1 - t[1]) * ((c >> 2) ? t[2] : 1 - t[2]);
+      const float* w = weights.w[octant][k];
       uint8_t winner;
       if (two) {  // boundary_winner's rule for two objects; ties go to the earliest corner's object
         float score = 0;
@@ -195,6 +226,15 @@ void fit_step(Field& f, const std::vector<Occupancy>& occ, float gain) {
   constexpr int r = 2;
   constexpr float kSigma = 1.0f;
   const Grid& g = f.g;
+  static const auto gauss = [] {  // exp(-d^2 / 2 sigma^2) over the (2r + 1)^3 box
+    std::array<float, (2 * r + 1) * (2 * r + 1) * (2 * r + 1)> t{};
+    for (int dz = -r; dz <= r; ++dz)
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx)
+          t[size_t(((dz + r) * (2 * r + 1) + dy + r) * (2 * r + 1) + dx + r)] =
+              std::exp(-0.5f * float(dx * dx + dy * dy + dz * dz) / (kSigma * kSigma));
+    return t;
+  }();
   std::vector<float> next(f.active.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, f.active.size(), 1024), [&](const tbb::blocked_range<size_t>& range) {
     for (size_t k = range.begin(); k < range.end(); ++k) {
@@ -209,7 +249,7 @@ void fit_step(Field& f, const std::vector<Occupancy>& occ, float gain) {
             if (ux < 0 || uy < 0 || uz < 0 || ux >= g.nx || uy >= g.ny || uz >= g.nz) continue;
             const int32_t s = f.slot[g.at(ux, uy, uz)];
             if (s < 0) continue;
-            const float w = std::exp(-0.5f * float(dx * dx + dy * dy + dz * dz) / (kSigma * kSigma));
+            const float w = gauss[size_t(((dz + r) * (2 * r + 1) + dy + r) * (2 * r + 1) + dx + r)];
             const Occupancy& o = occ[size_t(s)];
             if (f.objects[g.at(ux, uy, uz)] == own) {
               deficit += w * float(kPoints3 - o.own);
