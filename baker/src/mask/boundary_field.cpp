@@ -113,11 +113,12 @@ struct Field {
   const Grid& g;
   std::span<const uint8_t> objects;
   const std::vector<float>& margin;  // smoothed, unbiased
-  std::vector<float> bias;           // per voxel
+  std::vector<float> bias;           // per active voxel (the others' is 0)
   std::vector<int32_t> active;       // voxels with another object among their 26 neighbours
   std::vector<int32_t> slot;         // voxel -> index in active, or -1
 
-  float stored_margin(size_t i) const { return float(quantise(margin[i] + bias[i])); }
+  float bias_of(size_t i) const { return slot[i] >= 0 ? bias[size_t(slot[i])] : 0.0f; }
+  float stored_margin(size_t i) const { return float(quantise(margin[i] + bias_of(i))); }
 };
 
 // The trilinear weights of the 8 cell corners at each measuring point of each octant of a voxel's
@@ -258,10 +259,10 @@ void fit_step(Field& f, const std::vector<Occupancy>& occ, float gain) {
               deficit -= w * float(o.won_by(own));
             }
           }
-      next[k] = std::clamp(f.bias[size_t(v)] + gain * deficit / (weight * kPoints3), -1.0f, 2.0f);
+      next[k] = std::clamp(f.bias[k] + gain * deficit / (weight * kPoints3), -1.0f, 2.0f);
     }
   });
-  for (size_t k = 0; k < f.active.size(); ++k) f.bias[size_t(f.active[k])] = next[k];
+  f.bias = std::move(next);
 }
 
 }  // namespace
@@ -273,12 +274,13 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
   result.volume_ratio.assign(kObjects, 0.0);
   if (g.count() == 0 || objects.size() != g.count()) return result;
   const std::vector<float> margin = smoothed_margins(g, objects, std::max(options.sigma, 0.05f));
-  Field f{g, objects, margin, std::vector<float>(g.count(), 0.0f), {}, std::vector<int32_t>(g.count(), -1)};
+  Field f{g, objects, margin, {}, {}, std::vector<int32_t>(g.count(), -1)};
   {
     const std::vector<uint8_t> lo = box_extreme(g, objects, 1, false), hi = box_extreme(g, objects, 1, true);
     for (size_t i = 0; i < g.count(); ++i)
       if (lo[i] != hi[i]) f.slot[i] = int32_t(f.active.size()), f.active.push_back(int32_t(i));
   }
+  f.bias.assign(f.active.size(), 0.0f);
   std::vector<Occupancy> occ = all_occupancies(f);
   for (int it = 0; it < options.fit_iterations; ++it) {
     fit_step(f, occ, 0.5f);
@@ -309,7 +311,7 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
         bool mixed = false;
         for (int c = 1; c < 8 && !mixed; ++c)
           mixed = objects[g.clamped(x + (c & 1), y + ((c >> 1) & 1), z + (c >> 2))] != o;
-        result.texels[i] = {o, uint8_t((mixed ? pack::kBoundaryMixed : 0) | quantise(margin[i] + f.bias[i]))};
+        result.texels[i] = {o, uint8_t((mixed ? pack::kBoundaryMixed : 0) | quantise(margin[i] + f.bias_of(i)))};
         if (mixed) ++mixed_count[size_t(z)];
       }
   });

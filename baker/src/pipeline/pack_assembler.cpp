@@ -46,14 +46,15 @@ SectionShape PackAssembler::volume_shape(uint8_t element_type, uint8_t channels)
 }
 
 Status PackAssembler::add_volume() {
-  const EncodedVolume ev = encode_volume(parts_.in.volume.data);
+  EncodedVolume ev = encode_volume(parts_.in.volume.data);
   SectionShape s = volume_shape(ev.element_type);
   s.value_range[0] = ev.min, s.value_range[1] = ev.max;
   s.params[pack::kVolumeValueOffset] = uint32_t(ev.offset);
   s.params[pack::kVolumeGradients] = kGradients;
   report_.volume_bytes = ev.bytes.size();
+  if (Status st = add(pack::kKindVolume, s, ev.bytes, parts_.recipe.settings.compression); !st.ok()) return st;
   const VolumeGrid& g = parts_.in.volume.grid;
-  stored_volume_bytes_ = ev.bytes;
+  stored_volume_bytes_ = std::move(ev.bytes);  // until add_gpu_ready has made the bricks from it
   stored_volume_ = StoredVolume{{uint32_t(g.dims[0]), uint32_t(g.dims[1]), uint32_t(g.dims[2])},
                                 g.spacing,
                                 ev.element_type,
@@ -61,7 +62,7 @@ Status PackAssembler::add_volume() {
                                 ev.max,
                                 stored_volume_bytes_,
                                 ev.offset};
-  return add(pack::kKindVolume, s, ev.bytes, parts_.recipe.settings.compression);
+  return {};
 }
 
 Status PackAssembler::add_gpu_ready() {
@@ -70,6 +71,8 @@ Status PackAssembler::add_gpu_ready() {
   if (Status st = add_gpu_sections(writer_, stored_volume_, labels, parts_.recipe.settings.compression, kGradients);
       !st.ok())
     return st;
+  std::vector<std::byte>().swap(stored_volume_bytes_);  // the scan's bytes are in the writer now
+  stored_volume_.bytes = {};
   stage_done_("gpu sections", t);
   return {};
 }
