@@ -43,6 +43,7 @@ Result<std::vector<std::byte>> zstd_compress(std::span<const std::byte> bytes, i
     ZSTD_freeCCtx(cctx);
     if (ZSTD_isError(n)) return make_error(Errc::invalid_argument, std::string("zstd: ") + ZSTD_getErrorName(n));
     out.resize(n);
+    out.shrink_to_fit();  // a writer holds every section until it writes: keep the frame, not its bound
     return out;
   } catch (const std::bad_alloc&) {
     return make_error(Errc::out_of_memory,

@@ -273,7 +273,7 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
   BoundaryFieldResult result;
   result.volume_ratio.assign(kObjects, 0.0);
   if (g.count() == 0 || objects.size() != g.count()) return result;
-  const std::vector<float> margin = smoothed_margins(g, objects, std::max(options.sigma, 0.05f));
+  std::vector<float> margin = smoothed_margins(g, objects, std::max(options.sigma, 0.05f));
   Field f{g, objects, margin, {}, {}, std::vector<int32_t>(g.count(), -1)};
   {
     const std::vector<uint8_t> lo = box_extreme(g, objects, 1, false), hi = box_extreme(g, objects, 1, true);
@@ -300,6 +300,12 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
   for (int o = 0; o < kObjects; ++o)
     if (voxels[size_t(o)] > 0) result.volume_ratio[size_t(o)] = won[size_t(o)] / voxels[size_t(o)];
   result.active_voxels = f.active.size();
+  // The fitted bias into the margins (the same sums the fit's lookups made), and the per-voxel
+  // index let go, before the texels are allocated: at full size each is hundreds of megabytes.
+  for (size_t k = 0; k < f.active.size(); ++k) margin[size_t(f.active[k])] += f.bias[k];
+  std::vector<int32_t>().swap(f.slot);
+  std::vector<int32_t>().swap(f.active);
+  std::vector<float>().swap(f.bias);
 
   result.texels.resize(g.count());
   std::vector<uint64_t> mixed_count(size_t(g.nz), 0);
@@ -311,7 +317,7 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
         bool mixed = false;
         for (int c = 1; c < 8 && !mixed; ++c)
           mixed = objects[g.clamped(x + (c & 1), y + ((c >> 1) & 1), z + (c >> 2))] != o;
-        result.texels[i] = {o, uint8_t((mixed ? pack::kBoundaryMixed : 0) | quantise(margin[i] + f.bias_of(i)))};
+        result.texels[i] = {o, uint8_t((mixed ? pack::kBoundaryMixed : 0) | quantise(margin[i]))};
         if (mixed) ++mixed_count[size_t(z)];
       }
   });

@@ -212,7 +212,13 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
     if (!options.quiet) std::fprintf(stderr, "bake: warning: %s\n", w.c_str());
     report.warnings.push_back(w);
   }
-  detail::PackAssembler pack({recipe, in, work, *tiling, tables, *views}, report,
+  // The sections need the scan (once), the objects per voxel and the grids: what served the
+  // object tasks (the labels as read, other sample volumes, their feature cells) goes first.
+  std::vector<int32_t>().swap(in.labels.labels);
+  in.other_volumes.clear();
+  in.other_labels.clear();
+  in.sample_cells.clear();
+  detail::PackAssembler pack({recipe, in, work, *tiling, tables, *views, &in.volume.data}, report,
                              [&](const char* name, SteadyClock::time_point start) { clock.done(name, start); });
   if (auto s = pack.add_sections(); !s.ok()) return s.error();
   report.full_texture_bytes = uint64_t(work.size()) * uint64_t(in.volume.grid.voxel_count()) * 4;

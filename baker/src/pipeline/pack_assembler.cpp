@@ -47,6 +47,7 @@ SectionShape PackAssembler::volume_shape(uint8_t element_type, uint8_t channels)
 
 Status PackAssembler::add_volume() {
   EncodedVolume ev = encode_volume(parts_.in.volume.data);
+  if (parts_.release_scan) std::vector<float>().swap(*parts_.release_scan);
   SectionShape s = volume_shape(ev.element_type);
   s.value_range[0] = ev.min, s.value_range[1] = ev.max;
   s.params[pack::kVolumeValueOffset] = uint32_t(ev.offset);

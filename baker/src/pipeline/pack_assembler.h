@@ -21,6 +21,9 @@ struct PackParts {
   const SharedTiling& tiling;
   const ObjectTables& tables;
   const CarriedViews& views;
+  // The scan's floats (in.volume.data), let go once SVOL is encoded: after that the sections need
+  // only its grid. Null keeps them.
+  std::vector<float>* release_scan = nullptr;
 };
 
 class PackAssembler {
