@@ -313,20 +313,29 @@ Status PackReader::verify(const pack::SectionEntry& section) const {
   return {};
 }
 
-Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool verify_checksum) const {
+// What read() and stream() check before decoding: the stored bytes in the file, their checksum
+// (when asked), the codec, and a zstd frame that can produce exactly raw_size bytes.
+Result<std::span<const std::byte>> PackReader::checked_payload(const pack::SectionEntry& section,
+                                                               bool verify_checksum) const {
   const std::string name = impl_->name(section);
   auto stored = stored_bytes(impl_->bytes, section, name);
   if (!stored) return std::move(stored).error();
   if (verify_checksum)
     if (Status s = verify(section); !s) return std::move(s).error();
-  if (section.codec == pack::kCodecNone) {
-    if (section.raw_size != section.stored_size)
-      return make_error(Errc::corrupt, name + ": codec none but raw_size != stored_size");
-    return SectionData::view(*stored);
-  }
-  if (section.codec != pack::kCodecZstd)
+  if (section.codec == pack::kCodecNone && section.raw_size != section.stored_size)
+    return make_error(Errc::corrupt, name + ": codec none but raw_size != stored_size");
+  if (section.codec != pack::kCodecNone && section.codec != pack::kCodecZstd)
     return make_error(Errc::corrupt, name + ": unknown codec " + std::to_string(section.codec));
-  if (Status s = detail::check_zstd_frame(*stored, section.raw_size, name); !s) return std::move(s).error();
+  if (section.codec == pack::kCodecZstd)
+    if (Status s = detail::check_zstd_frame(*stored, section.raw_size, name); !s) return std::move(s).error();
+  return stored;
+}
+
+Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool verify_checksum) const {
+  auto stored = checked_payload(section, verify_checksum);
+  if (!stored) return std::move(stored).error();
+  if (section.codec == pack::kCodecNone) return SectionData::view(*stored);
+  const std::string name = impl_->name(section);
   if (section.raw_size > SIZE_MAX / 2)
     return make_error(Errc::out_of_memory, name + ": raw_size " + std::to_string(section.raw_size) + " is too large");
   SectionData out;
@@ -345,18 +354,10 @@ Result<SectionData> PackReader::read(const pack::SectionEntry& section, bool ver
 }
 
 Result<SectionStream> PackReader::stream(const pack::SectionEntry& section, bool verify_checksum) const {
-  const std::string name = impl_->name(section);
-  auto stored = stored_bytes(impl_->bytes, section, name);
+  auto stored = checked_payload(section, verify_checksum);
   if (!stored) return std::move(stored).error();
-  if (verify_checksum)
-    if (Status s = verify(section); !s) return std::move(s).error();
-  if (section.codec == pack::kCodecNone && section.raw_size != section.stored_size)
-    return make_error(Errc::corrupt, name + ": codec none but raw_size != stored_size");
-  if (section.codec != pack::kCodecNone && section.codec != pack::kCodecZstd)
-    return make_error(Errc::corrupt, name + ": unknown codec " + std::to_string(section.codec));
-  if (section.codec == pack::kCodecZstd)
-    if (Status s = detail::check_zstd_frame(*stored, section.raw_size, name); !s) return std::move(s).error();
-  return detail::make_section_stream(*stored, section.codec == pack::kCodecZstd, section.raw_size, name);
+  return detail::make_section_stream(*stored, section.codec == pack::kCodecZstd, section.raw_size,
+                                     impl_->name(section));
 }
 
 void PackReader::release_pages(const pack::SectionEntry& section) const {

@@ -35,8 +35,6 @@ class SlabReader {
   // The next min(layers, layers left) layers into `out` (resized to fit), as a span of it (of the
   // decoded section instead, when it was small).
   Result<std::span<const std::byte>> next(uint32_t layers, std::vector<std::byte>& out);
-  // The same into the reader's own buffer, valid until the next call.
-  Result<std::span<const std::byte>> next(uint32_t layers) { return next(layers, buffer_); }
   // Drops the section's mapped pages once it has been read through.
   void release() const;
 
@@ -50,7 +48,6 @@ class SlabReader {
   uint64_t layer_bytes_ = 0;
   uint32_t layers_per_slab_ = 1;
   uint32_t next_layer_ = 0;
-  std::vector<std::byte> buffer_;
 };
 
 }  // namespace limner::rt

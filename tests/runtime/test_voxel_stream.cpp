@@ -86,9 +86,9 @@ TEST(SlabReader, SlabsPutTogetherAreTheSection) {
       auto slabs = rt::SlabReader::open(*r, *e, {40, 30, 25}, 1, 40 * 30 * 7, whole_up_to);
       ASSERT_TRUE(slabs.ok()) << slabs.error().message;
       EXPECT_EQ(slabs->layers_per_slab(), whole_up_to == 0 ? 7u : 25u);
-      std::vector<std::byte> joined;
+      std::vector<std::byte> joined, buffer;
       while (!slabs->done()) {
-        auto s = slabs->next(slabs->layers_per_slab());
+        auto s = slabs->next(slabs->layers_per_slab(), buffer);
         ASSERT_TRUE(s.ok()) << s.error().message;
         joined.insert(joined.end(), s->begin(), s->end());
       }

@@ -113,6 +113,7 @@ class PackReader {
  private:
   struct Impl;
   explicit PackReader(std::unique_ptr<Impl> impl);
+  Result<std::span<const std::byte>> checked_payload(const pack::SectionEntry& section, bool verify_checksum) const;
   std::unique_ptr<Impl> impl_;
 };
 
