@@ -30,24 +30,35 @@ struct Grid {
   size_t count() const { return size_t(nx) * size_t(ny) * size_t(nz); }
 };
 
-// Separable running min or max over a (2r + 1)^3 box, clamped at the faces.
+// Separable running min or max over a (2r + 1)^3 box, clamped at the faces. Each pass combines
+// whole rows (x: the row shifted; y, z: neighbouring rows), which vectorises.
 std::vector<uint8_t> box_extreme(const Grid& g, std::span<const uint8_t> in, int r, bool take_max) {
   std::vector<uint8_t> a(in.begin(), in.end()), b(a.size());
-  const int n[3] = {g.nx, g.ny, g.nz};
+  const size_t nx = size_t(g.nx);
+  auto combine = [take_max](uint8_t* out, const uint8_t* row, size_t n) {
+    if (take_max)
+      for (size_t x = 0; x < n; ++x) out[x] = std::max(out[x], row[x]);
+    else
+      for (size_t x = 0; x < n; ++x) out[x] = std::min(out[x], row[x]);
+  };
   for (int axis = 0; axis < 3; ++axis) {
     tbb::parallel_for(0, g.nz, [&](int z) {
-      for (int y = 0; y < g.ny; ++y)
-        for (int x = 0; x < g.nx; ++x) {
-          int p[3] = {x, y, z};
-          const int c = p[axis];
-          uint8_t e = a[g.at(x, y, z)];
-          for (int d = std::max(0, c - r); d <= std::min(n[axis] - 1, c + r); ++d) {
-            p[axis] = d;
-            const uint8_t v = a[g.at(p[0], p[1], p[2])];
-            e = take_max ? std::max(e, v) : std::min(e, v);
+      for (int y = 0; y < g.ny; ++y) {
+        uint8_t* out = b.data() + g.at(0, y, z);
+        if (axis == 0) {
+          const uint8_t* row = a.data() + g.at(0, y, z);
+          std::copy_n(row, nx, out);
+          for (int d = 1; d <= r && size_t(d) < nx; ++d) {
+            combine(out, row + d, nx - size_t(d));  // x + d
+            combine(out + d, row, nx - size_t(d));  // x - d
           }
-          b[g.at(x, y, z)] = e;
+          continue;
         }
+        const int c = axis == 1 ? y : z, n = axis == 1 ? g.ny : g.nz;
+        std::copy_n(a.data() + g.at(0, y, z), nx, out);
+        for (int d = std::max(0, c - r); d <= std::min(n - 1, c + r); ++d)
+          if (d != c) combine(out, a.data() + (axis == 1 ? g.at(0, d, z) : g.at(0, y, d)), nx);
+      }
     });
     std::swap(a, b);
   }
@@ -63,6 +74,17 @@ std::vector<float> smoothed_margins(const Grid& g, std::span<const uint8_t> obje
   for (int d = -r; d <= r; ++d) sum += w[size_t(d + r)] = std::exp(-0.5f * float(d * d) / (sigma * sigma));
   for (float& v : w) v /= sum;
   const std::vector<uint8_t> lo = box_extreme(g, objects, r, false), hi = box_extreme(g, objects, r, true);
+  // The box's taps, dz slowest: weight (products in the order a per-tap loop would take them)
+  // and offset, for voxels whose box lies inside the grid.
+  const int side = 2 * r + 1, taps = side * side * side;
+  std::vector<float> tap_weight(static_cast<size_t>(taps));
+  std::vector<ptrdiff_t> tap_offset(static_cast<size_t>(taps));
+  for (int dz = -r, t = 0; dz <= r; ++dz)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx, ++t) {
+        tap_weight[size_t(t)] = w[size_t(dx + r)] * w[size_t(dy + r)] * w[size_t(dz + r)];
+        tap_offset[size_t(t)] = (ptrdiff_t(dz) * g.ny + dy) * g.nx + dx;
+      }
   std::vector<float> margin(g.count(), 1.0f);
   tbb::parallel_for(0, g.nz, [&](int z) {
     float acc[kObjects] = {};
@@ -72,13 +94,20 @@ std::vector<float> smoothed_margins(const Grid& g, std::span<const uint8_t> obje
         const size_t i = g.at(x, y, z);
         if (lo[i] == hi[i]) continue;
         int count = 0;
-        for (int dz = -r; dz <= r; ++dz)
-          for (int dy = -r; dy <= r; ++dy)
-            for (int dx = -r; dx <= r; ++dx) {
-              const uint8_t o = objects[g.clamped(x + dx, y + dy, z + dz)];
-              if (acc[o] == 0) touched[count++] = o;
-              acc[o] += w[size_t(dx + r)] * w[size_t(dy + r)] * w[size_t(dz + r)];
-            }
+        auto add = [&](uint8_t o, float weight) {
+          if (acc[o] == 0) touched[count++] = o;
+          acc[o] += weight;
+        };
+        const bool inside = x >= r && y >= r && z >= r && x + r < g.nx && y + r < g.ny && z + r < g.nz;
+        if (inside) {
+          const uint8_t* centre = objects.data() + i;
+          for (int t = 0; t < taps; ++t) add(centre[tap_offset[size_t(t)]], tap_weight[size_t(t)]);
+        } else {
+          for (int dz = -r, t = 0; dz <= r; ++dz)
+            for (int dy = -r; dy <= r; ++dy)
+              for (int dx = -r; dx <= r; ++dx, ++t)
+                add(objects[g.clamped(x + dx, y + dy, z + dz)], tap_weight[size_t(t)]);
+        }
         const uint8_t own = objects[i];
         float other = 0;
         for (int k = 0; k < count; ++k)
