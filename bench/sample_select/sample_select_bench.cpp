@@ -158,11 +158,11 @@ int run(const std::string& path, int cube_override) {
     std::optional<limner::Image> ex;
     if (o.example) ex = *limner::detail::load_example(*o.example, recipe->settings.example_pixels);
     auto t = Clock::now();
-    const auto choice = limner::detail::select_sample(*recipe, i, in, sv, lo, hi, ex ? &*ex : nullptr);
+    const auto region = limner::detail::sample_region(*recipe, i, in, sv);
+    const auto choice = limner::detail::select_sample(*recipe, i, in, sv, lo, hi, ex ? &*ex : nullptr, region);
     const double t_new = since(t);
     const auto& shared = *in.sample_cells.at(o.sample.volume.empty() ? recipe->volume : o.sample.volume);
     t = Clock::now();
-    const auto region = limner::detail::sample_region(*recipe, i, in, sv);
     const limner::Box old = old_method(shared.cells.field, region, o.cube_size, ex ? &*ex : nullptr);
     const double t_old = since(t);
     old_total += t_old, new_total += t_new;

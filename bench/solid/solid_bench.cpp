@@ -235,12 +235,12 @@ int main(int argc, char** argv) {
 
     SolidReport sr;
     t = std::chrono::steady_clock::now();
-    auto solid = detail::example_solid(*working, 64, 5, nullptr, sr);
+    auto solid = detail::example_solid(*working, 64, 5, nullptr, nullptr, sr);
     if (!solid.ok()) return 1;
     report(e.name, "example", seconds_since(t), *solid, working->image, &scan);
 
     t = std::chrono::steady_clock::now();
-    auto guided = detail::example_solid(*working, 0, 5, &*paper, sr);
+    auto guided = detail::example_solid(*working, 0, 5, &*paper, nullptr, sr);
     if (!guided.ok()) return 1;
     report(e.name, "guided", seconds_since(t) + paper_seconds, *guided, working->image, &scan);
     if (quick) break;

@@ -372,6 +372,31 @@ TEST_F(BakeTest, DefaultRenderScaleFollowsTheTextureSource) {
   EXPECT_FLOAT_EQ(objects_of(*r2)[0].render_scale, 2.f);
 }
 
+TEST_F(BakeTest, ObjectsSharingAnExampleGetTheirOwnSolids) {
+  // Objects with one example share its preparation; each object's cubes must still be those it
+  // gets when baked alone, and differ from the other's (seeds by name).
+  const std::string solid =
+      R"("cube_size": 8, "sample": "example", "example": {"image": ")" + example() + R"(", "crop": [0, 0, 120, 120]}})";
+  const std::string both = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"seed": 5, "colours": 2},
+      "objects": [{"name": "a", "label": 1, )" +
+                           solid + R"(, {"name": "b", "label": 2, )" + solid + "]}";
+  const std::string alone = R"({"volume": "vol.nii.gz", "labels": "lab.nii.gz", "settings": {"seed": 5, "colours": 2},
+      "objects": [{"name": "b", "label": 2, )" +
+                            solid + "]}";
+  ASSERT_TRUE(run(recipe(both), "shared_both.limner").ok());
+  ASSERT_TRUE(run(recipe(alone), "shared_alone.limner").ok());
+  auto p = PackReader::open(path("shared_both.limner")), q = PackReader::open(path("shared_alone.limner"));
+  ASSERT_TRUE(p.ok() && q.ok());
+  EXPECT_EQ(set_texels(*p, 1, 8), set_texels(*q, 0, 8));
+  EXPECT_NE(set_texels(*p, 0, 8), set_texels(*p, 1, 8));
+  // The example alone made these textures: no sample box was searched, and META names none.
+  const json meta = meta_of(*p);
+  for (const json& o : meta["objects"]) {
+    EXPECT_EQ(o["texture_source"], "example");
+    EXPECT_FALSE(o.contains("sample")) << o.dump();
+  }
+}
+
 TEST_F(BakeTest, CubesFromCarriesExactlyThoseCubes) {
   ASSERT_TRUE(run(recipe(recipe_text()), "library.limner").ok());
   auto lib = PackReader::open(path("library.limner"));

@@ -113,6 +113,34 @@ TEST(SolidSynthesis, TheGuideDecidesWhereEachMaterialLies) {
   EXPECT_GT(double(agree) / double(o.solid_guide.size()), 0.9);
 }
 
+TEST(SolidSynthesis, OnePreparedExampleServesSeveralSolids) {
+  // The bake prepares an example once for every object that uses it: each solid must be the one
+  // a fresh preparation would give, whatever was synthesized from it before.
+  const Image ex = blob_example(64, 9);
+  SolidOptions a = small_solid(), b = small_solid();
+  b.seed = 5, b.size = {64, 32, 32};
+  auto prepared = prepare_example(ex, a);
+  ASSERT_TRUE(prepared.ok()) << prepared.error().message;
+  auto first = synthesize_solid(**prepared, a), second = synthesize_solid(**prepared, b);
+  auto again = synthesize_solid(**prepared, a);
+  ASSERT_TRUE(first.ok() && second.ok() && again.ok());
+  EXPECT_EQ(first->data, synthesize_solid(ex, a)->data);
+  EXPECT_EQ(second->data, synthesize_solid(ex, b)->data);
+  EXPECT_EQ(again->data, first->data);
+  EXPECT_NE(second->data.size(), first->data.size());
+  // Options the preparation depends on must match it.
+  SolidOptions other = a;
+  other.neighbourhood = 5;
+  auto refused = synthesize_solid(**prepared, other);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().code, Errc::invalid_argument);
+  EXPECT_NE(refused.error().message.find("prepared"), std::string::npos) << refused.error().message;
+  SolidOptions guided = a;
+  guided.example_guide.assign(64 * 64, 0.0f);
+  guided.solid_guide.assign(32 * 32 * 32, 0.0f);
+  EXPECT_FALSE(synthesize_solid(**prepared, guided).ok());  // prepared unguided
+}
+
 TEST(SolidSynthesis, RefusesWhatItCannotSynthesize) {
   auto tiny = synthesize_solid(blob_example(40, 1), small_solid());
   ASSERT_FALSE(tiny.ok());

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -53,10 +54,37 @@ struct SolidReport {
   double final_energy = 0;  // mean squared neighbourhood distance at the finest level's last search
 };
 
+// An example made ready for synthesis: its pyramid and, per level, the neighbourhood vectors,
+// their k-d tree and k-coherence sets. That is most of the work that does not depend on the
+// solid, so solids from one example (several objects of a bake) share one. Immutable and
+// thread-safe once made.
+class PreparedExample {
+ public:
+  ~PreparedExample();
+  PreparedExample(const PreparedExample&) = delete;
+  PreparedExample& operator=(const PreparedExample&) = delete;
+  struct Levels;  // internal (solid/solid_internal.h)
+  const Levels& levels() const { return *levels_; }
+
+ private:
+  explicit PreparedExample(std::unique_ptr<Levels> levels);
+  friend Result<std::shared_ptr<const PreparedExample>> prepare_example(const Image&, const SolidOptions&);
+  std::unique_ptr<Levels> levels_;
+};
+
+// What a PreparedExample takes from the options: levels, neighbourhood, pca_dims, guide_weight
+// and example_guide (size, solid_guide and the rest are the solid's). Errors: an example too
+// small for the pyramid and neighbourhood, or with too few neighbourhoods inside its mask, an
+// example guide of the wrong size.
+Result<std::shared_ptr<const PreparedExample>> prepare_example(const Image& example, const SolidOptions& options);
+
 // A solid of options.size voxels (RGB in [0,1], 3 channels, periodic along every axis) from
 // `example` (its mask, if any, limits the neighbourhoods searched to those wholly inside).
-// Errors: an example too small for the pyramid and neighbourhood, sizes that do not halve
-// `levels - 1` times into at least a neighbourhood, guides of the wrong size.
+// Errors: sizes that do not halve `levels - 1` times into at least a neighbourhood, guides of
+// the wrong size, options that differ from those the example was prepared with.
+Result<Volume> synthesize_solid(const PreparedExample& example, const SolidOptions& options,
+                                SolidReport* report = nullptr);
+// prepare_example, then synthesize_solid: for one solid from an example.
 Result<Volume> synthesize_solid(const Image& example, const SolidOptions& options, SolidReport* report = nullptr);
 
 // How much texture a scan region carries of its own: the standard deviation of its values over

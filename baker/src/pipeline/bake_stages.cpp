@@ -191,6 +191,15 @@ Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim) {
     const std::string& sample_path = o.sample.volume.empty() ? recipe.volume : o.sample.volume;
     if (searched && !in.sample_cells.count(sample_path))
       in.sample_cells.emplace(sample_path, std::make_unique<SampleCells>());
+    if (o.cubes_from_pack.empty() && !in.robust_ranges.count(sample_path)) {
+      const Volume& sv = o.sample.volume.empty() ? in.volume : in.other_volumes.at(o.sample.volume);
+      if (sv.channels == 1) in.robust_ranges[sample_path] = robust_range(sv.data);
+    }
+    if (o.cubes_from_pack.empty() && o.example && o.sample.source != SampleSpec::Source::scan) {
+      auto& shared = in.shared_examples[example_key(*o.example)];
+      if (!shared) shared = std::make_unique<SharedExample>();
+      ++shared->objects_left;
+    }
   }
   return {};
 }
@@ -261,7 +270,7 @@ std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inp
 // The auto sample: the whole volume searched for the box whose features best match the example
 // (or, without one, the object's own region), preferring the region (sample_select.cpp).
 SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo, float hi,
-                           const Image* example) {
+                           const Image* example, std::span<const uint8_t> region) {
   const ObjectSpec& o = recipe.objects[index];
   SampleCells& shared = *in.sample_cells.at(o.sample.volume.empty() ? recipe.volume : o.sample.volume);
   tbb::collaborative_call_once(shared.once, [&] {
@@ -269,7 +278,6 @@ SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in,
     shared.cells = build_volume_cells(feature_field(sv, lo, hi));
     shared.seconds = seconds_since(t);
   });
-  const std::vector<uint8_t> region = sample_region(recipe, index, in, sv);
   TextureFeatures target;
   if (example)
     target = features_of_image(*example);
@@ -341,34 +349,48 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   w.report.example_seconds = seconds_since(t);
   t = Clock::now();
 
-  Box box = sample_box(o, in);  // inside the volume and large enough: check_sample
-  if (o.sample.kind != SampleSpec::Kind::box) {
-    const SampleChoice choice = select_sample(recipe, index, in, sv, slo, shi, example ? &*example : nullptr);
-    if (choice.box.voxel_count() == 0 && !working)  // check_sample refused such volumes unless a solid may serve
-      return make_error(Errc::bad_input, tag + ": the sample volume is smaller than two cubes on an axis" +
-                                             (working_error.empty() ? "" : "; " + working_error));
-    box = choice.box;
-    w.report.sample_distance = choice.distance, w.report.sample_inside = choice.inside,
-    w.report.sample_pass = choice.pass;
-  }
-  w.report.sample = box;
-  w.report.select_seconds = seconds_since(t);
-  t = Clock::now();
   w.sample_volume = o.sample.volume.empty() ? recipe.volume : o.sample.volume;
+  const std::vector<uint8_t> region = sample_region(recipe, index, in, sv);
+  const auto range = sv.channels == 1 ? in.robust_ranges.at(w.sample_volume) : std::array<float, 2>{0, 1};
+  const std::optional<double> contrast = region_contrast(sv, region, range);
+  const bool alone = example_alone(o, contrast, sv.channels == 1, working.has_value());
 
   const int64_t C = o.cube_size;
-  // Cubic voxels: the pack's lookup is metric, so a box of anisotropic voxels would be stretched.
-  Volume sample = resample_isotropic(crop(sv, box), 2 * C);
-  w.report.texture_contrast = scan_contrast(recipe, index, in, sv, sample);
-  auto source = choose_texture_source(o, sample, w.report.texture_contrast, example.has_value(), working.has_value());
+  Box box = sample_box(o, in);  // inside the volume and large enough: check_sample
+  Volume sample;
+  if (!alone) {
+    if (o.sample.kind != SampleSpec::Kind::box) {
+      const SampleChoice choice = select_sample(recipe, index, in, sv, slo, shi, example ? &*example : nullptr, region);
+      if (choice.box.voxel_count() == 0 && !working)  // check_sample refused such volumes unless a solid may serve
+        return make_error(Errc::bad_input, tag + ": the sample volume is smaller than two cubes on an axis" +
+                                               (working_error.empty() ? "" : "; " + working_error));
+      box = choice.box;
+      w.report.sample_distance = choice.distance, w.report.sample_inside = choice.inside,
+      w.report.sample_pass = choice.pass;
+    }
+    // Cubic voxels: the pack's lookup is metric, so a box of anisotropic voxels would be stretched.
+    sample = resample_isotropic(crop(sv, box), 2 * C);
+  }
+  w.report.sample = alone ? Box{} : box;
+  w.report.select_seconds = seconds_since(t);
+  t = Clock::now();
+
+  w.report.texture_contrast =
+      contrast ? *contrast : texture_contrast(sample.data, range[0], range[1]);  // an empty region: the box's
+  auto source =
+      alone ? Result<SampleSpec::Source>(SampleSpec::Source::example)
+            : choose_texture_source(o, sample, w.report.texture_contrast, example.has_value(), working.has_value());
   if (!source.ok()) return make_error(source.error().code, tag + ".sample: " + source.error().message + working_error);
   w.report.texture_source = *source == SampleSpec::Source::example  ? "example"
                             : *source == SampleSpec::Source::guided ? "guided"
                                                                     : "scan";
   if (*source != SampleSpec::Source::scan) {
     const uint64_t seed = derive_seed(recipe.settings.seed, xxhash64(o.name.data(), o.name.size()) ^ 0x501D);
-    if (auto st = make_solid_sample(*source, *working, *example, recipe, o, in.volume.grid, seed, sample, w); !st.ok())
-      return make_error(st.error().code, tag + ": " + st.error().message);
+    SharedExample* shared = in.shared_examples.at(example_key(*o.example)).get();
+    const Status made =
+        make_solid_sample(*source, *working, shared, *example, recipe, o, in.volume.grid, seed, sample, w);
+    if (--shared->objects_left == 0) shared->prepared[0].reset(), shared->prepared[1].reset();
+    if (!made.ok()) return make_error(made.error().code, tag + ": " + made.error().message);
   } else if (example) {
     TransferOptions to;
     to.threshold = recipe.settings.threshold;

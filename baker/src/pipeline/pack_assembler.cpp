@@ -190,10 +190,11 @@ json object_meta(const ObjectSpec& o, const ObjectWork& w, size_t index) {
               {"transfer", r.transfer_seconds},
               {"cubes", r.cubes_seconds}}}};
   if (r.source == "baked") {
-    j["sample"] = {{"volume", w.sample_volume},
-                   {"box",
-                    {r.sample.origin[0], r.sample.origin[1], r.sample.origin[2], r.sample.size[0], r.sample.size[1],
-                     r.sample.size[2]}}};
+    if (r.sample.voxel_count() > 0)  // none where the example alone made the texture
+      j["sample"] = {{"volume", w.sample_volume},
+                     {"box",
+                      {r.sample.origin[0], r.sample.origin[1], r.sample.origin[2], r.sample.size[0], r.sample.size[1],
+                       r.sample.size[2]}}};
     j["colour_transfer_clusters"] = w.transfer_clusters;
     j["texture_contrast"] = r.texture_contrast;
     if (r.texture_source != "scan") {

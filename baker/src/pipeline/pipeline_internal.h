@@ -4,6 +4,7 @@
 #include <tbb/collaborative_call_once.h>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -40,6 +41,17 @@ struct SampleCells {
   double seconds = 0;
 };
 
+// An example made ready for solid synthesis, unguided [0] and guided [1], by the first object
+// that needs it (objects waiting for it join the build); let go after its last object.
+struct SharedExample {
+  tbb::collaborative_once_flag once[2];
+  std::shared_ptr<const PreparedExample> prepared[2];
+  Error error[2];
+  std::atomic<int> objects_left{0};
+};
+// Examples with the same key give the same working example and so the same preparation.
+std::string example_key(const ExampleSpec& e);
+
 // Everything loaded once and shared read-only by the object tasks.
 struct Inputs {
   Volume volume;
@@ -48,7 +60,9 @@ struct Inputs {
   std::map<std::string, uint64_t> file_hashes;
   std::map<std::string, Volume> other_volumes;  // sample volumes other than the recipe's
   std::map<std::string, LabelVolume> other_labels;
-  std::map<std::string, std::unique_ptr<SampleCells>> sample_cells;  // by sample volume path (auto objects)
+  std::map<std::string, std::unique_ptr<SampleCells>> sample_cells;       // by sample volume path (auto objects)
+  std::map<std::string, std::unique_ptr<SharedExample>> shared_examples;  // by example_key (solid objects)
+  std::map<std::string, std::array<float, 2>> robust_ranges;  // robust_range of each scalar sample volume, by path
   float vmin = 0, vmax = 0;
   std::array<int64_t, 3> level{1, 1, 1};  // the scan and labels downsampled by these factors (--max-dim)
 };
@@ -77,7 +91,7 @@ std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inp
 // `auto` sample selection of object `index` over its sample volume `sv` (values normalised by
 // [lo, hi]); `example` null = match the object's own region.
 SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo, float hi,
-                           const Image* example);
+                           const Image* example, std::span<const uint8_t> region);
 // Example, sample selection, colour transfer and cube synthesis of object `index`.
 Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w);
 
@@ -92,14 +106,20 @@ struct WorkingExample {
 Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spec, const VolumeGrid& grid);
 // A periodic RGB solid of side^3 voxels (guided_by null), or guided by a recoloured scan sample
 // (its l channel) on that sample's grid, whose sides must be multiples of 4.
+// `shared` (may be null) keeps the prepared example for the other objects that use it.
 Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t seed, const Volume* guided_by,
-                             SolidReport& report);
+                             SharedExample* shared, SolidReport& report);
 int64_t solid_side(int cube_size);  // 4 cubes, within 32..128
 // The central box of `v` whose sides are multiples of 4, at most max_side.
 Volume crop_for_solid(const Volume& v, int64_t max_side);
 float lookup_unit_mm(const VolumeGrid& g);
-// texture_contrast of the object's region in its sample volume (1 for colour volumes).
-double scan_contrast(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, const Volume& sample);
+// texture_contrast of the object's region in its sample volume (1 for colour volumes), over the
+// volume's robust range; none where the region is empty (the sample box then stands for it).
+std::optional<double> region_contrast(const Volume& sv, std::span<const uint8_t> region, std::array<float, 2> range);
+// The source is the example alone whatever the sample box: asked for, or "auto" where the
+// region's own contrast (known) is below kTextureContrastThreshold in a scalar scan. No box need
+// be searched then (choose_texture_source agrees).
+bool example_alone(const ObjectSpec& o, std::optional<double> contrast, bool scalar_scan, bool has_working_example);
 // Where the object's texture comes from (SampleSpec::Source, never automatic). "auto" takes the
 // example's solid where the scalar scan's contrast is below kTextureContrastThreshold, the solid
 // guided by the scan where it is not, and the scan's own sample for colour samples, value-range
@@ -108,9 +128,9 @@ Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volu
                                                  bool has_example, bool has_working_example);
 // Replaces `sample` (the scan's) by the solid: from the example alone, or guided by `sample`
 // recoloured from `example` (Eq. 1-3). Fills the report's solid fields.
-Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, const Image& example,
-                         const Recipe& recipe, const ObjectSpec& o, const VolumeGrid& pack_grid, uint64_t seed,
-                         Volume& sample, ObjectWork& w);
+Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, SharedExample* shared,
+                         const Image& example, const Recipe& recipe, const ObjectSpec& o, const VolumeGrid& pack_grid,
+                         uint64_t seed, Volume& sample, ObjectWork& w);
 // Volume voxels per cube edge: the recipe's render_scale, else from example.pixel_mm (a working
 // pixel per texel), else half a voxel per texel.
 float effective_render_scale(const ObjectSpec& o, const VolumeGrid& grid, float default_scale = 0);

@@ -1,12 +1,16 @@
 // The 3D sample synthesized from the example (docs/solid.md): the example at the working scale
 // where its features are a few pixels wide, the solid, and the guides of guided synthesis.
+#include <tbb/collaborative_call_once.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "limner/color_transfer.h"
 #include "limner/solid.h"
 #include "pipeline_internal.h"
+#include "small_helpers.h"
 
 namespace limner::detail {
 namespace {
@@ -195,8 +199,16 @@ Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spe
   return w;
 }
 
+std::string example_key(const ExampleSpec& e) {
+  std::string key = e.image + '\n' + e.mask + '\n' + std::to_string(e.pixel_mm);
+  if (e.crop)
+    for (int v : *e.crop) key += ',' + std::to_string(v);
+  return key;
+}
+
 Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t seed, const Volume* guided_by,
-                             SolidReport& report) {
+                             SharedExample* shared, SolidReport& report) {
+  const auto start = SteadyClock::now();
   SolidOptions o;
   o.levels = kSolidLevels, o.neighbourhood = kNeighbourhood, o.seed = seed;
   o.size = {side, side, side};
@@ -205,7 +217,26 @@ Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t se
     o.example_guide = example_guide(ex.image);
     o.solid_guide = solid_guide(*guided_by);
   }
-  return synthesize_solid(ex.image, o, &report);
+  std::shared_ptr<const PreparedExample> prepared;
+  if (shared) {
+    const int g = guided_by ? 1 : 0;
+    tbb::collaborative_call_once(shared->once[g], [&] {
+      auto p = prepare_example(ex.image, o);
+      if (p.ok())
+        shared->prepared[g] = std::move(*p);
+      else
+        shared->error[g] = p.error();
+    });
+    prepared = shared->prepared[g];
+    if (!prepared) return shared->error[g];
+  } else {
+    auto p = prepare_example(ex.image, o);
+    if (!p.ok()) return p.error();
+    prepared = std::move(*p);
+  }
+  auto solid = synthesize_solid(*prepared, o, &report);
+  report.seconds = seconds_since(start);  // the preparation, where this object made it, included
+  return solid;
 }
 
 int64_t solid_side(int cube_size) { return std::clamp<int64_t>(4 * int64_t(cube_size), 32, 128); }
@@ -220,15 +251,21 @@ Volume crop_for_solid(const Volume& v, int64_t max_side) {
   return crop(v, b);
 }
 
-double scan_contrast(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, const Volume& sample) {
+std::optional<double> region_contrast(const Volume& sv, std::span<const uint8_t> region, std::array<float, 2> range) {
   if (sv.channels != 1) return 1.0;  // a colour sample is the material itself
-  const std::vector<uint8_t> region = sample_region(recipe, index, in, sv);
   std::vector<float> values;
   for (size_t v = 0; v < region.size(); ++v)
     if (region[v]) values.push_back(sv.data[v]);
-  if (values.empty()) values = sample.data;
-  const auto range = robust_range(sv.data);
+  if (values.empty()) return std::nullopt;
   return texture_contrast(values, range[0], range[1]);
+}
+
+bool example_alone(const ObjectSpec& o, std::optional<double> contrast, bool scalar_scan, bool has_working_example) {
+  using Source = SampleSpec::Source;
+  if (!has_working_example || !contrast) return false;
+  if (o.sample.source == Source::example) return true;
+  return o.sample.source == Source::automatic && !o.by_value_range && scalar_scan &&
+         *contrast < kTextureContrastThreshold;
 }
 
 Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volume& scan_sample, double contrast,
@@ -255,9 +292,9 @@ Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volu
   return o.sample.source;
 }
 
-Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, const Image& example,
-                         const Recipe& recipe, const ObjectSpec& o, const VolumeGrid& pack_grid, uint64_t seed,
-                         Volume& sample, ObjectWork& w) {
+Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, SharedExample* shared,
+                         const Image& example, const Recipe& recipe, const ObjectSpec& o, const VolumeGrid& pack_grid,
+                         uint64_t seed, Volume& sample, ObjectWork& w) {
   SolidReport report;
   Result<Volume> solid = make_error(Errc::bad_input, "");
   if (source == SampleSpec::Source::guided) {
@@ -268,9 +305,9 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
     auto rgb = transfer_colors(crop_for_solid(sample, solid_side(o.cube_size)), {}, example, to, &tr);
     if (!rgb.ok()) return make_error(rgb.error().code, "colour transfer: " + rgb.error().message);
     w.transfer_clusters = int(tr.example.clusters.size());
-    solid = example_solid(working, 0, seed, &*rgb, report);
+    solid = example_solid(working, 0, seed, &*rgb, shared, report);
   } else {
-    solid = example_solid(working, solid_side(o.cube_size), seed, nullptr, report);
+    solid = example_solid(working, solid_side(o.cube_size), seed, nullptr, shared, report);
   }
   if (!solid.ok()) return make_error(solid.error().code, "solid texture: " + solid.error().message);
   sample = kBakeObliqueTiling ? turn_for_oblique_tiling(*solid) : std::move(*solid);

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "limner/solid.h"
+
 namespace limner::solid {
 
 // An image level of the example pyramid: `channels` floats per pixel, x fastest.
@@ -126,3 +128,14 @@ namespace limner::solid {
 Grid half_grid(const Grid& g);    // 2x2x2 box mean
 Grid double_grid(const Grid& g);  // trilinear, periodic
 }  // namespace limner::solid
+
+namespace limner {
+// Each pyramid level of a prepared example, and the options it was prepared with.
+struct PreparedExample::Levels {
+  std::vector<std::unique_ptr<solid::ExampleLevel>> finest_first;
+  int levels = 0, neighbourhood = 0, pca_dims = 0;
+  float guide_weight = 0;
+  bool guided = false;
+  int width = 0, height = 0;  // of the example
+};
+}  // namespace limner

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -34,8 +35,6 @@ struct Matches {
 };
 
 bool on_sparse_grid(int axis, const int64_t p[3]) { return p[kU[axis]] % 2 == 0 && p[kW[axis]] % 2 == 0; }
-
-int64_t wrap(int64_t v, int64_t n) { return ((v % n) + n) % n; }
 
 float distance2(const float* a, const float* b, int dims) {
   float s = 0;
@@ -145,12 +144,35 @@ Matches inherit(const Matches& coarse, const ExampleLevel& ce, const Grid& cs, c
 // Every voxel becomes the weighted mean of the example pixels that the matched neighbourhoods
 // covering it place there, weighted by |distance|^(r-2) and down-weighted where the solid
 // already has more of that colour than the example.
+//
+// Each match's weight and pixel, and each example pixel's histogram penalty, are computed once
+// (a match covers n^2 voxels); the sums run in the same order as the plain per-voxel loop.
 void optimise(const ExampleLevel& e, Grid& s, const Matches& m, const SolidOptions& o) {
   const int h = e.neighbourhood / 2, W = e.colour.width;
   const ColourHistogram solid_histogram = colour_histogram(s.values.data(), size_t(s.voxels()), kColour);
   ColourHistogram excess{};
   for (size_t b = 0; b < excess.size(); ++b) excess[b] = std::max(0.0f, solid_histogram[b] - e.histogram[b]);
+  const size_t pixels = size_t(W) * size_t(e.colour.height);
+  std::vector<float> penalty(pixels);
+  for (size_t p = 0; p < pixels; ++p) {
+    const float* colour = e.colour.values.data() + p * kColour;
+    float sum = 0;
+    for (int ch = 0; ch < kColour; ++ch)
+      sum += excess[size_t(ch * kHistogramBins + std::clamp(int(colour[ch] * kHistogramBins), 0, kHistogramBins - 1))];
+    penalty[p] = sum;
+  }
   const float exponent = 0.5f * (o.robust_power - 2.0f);
+  std::array<std::vector<float>, 3> match_weight;  // per axis and sparse voxel: |distance|^(r-2)
+  std::array<std::vector<uint32_t>, 3> match_pixel;
+  for (int a = 0; a < 3; ++a) {
+    match_weight[size_t(a)].resize(size_t(s.voxels()));
+    match_pixel[size_t(a)].resize(size_t(s.voxels()));
+    tbb::parallel_for(int64_t(0), s.voxels(), [&](int64_t v) {
+      match_weight[size_t(a)][size_t(v)] = std::pow(m.distance2[size_t(a)][size_t(v)] + 1e-6f, exponent);
+      match_pixel[size_t(a)][size_t(v)] = e.centres[m.centre[size_t(a)][size_t(v)]];
+    });
+  }
+  auto wrapped = [](int64_t v, int64_t n) { return v < 0 ? v + n : v >= n ? v - n : v; };  // |offset| <= h < n
   std::vector<float> next(s.values.size());
   tbb::parallel_for(int64_t(0), s.dims[2], [&](int64_t z) {
     for (int64_t y = 0; y < s.dims[1]; ++y)
@@ -159,26 +181,26 @@ void optimise(const ExampleLevel& e, Grid& s, const Matches& m, const SolidOptio
         // The candidates, for the discrete choice: the predicted colour nearest the weighted mean.
         const float* candidates[3 * 11 * 11];
         int candidate_count = 0;
-        for (int a = 0; a < 3; ++a)
-          for (int j = -h; j <= h; ++j)
+        for (int a = 0; a < 3; ++a) {
+          const int u = kU[a], w = kW[a];
+          int64_t c[3] = {x, y, z};
+          for (int j = -h; j <= h; ++j) {
+            c[w] = wrapped((w == 0 ? x : w == 1 ? y : z) - j, s.dims[size_t(w)]);
+            if (c[w] % 2 != 0) continue;
             for (int i = -h; i <= h; ++i) {
-              int64_t c[3] = {x, y, z};
-              c[kU[a]] = wrap(c[kU[a]] - i, s.dims[size_t(kU[a])]),
-              c[kW[a]] = wrap(c[kW[a]] - j, s.dims[size_t(kW[a])]);
-              if (!on_sparse_grid(a, c)) continue;
-              const size_t cv = size_t(s.wrap_index(c[0], c[1], c[2]));
-              const uint32_t pixel = e.centres[m.centre[size_t(a)][cv]];
-              const float* colour = e.colour.at(int(pixel % uint32_t(W)) + i, int(pixel / uint32_t(W)) + j);
-              float penalty = 0;
-              for (int ch = 0; ch < kColour; ++ch)
-                penalty += excess[size_t(ch * kHistogramBins +
-                                         std::clamp(int(colour[ch] * kHistogramBins), 0, kHistogramBins - 1))];
-              const double w =
-                  std::pow(m.distance2[size_t(a)][cv] + 1e-6f, exponent) / (1.0 + o.histogram_weight * penalty);
-              for (int ch = 0; ch < kColour; ++ch) sum[ch] += w * colour[ch];
-              weight += w;
+              c[u] = wrapped((u == 0 ? x : u == 1 ? y : z) - i, s.dims[size_t(u)]);
+              if (c[u] % 2 != 0) continue;
+              const size_t cv = size_t(c[0] + s.dims[0] * (c[1] + s.dims[1] * c[2]));
+              const uint32_t pixel = match_pixel[size_t(a)][cv];
+              const ptrdiff_t at = ptrdiff_t(pixel) + ptrdiff_t(j) * W + i;
+              const float* colour = e.colour.values.data() + size_t(at) * kColour;
+              const double wt = match_weight[size_t(a)][cv] / (1.0 + o.histogram_weight * penalty[size_t(at)]);
+              for (int ch = 0; ch < kColour; ++ch) sum[ch] += wt * colour[ch];
+              weight += wt;
               candidates[candidate_count++] = colour;
             }
+          }
+        }
         float mean[kColour];
         for (int ch = 0; ch < kColour; ++ch) mean[ch] = float(sum[ch] / std::max(weight, 1e-30));
         float* out = next.data() + size_t(s.wrap_index(x, y, z)) * kColour;
@@ -218,11 +240,28 @@ void match_histograms(const ExampleLevel& e, Grid& s) {
   }
 }
 
-Status check_options(const Image& example, const SolidOptions& o) {
+Status check_example_options(const Image& example, const SolidOptions& o) {
   if (o.levels < 1 || o.levels > 6) return make_error(Errc::invalid_argument, "solid: levels must be 1..6");
   if (o.neighbourhood < 3 || o.neighbourhood % 2 == 0 || o.neighbourhood > 11)
     return make_error(Errc::invalid_argument, "solid: the neighbourhood must be odd, 3..11");
   if (o.pca_dims < 1 || o.pca_dims > 64) return make_error(Errc::invalid_argument, "solid: pca_dims must be 1..64");
+  if ((example.width >> (o.levels - 1)) < 2 * o.neighbourhood ||
+      (example.height >> (o.levels - 1)) < 2 * o.neighbourhood)
+    return make_error(Errc::bad_input, "solid: the example (" + std::to_string(example.width) + "x" +
+                                           std::to_string(example.height) + " pixels) is too small for " +
+                                           std::to_string(o.levels) + " levels of " + std::to_string(o.neighbourhood) +
+                                           "-pixel neighbourhoods");
+  if (!o.example_guide.empty() && o.example_guide.size() != size_t(example.width) * size_t(example.height))
+    return make_error(Errc::invalid_argument, "solid: the example guide has the wrong size (one value per pixel)");
+  return {};
+}
+
+Status check_solid_options(const PreparedExample::Levels& e, const SolidOptions& o) {
+  if (o.levels != e.levels || o.neighbourhood != e.neighbourhood || o.pca_dims != e.pca_dims ||
+      o.guide_weight != e.guide_weight || o.example_guide.empty() == e.guided)
+    return make_error(Errc::invalid_argument,
+                      "solid: the options differ from those the example was prepared with (levels, "
+                      "neighbourhood, pca_dims, guide)");
   if (o.iterations.empty()) return make_error(Errc::invalid_argument, "solid: no iterations");
   const int64_t coarse = int64_t(1) << (o.levels - 1);
   for (size_t a = 0; a < 3; ++a)
@@ -231,15 +270,8 @@ Status check_options(const Image& example, const SolidOptions& o) {
                                                     " does not halve " + std::to_string(o.levels - 1) +
                                                     " times into at least " + std::to_string(o.neighbourhood) +
                                                     " voxels");
-  if ((example.width >> (o.levels - 1)) < 2 * o.neighbourhood ||
-      (example.height >> (o.levels - 1)) < 2 * o.neighbourhood)
-    return make_error(Errc::bad_input, "solid: the example (" + std::to_string(example.width) + "x" +
-                                           std::to_string(example.height) + " pixels) is too small for " +
-                                           std::to_string(o.levels) + " levels of " + std::to_string(o.neighbourhood) +
-                                           "-pixel neighbourhoods");
-  const bool guided = !o.example_guide.empty() || !o.solid_guide.empty();
-  if (guided && (o.example_guide.size() != size_t(example.width) * size_t(example.height) ||
-                 o.solid_guide.size() != size_t(o.size[0] * o.size[1] * o.size[2])))
+  if (e.guided != !o.solid_guide.empty() ||
+      (e.guided && o.solid_guide.size() != size_t(o.size[0] * o.size[1] * o.size[2])))
     return make_error(Errc::invalid_argument,
                       "solid: a guide has the wrong size (one value per example pixel and per voxel)");
   return {};
@@ -268,76 +300,92 @@ Grid initial_solid(const ExampleLevel& e, std::array<int64_t, 3> dims, const Gri
   return s;
 }
 
-// The example and guide pyramids, finest first.
-struct Pyramids {
-  std::vector<LevelInput> example;
-  std::vector<Grid> solid_guide;
-};
-
-Pyramids build_pyramids(const Image& example, const SolidOptions& o) {
-  Pyramids p;
-  const bool guided = !o.example_guide.empty();
-  p.example.resize(size_t(o.levels));
-  p.solid_guide.resize(size_t(o.levels));
-  p.example[0].colour = Plane{example.width, example.height, kColour, example.rgb};
-  p.example[0].mask = example.mask;
-  if (guided) {
-    p.example[0].guide = Plane{example.width, example.height, 1, o.example_guide};
-    p.solid_guide[0] = Grid{o.size, 1, o.solid_guide};
-  }
-  for (size_t l = 1; l < size_t(o.levels); ++l) {
-    const LevelInput& f = p.example[l - 1];
-    p.example[l].colour = half_plane(f.colour);
-    p.example[l].mask = half_mask(f.mask, f.colour.width, f.colour.height);
-    if (guided) p.example[l].guide = half_plane(f.guide), p.solid_guide[l] = half_grid(p.solid_guide[l - 1]);
-  }
-  return p;
+// The solid guide's pyramid, finest first.
+std::vector<Grid> solid_guide_pyramid(const SolidOptions& o) {
+  std::vector<Grid> levels;
+  if (o.solid_guide.empty()) return levels;
+  levels.push_back(Grid{o.size, 1, o.solid_guide});
+  for (int l = 1; l < o.levels; ++l) levels.push_back(half_grid(levels.back()));
+  return levels;
 }
 
 }  // namespace
 
+PreparedExample::PreparedExample(std::unique_ptr<Levels> levels) : levels_(std::move(levels)) {}
+PreparedExample::~PreparedExample() = default;
+
+Result<std::shared_ptr<const PreparedExample>> prepare_example(const Image& example, const SolidOptions& o) {
+  if (auto st = check_example_options(example, o); !st.ok()) return st.error();
+  auto prepared = std::make_unique<PreparedExample::Levels>();
+  prepared->levels = o.levels, prepared->neighbourhood = o.neighbourhood, prepared->pca_dims = o.pca_dims;
+  prepared->guide_weight = o.guide_weight, prepared->guided = !o.example_guide.empty();
+  prepared->width = example.width, prepared->height = example.height;
+  LevelInput finer;
+  finer.colour = Plane{example.width, example.height, kColour, example.rgb};
+  finer.mask = example.mask;
+  if (prepared->guided) finer.guide = Plane{example.width, example.height, 1, o.example_guide};
+  for (int l = 0; l < o.levels; ++l) {
+    LevelInput coarser;
+    if (l + 1 < o.levels) {
+      coarser.colour = half_plane(finer.colour);
+      coarser.mask = half_mask(finer.mask, finer.colour.width, finer.colour.height);
+      if (prepared->guided) coarser.guide = half_plane(finer.guide);
+    }
+    std::string error;
+    auto level = make_example_level(std::move(finer), o.neighbourhood, o.pca_dims, o.guide_weight, error);
+    if (!level) return make_error(Errc::bad_input, "solid: " + error);
+    prepared->finest_first.push_back(std::move(level));
+    finer = std::move(coarser);
+  }
+  return std::shared_ptr<const PreparedExample>(new PreparedExample(std::move(prepared)));
+}
+
 Result<Volume> synthesize_solid(const Image& example, const SolidOptions& o, SolidReport* report) {
-  if (auto st = check_options(example, o); !st.ok()) return st.error();
   const auto start = SteadyClock::now();
-  Pyramids pyramids = build_pyramids(example, o);
-  const bool guided = !o.example_guide.empty();
+  auto prepared = prepare_example(example, o);
+  if (!prepared.ok()) return prepared.error();
+  auto solid = synthesize_solid(**prepared, o, report);
+  if (report) report->seconds = seconds_since(start);
+  return solid;
+}
+
+Result<Volume> synthesize_solid(const PreparedExample& example, const SolidOptions& o, SolidReport* report) {
+  const PreparedExample::Levels& levels = example.levels();
+  if (auto st = check_solid_options(levels, o); !st.ok()) return st.error();
+  const auto start = SteadyClock::now();
+  const std::vector<Grid> solid_guides = solid_guide_pyramid(o);
   SolidReport r;
   r.levels = o.levels;
   Grid s;
   Matches m;
-  std::unique_ptr<ExampleLevel> coarser;
   for (int l = o.levels - 1; l >= 0; --l) {
     const auto level_start = SteadyClock::now();
-    std::string error;
-    auto e =
-        make_example_level(std::move(pyramids.example[size_t(l)]), o.neighbourhood, o.pca_dims, o.guide_weight, error);
-    if (!e) return make_error(Errc::bad_input, "solid: " + error);
-    const Grid* guide = guided ? &pyramids.solid_guide[size_t(l)] : nullptr;
+    const ExampleLevel& e = *levels.finest_first[size_t(l)];
+    const Grid* guide = levels.guided ? &solid_guides[size_t(l)] : nullptr;
     const bool coarsest = l == o.levels - 1;
     Matches previous;
     if (coarsest) {
-      s = initial_solid(*e, {o.size[0] >> l, o.size[1] >> l, o.size[2] >> l}, guide, o.seed);
+      s = initial_solid(e, {o.size[0] >> l, o.size[1] >> l, o.size[2] >> l}, guide, o.seed);
     } else {
       // The finer solid starts as the finer example's pixels at the inherited coordinates, not
       // as the coarse colours upsampled: those are blurred, and the search would then keep
       // matching the example's flattest parts.
       const Grid coarse = s;
       s = double_grid(coarse);
-      previous = inherit(m, *coarser, coarse, *e, s);
-      optimise(*e, s, previous, o);
-      if (o.match_histograms) match_histograms(*e, s);
+      previous = inherit(m, *levels.finest_first[size_t(l + 1)], coarse, e, s);
+      optimise(e, s, previous, o);
+      if (o.match_histograms) match_histograms(e, s);
     }
     const size_t step = size_t(o.levels - 1 - l);
     const int iterations = o.iterations[std::min(step, o.iterations.size() - 1)];
     for (int it = 0; it < iterations; ++it) {
       const bool first = it == 0;
-      const SearchInput in{*e, s, guide, coarsest && first ? nullptr : &previous, coarsest, o.search_eps};
+      const SearchInput in{e, s, guide, coarsest && first ? nullptr : &previous, coarsest, o.search_eps};
       r.final_energy = search(in, m, r.searches);
-      optimise(*e, s, m, o);
-      if (o.match_histograms) match_histograms(*e, s);
+      optimise(e, s, m, o);
+      if (o.match_histograms) match_histograms(e, s);
       previous = m;
     }
-    coarser = std::move(e);
     r.level_seconds.push_back(seconds_since(level_start));
   }
   Volume out;
