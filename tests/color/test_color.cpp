@@ -265,6 +265,29 @@ TEST(Transfer, ScalarLookupTableMatchesDirectEvaluation) {
   EXPECT_LT(worst, 0.5f / 255.0f);
 }
 
+TEST(Transfer, OneExampleFitServesSeveralSources) {
+  // A bake fits an example's clusters once for all its objects: each transfer must be the one a
+  // fresh fit would give, scalar and colour sources alike, whatever was transferred before.
+  const Scene grey = make_scene(true), colour = make_scene(false);
+  const TransferOptions options;
+  auto fitted = fit_example_colours(grey.example, options);
+  ASSERT_TRUE(fitted.ok()) << fitted.error().message;
+  EXPECT_EQ(fitted->lab.size(), grey.example.rgb.size());
+  EXPECT_GE(fitted->fit.clusters.size(), 2u);
+  TransferReport shared_report, fresh_report;
+  auto a = transfer_colors(grey.source, {}, *fitted, options, &shared_report);
+  auto b = transfer_colors(colour.source, {}, *fitted, options);
+  auto a_fresh = transfer_colors(grey.source, {}, grey.example, options, &fresh_report);
+  auto b_fresh = transfer_colors(colour.source, {}, grey.example, options);
+  ASSERT_TRUE(a.ok() && b.ok() && a_fresh.ok() && b_fresh.ok());
+  EXPECT_EQ(a->data, a_fresh->data);
+  EXPECT_EQ(b->data, b_fresh->data);
+  EXPECT_EQ(shared_report.example.clusters.size(), fresh_report.example.clusters.size());
+  TransferOptions bad = options;
+  bad.threshold = 1.5f;
+  EXPECT_EQ(fit_example_colours(grey.example, bad).error().code, Errc::invalid_argument);
+}
+
 TEST(Transfer, DeterministicAcrossThreadCounts) {
   const Scene scene = make_scene(false);
   std::vector<float> one, two;

@@ -135,6 +135,19 @@ struct TransferReport {
 Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> source_region, const Image& example,
                                const TransferOptions& options, TransferReport* report = nullptr);
 
+// The example's side of a transfer, its first step: the region's pixels in l-alpha-beta (dithered
+// by one 8-bit step) and their clusters. Transfers from one example with the same options (the
+// objects of a bake) share one. Errors: as transfer_colors for the example and the options.
+struct ExampleColours {
+  std::vector<float> lab;  // 3 floats per pixel of the example's region
+  ColorFit fit;
+};
+Result<ExampleColours> fit_example_colours(const Image& example, const TransferOptions& options);
+// transfer_colors with the example's side made before by fit_example_colours(example, options).
+Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> source_region,
+                               const ExampleColours& example, const TransferOptions& options,
+                               TransferReport* report = nullptr);
+
 // The report as JSON text, and an SVG of the channel histograms with the fitted Gaussians over
 // them (paper Fig. 3 g, h), source and example side by side.
 std::string transfer_report_json(const TransferReport& report);

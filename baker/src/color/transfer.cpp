@@ -196,16 +196,82 @@ std::string voxel_text(const VolumeGrid& g, int64_t index) {
   return text;
 }
 
-}  // namespace
-
-Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> source_region, const Image& example,
-                               const TransferOptions& options, TransferReport* report) {
-  const auto start = Clock::now();
+Status check_transfer_options(const TransferOptions& options) {
   if (!(options.threshold > 0.0f && options.threshold < 1.0f))
     return make_error(Errc::invalid_argument,
                       "threshold must lie strictly between 0 and 1 (got " + std::to_string(options.threshold) + ")");
   if (!(options.weight_power > 0.0f) || !(options.weight_epsilon > 0.0f))
     return make_error(Errc::invalid_argument, "weight power and epsilon must be positive");
+  return {};
+}
+
+// The fit's options: the example's first (min_clusters 1), then the source's with at least as many.
+FitOptions fit_options(const TransferOptions& options) {
+  FitOptions fit = options.fit;
+  fit.threshold = options.threshold;
+  fit.max_clusters = options.method == TransferOptions::Method::reinhard ? 1 : options.max_clusters;
+  fit.min_clusters = 1;
+  return fit;
+}
+
+}  // namespace
+
+Result<ExampleColours> fit_example_colours(const Image& example, const TransferOptions& options) {
+  if (Status st = check_transfer_options(options); !st.ok()) return st.error();
+  const size_t pixels = static_cast<size_t>(example.width) * static_cast<size_t>(example.height);
+  if (example.rgb.size() != pixels * 3 || (!example.mask.empty() && example.mask.size() != pixels))
+    return make_error(Errc::invalid_argument, "example image data does not match its size");
+  ExampleColours out;
+  std::vector<float>& example_lab = out.lab;
+  example_lab.reserve(pixels * 3);
+  for (size_t p = 0; p < pixels; ++p) {
+    if (!example.mask.empty() && example.mask[p] == 0) continue;
+    const float* c = &example.rgb[p * 3];
+    if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]))
+      return make_error(Errc::bad_input, "example has a NaN or infinite pixel at (" +
+                                             std::to_string(p % example.width) + "," +
+                                             std::to_string(p / example.width) + ")");
+    // Dithered by one 8-bit step so flat colours fit as narrow Gaussians, not deltas.
+    const uint64_t key = static_cast<uint64_t>(p) * 3;
+    const Lab lab =
+        rgb_to_lab({c[0] + dither(key) / 255.0f, c[1] + dither(key + 1) / 255.0f, c[2] + dither(key + 2) / 255.0f});
+    example_lab.insert(example_lab.end(), lab.begin(), lab.end());
+  }
+  if (example_lab.empty()) return make_error(Errc::bad_input, "example region is empty (mask selects no pixels)");
+  {
+    // Flat: every channel spans less than half an 8-bit step over the example region.
+    float lo_rgb[3] = {1e30f, 1e30f, 1e30f}, hi_rgb[3] = {-1e30f, -1e30f, -1e30f};
+    for (size_t p = 0; p < pixels; ++p) {
+      if (!example.mask.empty() && example.mask[p] == 0) continue;
+      for (int j = 0; j < 3; ++j)
+        lo_rgb[j] = std::min(lo_rgb[j], example.rgb[p * 3 + j]),
+        hi_rgb[j] = std::max(hi_rgb[j], example.rgb[p * 3 + j]);
+    }
+    float spread = 0;
+    for (int j = 0; j < 3; ++j) spread = std::max(spread, hi_rgb[j] - lo_rgb[j]);
+    if (spread < 0.5f / 255.0f)
+      return make_error(Errc::bad_input, "example has no colour variance (its region is one flat colour)");
+  }
+  auto fit = fit_clusters(example_lab, 3, fit_options(options));
+  if (!fit) return std::move(fit).error();
+  out.fit = std::move(*fit);
+  return out;
+}
+
+Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> source_region, const Image& example,
+                               const TransferOptions& options, TransferReport* report) {
+  const auto start = Clock::now();
+  auto colours = fit_example_colours(example, options);
+  if (!colours) return std::move(colours).error();
+  auto out = transfer_colors(source, source_region, *colours, options, report);
+  if (report) report->fit_seconds = seconds_since(start) - report->transfer_seconds;  // the example's fit included
+  return out;
+}
+
+Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> source_region,
+                               const ExampleColours& example, const TransferOptions& options, TransferReport* report) {
+  const auto start = Clock::now();
+  if (Status st = check_transfer_options(options); !st.ok()) return st.error();
   if (source.channels != 1 && source.channels != 3)
     return make_error(Errc::invalid_argument, "source must have 1 (scalar) or 3 (RGB) channels");
   const int64_t voxels = source.grid.voxel_count();
@@ -213,9 +279,6 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
     return make_error(Errc::invalid_argument, "source data size does not match its dims");
   if (!source_region.empty() && source_region.size() != static_cast<size_t>(voxels))
     return make_error(Errc::invalid_argument, "source region mask does not match the source dims");
-  const size_t pixels = static_cast<size_t>(example.width) * static_cast<size_t>(example.height);
-  if (example.rgb.size() != pixels * 3 || (!example.mask.empty() && example.mask.size() != pixels))
-    return make_error(Errc::invalid_argument, "example image data does not match its size");
   auto inside = [&](int64_t i) { return source_region.empty() || source_region[static_cast<size_t>(i)] != 0; };
   const int ch = source.channels;
 
@@ -235,38 +298,8 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
   }
   if (region_voxels == 0) return make_error(Errc::bad_input, "source region is empty");
 
-  // Example region in l-alpha-beta.
-  std::vector<float> example_lab;
-  example_lab.reserve(pixels * 3);
-  for (size_t p = 0; p < pixels; ++p) {
-    if (!example.mask.empty() && example.mask[p] == 0) continue;
-    const float* c = &example.rgb[p * 3];
-    if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]))
-      return make_error(Errc::bad_input, "example has a NaN or infinite pixel at (" +
-                                             std::to_string(p % example.width) + "," +
-                                             std::to_string(p / example.width) + ")");
-    // Dithered by one 8-bit step so flat colours fit as narrow Gaussians, not deltas.
-    const uint64_t key = static_cast<uint64_t>(p) * 3;
-    const Lab lab =
-        rgb_to_lab({c[0] + dither(key) / 255.0f, c[1] + dither(key + 1) / 255.0f, c[2] + dither(key + 2) / 255.0f});
-    example_lab.insert(example_lab.end(), lab.begin(), lab.end());
-  }
+  const std::vector<float>& example_lab = example.lab;
   const int64_t example_count = static_cast<int64_t>(example_lab.size() / 3);
-  if (example_count == 0) return make_error(Errc::bad_input, "example region is empty (mask selects no pixels)");
-  {
-    // Flat: every channel spans less than half an 8-bit step over the example region.
-    float lo_rgb[3] = {1e30f, 1e30f, 1e30f}, hi_rgb[3] = {-1e30f, -1e30f, -1e30f};
-    for (size_t p = 0; p < pixels; ++p) {
-      if (!example.mask.empty() && example.mask[p] == 0) continue;
-      for (int j = 0; j < 3; ++j)
-        lo_rgb[j] = std::min(lo_rgb[j], example.rgb[p * 3 + j]),
-        hi_rgb[j] = std::max(hi_rgb[j], example.rgb[p * 3 + j]);
-    }
-    float spread = 0;
-    for (int j = 0; j < 3; ++j) spread = std::max(spread, hi_rgb[j] - lo_rgb[j]);
-    if (spread < 0.5f / 255.0f)
-      return make_error(Errc::bad_input, "example has no colour variance (its region is one flat colour)");
-  }
 
   // Source samples: luminance of normalised grey for scalars, l-alpha-beta for colour.
   const bool scalar = ch == 1;
@@ -299,13 +332,9 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
   });
 
   // Clustering: the example first, then the source with at least as many clusters.
-  FitOptions fit = options.fit;
-  fit.threshold = options.threshold;
+  FitOptions fit = fit_options(options);
   const bool reinhard = options.method == TransferOptions::Method::reinhard;
-  fit.max_clusters = reinhard ? 1 : options.max_clusters;
-  fit.min_clusters = 1;
-  auto example_fit = fit_clusters(example_lab, 3, fit);
-  if (!example_fit) return std::move(example_fit).error();
+  const ColorFit* example_fit = &example.fit;
   fit.min_clusters = static_cast<int>(example_fit->clusters.size());
   fit.max_clusters = std::max(fit.max_clusters, fit.min_clusters);
   auto source_fit = fit_clusters(source_samples, sample_ch, fit);
@@ -385,7 +414,7 @@ Result<Volume> transfer_colors(const Volume& source, std::span<const uint8_t> so
   if (report) {
     report->method = options.method;
     report->source = std::move(*source_fit);
-    report->example = std::move(*example_fit);
+    report->example = *example_fit;
     report->mapping = std::move(*mapping);
     report->source_is_scalar = scalar;
     report->source_scalar_min = scalar ? lo : 0;

@@ -195,7 +195,7 @@ Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim) {
       const Volume& sv = o.sample.volume.empty() ? in.volume : in.other_volumes.at(o.sample.volume);
       if (sv.channels == 1) in.robust_ranges[sample_path] = robust_range(sv.data);
     }
-    if (o.cubes_from_pack.empty() && o.example && o.sample.source != SampleSpec::Source::scan) {
+    if (o.cubes_from_pack.empty() && o.example) {
       auto& shared = in.shared_examples[example_key(*o.example)];
       if (!shared) shared = std::make_unique<SharedExample>();
       ++shared->objects_left;
@@ -323,6 +323,19 @@ Result<Image> load_example_full(const ExampleSpec& e) {
   return img;
 }
 
+Result<Volume> transfer_from_example(const Volume& source, const Image& example, const TransferOptions& options,
+                                     SharedExample& shared, TransferReport& report) {
+  tbb::collaborative_call_once(shared.colours_once, [&] {
+    auto colours = fit_example_colours(example, options);
+    if (colours.ok())
+      shared.colours = std::move(*colours);
+    else
+      shared.colours_error = colours.error();
+  });
+  if (!shared.colours) return shared.colours_error;
+  return transfer_colors(source, {}, *shared.colours, options, &report);
+}
+
 Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w) {
   const ObjectSpec& o = recipe.objects[index];
   const std::string tag = object_tag(recipe, index);
@@ -348,6 +361,13 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   }
   w.report.example_seconds = seconds_since(t);
   t = Clock::now();
+  SharedExample* shared = o.example ? in.shared_examples.at(example_key(*o.example)).get() : nullptr;
+  struct Done {  // this object no longer needs what it shares with others, however it ends
+    SharedExample* shared;
+    ~Done() {
+      if (shared) shared->object_done();
+    }
+  } done{shared};
 
   w.sample_volume = o.sample.volume.empty() ? recipe.volume : o.sample.volume;
   const std::vector<uint8_t> region = sample_region(recipe, index, in, sv);
@@ -386,17 +406,15 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
                                                                     : "scan";
   if (*source != SampleSpec::Source::scan) {
     const uint64_t seed = derive_seed(recipe.settings.seed, xxhash64(o.name.data(), o.name.size()) ^ 0x501D);
-    SharedExample* shared = in.shared_examples.at(example_key(*o.example)).get();
     const Status made =
         make_solid_sample(*source, *working, shared, *example, recipe, o, in.volume.grid, seed, sample, w);
-    if (--shared->objects_left == 0) shared->prepared[0].reset(), shared->prepared[1].reset();
     if (!made.ok()) return make_error(made.error().code, tag + ": " + made.error().message);
   } else if (example) {
     TransferOptions to;
     to.threshold = recipe.settings.threshold;
     to.max_clusters = recipe.settings.max_clusters;
     TransferReport tr;
-    auto rgb = transfer_colors(sample, {}, *example, to, &tr);
+    auto rgb = transfer_from_example(sample, *example, to, *shared, tr);
     if (!rgb.ok()) return make_error(rgb.error().code, tag + ": colour transfer: " + rgb.error().message);
     w.transfer_clusters = int(tr.example.clusters.size());
     sample = std::move(*rgb);

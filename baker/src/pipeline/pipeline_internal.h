@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "limner/color_transfer.h"
 #include "limner/cubes.h"
 #include "limner/pack.h"
 #include "limner/pack_format.h"
@@ -41,14 +42,26 @@ struct SampleCells {
   double seconds = 0;
 };
 
-// An example made ready for solid synthesis, unguided [0] and guided [1], by the first object
-// that needs it (objects waiting for it join the build); let go after its last object.
+// What the objects with one example share, made by the first object that needs it (objects
+// waiting for it join the work) and let go after the last: the example's colour clusters, and
+// its preparation for solid synthesis, unguided [0] and guided [1].
 struct SharedExample {
+  tbb::collaborative_once_flag colours_once;
+  std::optional<ExampleColours> colours;
+  Error colours_error;
   tbb::collaborative_once_flag once[2];
   std::shared_ptr<const PreparedExample> prepared[2];
   Error error[2];
   std::atomic<int> objects_left{0};
+  void object_done() {
+    if (--objects_left > 0) return;
+    colours.reset();
+    prepared[0].reset(), prepared[1].reset();
+  }
 };
+// transfer_colors(source, {}, example, options) with the example's clusters from `shared`.
+Result<Volume> transfer_from_example(const Volume& source, const Image& example, const TransferOptions& options,
+                                     SharedExample& shared, TransferReport& report);
 // Examples with the same key give the same working example and so the same preparation.
 std::string example_key(const ExampleSpec& e);
 

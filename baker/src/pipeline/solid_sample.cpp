@@ -302,7 +302,9 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
     to.threshold = recipe.settings.threshold;
     to.max_clusters = recipe.settings.max_clusters;
     TransferReport tr;
-    auto rgb = transfer_colors(crop_for_solid(sample, solid_side(o.cube_size)), {}, example, to, &tr);
+    const Volume crop = crop_for_solid(sample, solid_side(o.cube_size));
+    auto rgb =
+        shared ? transfer_from_example(crop, example, to, *shared, tr) : transfer_colors(crop, {}, example, to, &tr);
     if (!rgb.ok()) return make_error(rgb.error().code, "colour transfer: " + rgb.error().message);
     w.transfer_clusters = int(tr.example.clusters.size());
     solid = example_solid(working, 0, seed, &*rgb, shared, report);

@@ -1,6 +1,9 @@
 // The k-d tree of example neighbourhoods: nanoflann (the only file that includes it).
 #include <nanoflann.hpp>
 
+#include <memory>
+#include <variant>
+
 #include "solid_internal.h"
 
 namespace limner::solid {
@@ -17,16 +20,35 @@ struct FlatPoints {
     return false;
   }
 };
-using Tree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, FlatPoints>, FlatPoints, -1, uint32_t>;
+// The tree for a dimension count fixed at compile time (-1: any), so that distances unroll.
+template <int Dims>
+using TreeOf =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, FlatPoints>, FlatPoints, Dims, uint32_t>;
+
+template <class T>
+void find(const T& tree, const float* query, nanoflann::KNNResultSet<float, uint32_t>& result, float eps) {
+  tree.findNeighbors(result, query, nanoflann::SearchParams(0, eps));
+}
 }  // namespace
 
+// The tree dimensions the synthesis uses (kTreeDims, plus one with a guide) have their own
+// instantiations; the results are the same as the general tree's.
 struct NearestIndex::Tree {
   FlatPoints points;
-  solid::Tree tree;
-  Tree(std::vector<float> values, int dims)
-      : points{std::move(values), dims}, tree(dims, points, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
-    tree.buildIndex();
+  std::variant<std::unique_ptr<TreeOf<kTreeDims>>, std::unique_ptr<TreeOf<kTreeDims + 1>>, std::unique_ptr<TreeOf<-1>>>
+      tree;
+  Tree(std::vector<float> values, int dims) : points{std::move(values), dims} {
+    const nanoflann::KDTreeSingleIndexAdaptorParams params(16);
+    if (dims == kTreeDims)
+      tree = std::make_unique<TreeOf<kTreeDims>>(dims, points, params);
+    else if (dims == kTreeDims + 1)
+      tree = std::make_unique<TreeOf<kTreeDims + 1>>(dims, points, params);
+    else
+      tree = std::make_unique<TreeOf<-1>>(dims, points, params);
+    std::visit([](auto& t) { t->buildIndex(); }, tree);
+  }
+  void search(const float* query, nanoflann::KNNResultSet<float, uint32_t>& result, float eps) const {
+    std::visit([&](const auto& t) { find(*t, query, result, eps); }, tree);
   }
 };
 
@@ -41,14 +63,14 @@ uint32_t NearestIndex::nearest(const float* query, float eps, float& distance2) 
   distance2 = 0;
   nanoflann::KNNResultSet<float, uint32_t> result(1);
   result.init(&index, &distance2);
-  tree_->tree.findNeighbors(result, query, nanoflann::SearchParams(0, eps));
+  tree_->search(query, result, eps);
   return index;
 }
 
 size_t NearestIndex::nearest_k(const float* query, size_t k, uint32_t* indices, float* distances2) const {
   nanoflann::KNNResultSet<float, uint32_t> result(k);
   result.init(indices, distances2);
-  tree_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  tree_->search(query, result, 0.0f);
   return result.size();
 }
 

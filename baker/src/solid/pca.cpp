@@ -7,13 +7,17 @@
 
 namespace limner::solid {
 
+// Every output's sum runs over the inputs in order, as a dot product per output would; the
+// outputs advance together, which vectorises across them.
 void Projection::project(const float* in, float* out) const {
-  for (int o = 0; o < output_dims; ++o) {
-    const float* axis = axes.data() + size_t(o) * size_t(input_dims);
-    float s = 0;
-    for (int i = 0; i < input_dims; ++i) s += (in[i] - mean[size_t(i)]) * axis[i];
-    out[o] = s;
+  constexpr int kMaxOutputs = 64;
+  float s[kMaxOutputs] = {};
+  for (int i = 0; i < input_dims; ++i) {
+    const float d = in[i] - mean[size_t(i)];
+    const float* row = axes.data() + size_t(i) * size_t(output_dims);
+    for (int o = 0; o < output_dims; ++o) s[o] += d * row[o];
   }
+  std::copy_n(s, output_dims, out);
 }
 
 Projection fit_projection(std::span<const float> rows, int input_dims, int output_dims, size_t max_rows) {
@@ -43,7 +47,7 @@ Projection fit_projection(std::span<const float> rows, int input_dims, int outpu
     const int column = input_dims - 1 - o;
     kept += std::max(0.0, eig.eigenvalues()[column]);
     for (int i = 0; i < input_dims; ++i)
-      p.axes[size_t(o) * size_t(input_dims) + size_t(i)] = float(eig.eigenvectors()(i, column));
+      p.axes[size_t(i) * size_t(p.output_dims) + size_t(o)] = float(eig.eigenvectors()(i, column));
   }
   p.kept_variance = kept / total;
   return p;

@@ -40,7 +40,7 @@ struct Grid {
 struct Projection {
   int input_dims = 0, output_dims = 0;
   std::vector<float> mean;   // input_dims
-  std::vector<float> axes;   // output_dims x input_dims, row-major
+  std::vector<float> axes;   // input_dims x output_dims: component o of input i at i * output_dims + o
   double kept_variance = 0;  // share of the total variance the axes keep
   void project(const float* in, float* out) const;
 };

@@ -59,6 +59,9 @@ struct SearchInput {
   float eps;
 };
 
+// v in [-n, 2n) into [0, n).
+int64_t wrap_once(int64_t v, int64_t n) { return v < 0 ? v + n : v >= n ? v - n : v; }
+
 double search(const SearchInput& in, Matches& m, int64_t& searches) {
   const ExampleLevel& e = in.e;
   const Grid& s = in.s;
@@ -73,10 +76,13 @@ double search(const SearchInput& in, Matches& m, int64_t& searches) {
         for (int a = 0; a < 3; ++a) {
           const int64_t p[3] = {x, y, z};
           if (!on_sparse_grid(a, p)) continue;
+          // Offsets of at most h + 2 (the neighbourhood, and the candidates' shifts of 2) wrap by
+          // one period at most: no modulo per tap.
+          const int u = kU[a], w = kW[a];
           auto voxel = [&](int i, int j) {
             int64_t q[3] = {x, y, z};
-            q[kU[a]] += i, q[kW[a]] += j;
-            return s.wrap_index(q[0], q[1], q[2]);
+            q[u] = wrap_once(q[u] + i, s.dims[size_t(u)]), q[w] = wrap_once(q[w] + j, s.dims[size_t(w)]);
+            return q[0] + s.dims[0] * (q[1] + s.dims[1] * q[2]);
           };
           gather_neighbourhood(
               n, [&](int i, int j) { return s.values.data() + size_t(voxel(i, j)) * kColour; }, raw.data());
@@ -172,7 +178,6 @@ void optimise(const ExampleLevel& e, Grid& s, const Matches& m, const SolidOptio
       match_pixel[size_t(a)][size_t(v)] = e.centres[m.centre[size_t(a)][size_t(v)]];
     });
   }
-  auto wrapped = [](int64_t v, int64_t n) { return v < 0 ? v + n : v >= n ? v - n : v; };  // |offset| <= h < n
   std::vector<float> next(s.values.size());
   tbb::parallel_for(int64_t(0), s.dims[2], [&](int64_t z) {
     for (int64_t y = 0; y < s.dims[1]; ++y)
@@ -185,10 +190,10 @@ void optimise(const ExampleLevel& e, Grid& s, const Matches& m, const SolidOptio
           const int u = kU[a], w = kW[a];
           int64_t c[3] = {x, y, z};
           for (int j = -h; j <= h; ++j) {
-            c[w] = wrapped((w == 0 ? x : w == 1 ? y : z) - j, s.dims[size_t(w)]);
+            c[w] = wrap_once((w == 0 ? x : w == 1 ? y : z) - j, s.dims[size_t(w)]);
             if (c[w] % 2 != 0) continue;
             for (int i = -h; i <= h; ++i) {
-              c[u] = wrapped((u == 0 ? x : u == 1 ? y : z) - i, s.dims[size_t(u)]);
+              c[u] = wrap_once((u == 0 ? x : u == 1 ? y : z) - i, s.dims[size_t(u)]);
               if (c[u] % 2 != 0) continue;
               const size_t cv = size_t(c[0] + s.dims[0] * (c[1] + s.dims[1] * c[2]));
               const uint32_t pixel = match_pixel[size_t(a)][cv];
