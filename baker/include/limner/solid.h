@@ -92,6 +92,13 @@ Result<Volume> synthesize_solid(const Image& example, const SolidOptions& option
 // which interpolation raises. Low for uniform tissue plus noise (CT soft tissue), high for bone,
 // air-filled organs and brain regions (docs/solid.md has the values).
 double texture_contrast(std::span<const float> region_values, float range_lo, float range_hi);
+// The sums texture_contrast takes of a region's values, gathered in one pass for many regions.
+struct RegionMoments {
+  int64_t count = 0;
+  double sum = 0, sum2 = 0;
+  void add(float x) { sum += x, sum2 += double(x) * x, ++count; }
+};
+double texture_contrast_from(const RegionMoments& moments, float range_lo, float range_hi);
 // The 1st and 99th percentiles of a scalar volume (of every 8th value).
 std::array<float, 2> robust_range(std::span<const float> values);
 

@@ -145,11 +145,13 @@ Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim) {
       if (l <= max_label) lut[size_t(l)] = o;
     std::vector<uint8_t> seen(size_t(max_label) + 1, 0);
     in.object_of_voxel.resize(in.labels.labels.size());
+    in.object_moments.assign(recipe.objects.size(), {});
     for (size_t v = 0; v < in.labels.labels.size(); ++v) {
       const int32_t l = in.labels.labels[v];
       if (l > 0) {
         seen[size_t(l)] = 1;
         in.object_of_voxel[v] = lut[size_t(l)];
+        if (lut[size_t(l)]) in.object_moments[lut[size_t(l)] - 1u].add(in.volume.data[v]);
       } else {
         in.object_of_voxel[v] = 0;
       }
@@ -201,6 +203,12 @@ Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim) {
       ++shared->objects_left;
     }
   }
+  // Past the checks the recipe's labels serve only objects sampled by a label of the scan's; the
+  // others read the objects per voxel. At full size the labels are hundreds of megabytes.
+  const bool label_samples = std::any_of(recipe.objects.begin(), recipe.objects.end(), [](const ObjectSpec& o) {
+    return o.sample.volume.empty() && o.sample.kind == SampleSpec::Kind::label;
+  });
+  if (!label_samples) std::vector<int32_t>().swap(in.labels.labels);
   return {};
 }
 
@@ -246,6 +254,13 @@ uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inpu
 }
 
 // --- stage 2: per object ---
+// The object's sample region is its own voxels of the recipe's scan (sample_region's third case).
+bool region_is_object(const Recipe& recipe, size_t index, const Inputs& in) {
+  const ObjectSpec& o = recipe.objects[index];
+  return o.sample.volume.empty() && !in.object_of_voxel.empty() && o.sample.kind != SampleSpec::Kind::label &&
+         !o.by_value_range && index < in.object_moments.size();
+}
+
 // The region the sample is searched in, on the sample volume's grid.
 std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv) {
   const ObjectSpec& o = recipe.objects[index];
@@ -370,9 +385,16 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   } done{shared};
 
   w.sample_volume = o.sample.volume.empty() ? recipe.volume : o.sample.volume;
-  const std::vector<uint8_t> region = sample_region(recipe, index, in, sv);
   const auto range = sv.channels == 1 ? in.robust_ranges.at(w.sample_volume) : std::array<float, 2>{0, 1};
-  const std::optional<double> contrast = region_contrast(sv, region, range);
+  std::vector<uint8_t> region;  // where the sample box is searched: made where it is needed
+  std::optional<double> contrast;
+  if (region_is_object(recipe, index, in)) {  // the sums made at load
+    if (in.object_moments[index].count > 0)
+      contrast = texture_contrast_from(in.object_moments[index], range[0], range[1]);
+  } else {
+    region = sample_region(recipe, index, in, sv);
+    contrast = region_contrast(sv, region, range);
+  }
   const bool alone = example_alone(o, contrast, sv.channels == 1, working.has_value());
 
   const int64_t C = o.cube_size;
@@ -380,6 +402,7 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   Volume sample;
   if (!alone) {
     if (o.sample.kind != SampleSpec::Kind::box) {
+      if (region.empty()) region = sample_region(recipe, index, in, sv);
       const SampleChoice choice = select_sample(recipe, index, in, sv, slo, shi, example ? &*example : nullptr, region);
       if (choice.box.voxel_count() == 0 && !working)  // check_sample refused such volumes unless a solid may serve
         return make_error(Errc::bad_input, tag + ": the sample volume is smaller than two cubes on an axis" +

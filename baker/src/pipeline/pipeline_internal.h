@@ -76,6 +76,7 @@ struct Inputs {
   std::map<std::string, std::unique_ptr<SampleCells>> sample_cells;       // by sample volume path (auto objects)
   std::map<std::string, std::unique_ptr<SharedExample>> shared_examples;  // by example_key (solid objects)
   std::map<std::string, std::array<float, 2>> robust_ranges;  // robust_range of each scalar sample volume, by path
+  std::vector<RegionMoments> object_moments;  // per object, the scan's values over its labels (segmented)
   float vmin = 0, vmax = 0;
   std::array<int64_t, 3> level{1, 1, 1};  // the scan and labels downsampled by these factors (--max-dim)
 };

@@ -23,11 +23,15 @@ std::array<float, 2> robust_range(std::span<const float> values) {
 }
 
 double texture_contrast(std::span<const float> region_values, float range_lo, float range_hi) {
-  if (region_values.empty() || !(range_hi > range_lo)) return 0;
-  double m = 0, m2 = 0;
-  for (float x : region_values) m += x, m2 += double(x) * x;
-  m /= double(region_values.size());
-  const double variance = std::max(0.0, m2 / double(region_values.size()) - m * m);
+  RegionMoments m;
+  for (float x : region_values) m.add(x);
+  return texture_contrast_from(m, range_lo, range_hi);
+}
+
+double texture_contrast_from(const RegionMoments& moments, float range_lo, float range_hi) {
+  if (moments.count == 0 || !(range_hi > range_lo)) return 0;
+  const double n = double(moments.count), m = moments.sum / n;
+  const double variance = std::max(0.0, moments.sum2 / n - m * m);
   return std::sqrt(variance) / double(range_hi - range_lo);
 }
 
