@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -116,6 +117,23 @@ Result<std::vector<bool>> plan_objects(const Recipe& recipe, const BakeOptions& 
   return needs_bake;
 }
 
+// The objects to bake, each example's first object first: the first of each prepares what the
+// others share (detail::SharedExample), and objects of different examples prepare side by side
+// rather than wait for one another. Each object's result does not depend on the order.
+std::vector<size_t> bake_order(const Recipe& recipe, const std::vector<bool>& needs_bake) {
+  std::map<std::string, size_t> seen;           // objects so far per example
+  std::vector<std::pair<size_t, size_t>> rank;  // (place within its example, object)
+  for (size_t i = 0; i < recipe.objects.size(); ++i)
+    if (needs_bake[i]) {
+      const auto& e = recipe.objects[i].example;
+      rank.emplace_back(e ? seen[detail::example_key(*e)]++ : 0, i);
+    }
+  std::stable_sort(rank.begin(), rank.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<size_t> order;
+  for (const auto& r : rank) order.push_back(r.second);
+  return order;
+}
+
 // Stage 3: sample, colour transfer and cubes of every object to bake, objects in parallel.
 Status bake_objects(const Recipe& recipe, const BakeOptions& options, const Inputs& in,
                     const std::vector<bool>& needs_bake, std::vector<ObjectWork>& work) {
@@ -126,12 +144,13 @@ Status bake_objects(const Recipe& recipe, const BakeOptions& options, const Inpu
   for (bool b : needs_bake) to_bake += b;
   {
     Progress bar("cubes", to_bake, options.progress && !options.quiet && isatty(2) != 0);
+    const std::vector<size_t> order = bake_order(recipe, needs_bake);
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     arena.execute([&] {
       tbb::parallel_for(
-          size_t(0), n,
-          [&](size_t i) {
-            if (!needs_bake[i]) return;
+          size_t(0), order.size(),
+          [&](size_t k) {
+            const size_t i = order[k];
             if (is_cancelled()) {
               errors[i] = cancelled();
               return;
