@@ -101,6 +101,23 @@ std::vector<float> smoothed_margins(const Grid& g, std::span<const uint8_t> obje
         const bool inside = x >= r && y >= r && z >= r && x + r < g.nx && y + r < g.ny && z + r < g.nz;
         if (inside) {
           const uint8_t* centre = objects.data() + i;
+          // Most boxes hold two objects, the box's min and max: their two sums, each in tap order
+          // (adding 0 leaves a sum as it was), without the general bookkeeping.
+          const uint8_t a = lo[i], b = hi[i];
+          float sum_a = 0, sum_b = 0;
+          int either = 0;
+          for (int t = 0; t < taps; ++t) {
+            const uint8_t o = centre[tap_offset[size_t(t)]];
+            const float weight = tap_weight[size_t(t)];
+            sum_a += o == a ? weight : 0.0f;
+            sum_b += o == b ? weight : 0.0f;
+            either += o == a || o == b;
+          }
+          if (either == taps) {
+            const uint8_t own = objects[i];
+            margin[i] = own == a ? sum_a - sum_b : sum_b - sum_a;
+            continue;
+          }
           for (int t = 0; t < taps; ++t) add(centre[tap_offset[size_t(t)]], tap_weight[size_t(t)]);
         } else {
           for (int dz = -r, t = 0; dz <= r; ++dz)
@@ -141,13 +158,17 @@ struct Occupancy {
 struct Field {
   const Grid& g;
   std::span<const uint8_t> objects;
-  const std::vector<float>& margin;  // smoothed, unbiased
+  std::vector<uint8_t> stored;       // per voxel: the margin as the pack stores it, bias included
+  std::vector<float> active_margin;  // per active voxel: smoothed, unbiased (the others' is stored)
   std::vector<float> bias;           // per active voxel (the others' is 0)
   std::vector<int32_t> active;       // voxels with another object among their 26 neighbours
   std::vector<int32_t> slot;         // voxel -> index in active, or -1
 
-  float bias_of(size_t i) const { return slot[i] >= 0 ? bias[size_t(slot[i])] : 0.0f; }
-  float stored_margin(size_t i) const { return float(quantise(margin[i] + bias_of(i))); }
+  float stored_margin(size_t i) const { return float(stored[i]); }
+  void store_active() {
+    tbb::parallel_for(size_t(0), active.size(),
+                      [&](size_t k) { stored[size_t(active[k])] = quantise(active_margin[k] + bias[k]); });
+  }
 };
 
 // The trilinear weights of the 8 cell corners at each measuring point of each octant of a voxel's
@@ -302,17 +323,23 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
   BoundaryFieldResult result;
   result.volume_ratio.assign(kObjects, 0.0);
   if (g.count() == 0 || objects.size() != g.count()) return result;
-  std::vector<float> margin = smoothed_margins(g, objects, std::max(options.sigma, 0.05f));
-  Field f{g, objects, margin, {}, {}, std::vector<int32_t>(g.count(), -1)};
+  // The margins are read as stored (one byte a voxel); only the active voxels' floats are kept,
+  // for the fit. At full size the float field is hundreds of megabytes.
+  Field f{g, objects, std::vector<uint8_t>(g.count()), {}, {}, {}, std::vector<int32_t>(g.count(), -1)};
   {
+    const std::vector<float> margin = smoothed_margins(g, objects, std::max(options.sigma, 0.05f));
+    tbb::parallel_for(size_t(0), g.count(), [&](size_t i) { f.stored[i] = quantise(margin[i]); });
     const std::vector<uint8_t> lo = box_extreme(g, objects, 1, false), hi = box_extreme(g, objects, 1, true);
     for (size_t i = 0; i < g.count(); ++i)
       if (lo[i] != hi[i]) f.slot[i] = int32_t(f.active.size()), f.active.push_back(int32_t(i));
+    f.active_margin.resize(f.active.size());
+    for (size_t k = 0; k < f.active.size(); ++k) f.active_margin[k] = margin[size_t(f.active[k])];
   }
   f.bias.assign(f.active.size(), 0.0f);
   std::vector<Occupancy> occ = all_occupancies(f);
   for (int it = 0; it < options.fit_iterations; ++it) {
     fit_step(f, occ, 0.5f);
+    f.store_active();
     occ = all_occupancies(f);
   }
   std::vector<double> won(kObjects, 0), voxels(kObjects, 0);
@@ -329,12 +356,12 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
   for (int o = 0; o < kObjects; ++o)
     if (voxels[size_t(o)] > 0) result.volume_ratio[size_t(o)] = won[size_t(o)] / voxels[size_t(o)];
   result.active_voxels = f.active.size();
-  // The fitted bias into the margins (the same sums the fit's lookups made), and the per-voxel
-  // index let go, before the texels are allocated: at full size each is hundreds of megabytes.
-  for (size_t k = 0; k < f.active.size(); ++k) margin[size_t(f.active[k])] += f.bias[k];
+  // The per-voxel index let go before the texels are allocated: at full size it is hundreds of
+  // megabytes. The stored margins hold the fitted bias already.
   std::vector<int32_t>().swap(f.slot);
   std::vector<int32_t>().swap(f.active);
   std::vector<float>().swap(f.bias);
+  std::vector<float>().swap(f.active_margin);
 
   result.texels.resize(g.count());
   std::vector<uint64_t> mixed_count(size_t(g.nz), 0);
@@ -346,7 +373,7 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
         bool mixed = false;
         for (int c = 1; c < 8 && !mixed; ++c)
           mixed = objects[g.clamped(x + (c & 1), y + ((c >> 1) & 1), z + (c >> 2))] != o;
-        result.texels[i] = {o, uint8_t((mixed ? pack::kBoundaryMixed : 0) | quantise(margin[i]))};
+        result.texels[i] = {o, uint8_t((mixed ? pack::kBoundaryMixed : 0) | f.stored[i])};
         if (mixed) ++mixed_count[size_t(z)];
       }
   });

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <optional>
 #include <set>
@@ -114,7 +115,11 @@ Status check_sample(const Recipe& recipe, size_t index, const Inputs& in) {
 
 Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim) {
   std::vector<std::string> problems;
+  // The scan and its labels are read side by side: each is one file inflated on one core.
+  std::future<Result<LabelVolume>> labels_read;
+  if (!recipe.labels.empty()) labels_read = std::async(std::launch::async, [&] { return read_labels(recipe.labels); });
   auto vol = read_volume(recipe.volume);
+  auto lab = labels_read.valid() ? labels_read.get() : Result<LabelVolume>(LabelVolume{});
   if (!vol.ok()) return vol.error();
   in.volume = std::move(*vol);
   if (in.volume.channels != 1)
@@ -122,7 +127,6 @@ Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim) {
                                            " channels; the pack stores a scalar volume");
   minmax(in.volume, in.vmin, in.vmax);
   if (!recipe.labels.empty()) {
-    auto lab = read_labels(recipe.labels);
     if (!lab.ok()) return lab.error();
     in.labels = std::move(*lab);
     if (auto s = check_same_grid(in.volume.grid, recipe.volume, in.labels.grid, recipe.labels); !s.ok()) return s;
