@@ -66,8 +66,9 @@ std::vector<uint8_t> box_extreme(const Grid& g, std::span<const uint8_t> in, int
 }
 
 // Margin g_L - max_{c != L} g_c of the smoothed indicators at every voxel (1 where the box holds
-// one object only).
-std::vector<float> smoothed_margins(const Grid& g, std::span<const uint8_t> objects, float sigma) {
+// one object only), handed to store(voxel, margin).
+template <class Store>
+void smoothed_margins(const Grid& g, std::span<const uint8_t> objects, float sigma, Store store) {
   const int r = std::clamp(int(std::ceil(2.5f * sigma)), 1, 3);
   std::vector<float> w(size_t(2 * r + 1));
   float sum = 0;
@@ -85,14 +86,16 @@ std::vector<float> smoothed_margins(const Grid& g, std::span<const uint8_t> obje
         tap_weight[size_t(t)] = w[size_t(dx + r)] * w[size_t(dy + r)] * w[size_t(dz + r)];
         tap_offset[size_t(t)] = (ptrdiff_t(dz) * g.ny + dy) * g.nx + dx;
       }
-  std::vector<float> margin(g.count(), 1.0f);
   tbb::parallel_for(0, g.nz, [&](int z) {
     float acc[kObjects] = {};
     uint8_t touched[kObjects];
     for (int y = 0; y < g.ny; ++y)
       for (int x = 0; x < g.nx; ++x) {
         const size_t i = g.at(x, y, z);
-        if (lo[i] == hi[i]) continue;
+        if (lo[i] == hi[i]) {
+          store(i, 1.0f);
+          continue;
+        }
         int count = 0;
         auto add = [&](uint8_t o, float weight) {
           if (acc[o] == 0) touched[count++] = o;
@@ -115,7 +118,7 @@ std::vector<float> smoothed_margins(const Grid& g, std::span<const uint8_t> obje
           }
           if (either == taps) {
             const uint8_t own = objects[i];
-            margin[i] = own == a ? sum_a - sum_b : sum_b - sum_a;
+            store(i, own == a ? sum_a - sum_b : sum_b - sum_a);
             continue;
           }
           for (int t = 0; t < taps; ++t) add(centre[tap_offset[size_t(t)]], tap_weight[size_t(t)]);
@@ -129,11 +132,10 @@ std::vector<float> smoothed_margins(const Grid& g, std::span<const uint8_t> obje
         float other = 0;
         for (int k = 0; k < count; ++k)
           if (touched[k] != own) other = std::max(other, acc[touched[k]]);
-        margin[i] = acc[own] - other;
+        store(i, acc[own] - other);
         for (int k = 0; k < count; ++k) acc[touched[k]] = 0;
       }
   });
-  return margin;
 }
 
 // Each voxel's box holds kPoints^3 measuring points at (k + 1/2) / kPoints; 4 per axis resolve a
@@ -327,14 +329,15 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
   // for the fit. At full size the float field is hundreds of megabytes.
   Field f{g, objects, std::vector<uint8_t>(g.count()), {}, {}, {}, std::vector<int32_t>(g.count(), -1)};
   {
-    const std::vector<float> margin = smoothed_margins(g, objects, std::max(options.sigma, 0.05f));
-    tbb::parallel_for(size_t(0), g.count(), [&](size_t i) { f.stored[i] = quantise(margin[i]); });
     const std::vector<uint8_t> lo = box_extreme(g, objects, 1, false), hi = box_extreme(g, objects, 1, true);
     for (size_t i = 0; i < g.count(); ++i)
       if (lo[i] != hi[i]) f.slot[i] = int32_t(f.active.size()), f.active.push_back(int32_t(i));
-    f.active_margin.resize(f.active.size());
-    for (size_t k = 0; k < f.active.size(); ++k) f.active_margin[k] = margin[size_t(f.active[k])];
   }
+  f.active_margin.resize(f.active.size());
+  smoothed_margins(g, objects, std::max(options.sigma, 0.05f), [&](size_t i, float m) {
+    f.stored[i] = quantise(m);
+    if (f.slot[i] >= 0) f.active_margin[size_t(f.slot[i])] = m;
+  });
   f.bias.assign(f.active.size(), 0.0f);
   std::vector<Occupancy> occ = all_occupancies(f);
   for (int it = 0; it < options.fit_iterations; ++it) {
