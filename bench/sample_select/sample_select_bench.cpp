@@ -158,7 +158,8 @@ int run(const std::string& path, int cube_override) {
     std::optional<limner::Image> ex;
     if (o.example) ex = *limner::detail::load_example(*o.example, recipe->settings.example_pixels);
     auto t = Clock::now();
-    const auto region = limner::detail::sample_region(*recipe, i, in, sv);
+    std::vector<uint8_t> region;
+    limner::detail::sample_region(*recipe, i, in, sv, region);
     const auto choice = limner::detail::select_sample(*recipe, i, in, sv, lo, hi, ex ? &*ex : nullptr, region);
     const double t_new = since(t);
     const auto& shared = *in.sample_cells.at(o.sample.volume.empty() ? recipe->volume : o.sample.volume);

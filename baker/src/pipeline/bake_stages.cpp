@@ -266,9 +266,10 @@ bool region_is_object(const Recipe& recipe, size_t index, const Inputs& in) {
 }
 
 // The region the sample is searched in, on the sample volume's grid.
-std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv) {
+void sample_region(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv,
+                   std::vector<uint8_t>& region) {
   const ObjectSpec& o = recipe.objects[index];
-  std::vector<uint8_t> region(size_t(sv.grid.voxel_count()), 0);  // voxels, not floats (RGB has 3 per voxel)
+  region.resize(size_t(sv.grid.voxel_count()));  // voxels, not floats (RGB has 3 per voxel)
   const bool own_volume = o.sample.volume.empty();
   const LabelVolume* labels = sample_labels(recipe, index, in);
   if (o.sample.kind == SampleSpec::Kind::label) {
@@ -283,7 +284,6 @@ std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inp
   } else {
     std::fill(region.begin(), region.end(), uint8_t(1));  // another volume without labels (or RGB): all of it
   }
-  return region;
 }
 
 // The auto sample: the whole volume searched for the box whose features best match the example
@@ -396,7 +396,8 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
     if (in.object_moments[index].count > 0)
       contrast = texture_contrast_from(in.object_moments[index], range[0], range[1]);
   } else {
-    region = sample_region(recipe, index, in, sv);
+    region = in.region_buffers->take();
+    sample_region(recipe, index, in, sv, region);
     contrast = region_contrast(sv, region, range);
   }
   const bool alone = example_alone(o, contrast, sv.channels == 1, working.has_value());
@@ -406,7 +407,10 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   Volume sample;
   if (!alone) {
     if (o.sample.kind != SampleSpec::Kind::box) {
-      if (region.empty()) region = sample_region(recipe, index, in, sv);
+      if (region.empty()) {
+        region = in.region_buffers->take();
+        sample_region(recipe, index, in, sv, region);
+      }
       const SampleChoice choice = select_sample(recipe, index, in, sv, slo, shi, example ? &*example : nullptr, region);
       if (choice.box.voxel_count() == 0 && !working)  // check_sample refused such volumes unless a solid may serve
         return make_error(Errc::bad_input, tag + ": the sample volume is smaller than two cubes on an axis" +
@@ -418,6 +422,7 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
     // Cubic voxels: the pack's lookup is metric, so a box of anisotropic voxels would be stretched.
     sample = resample_isotropic(crop(sv, box), 2 * C);
   }
+  if (!region.empty()) in.region_buffers->give(std::move(region));
   w.report.sample = alone ? Box{} : box;
   w.report.select_seconds = seconds_since(t);
   t = Clock::now();

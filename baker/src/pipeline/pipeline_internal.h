@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -65,6 +66,24 @@ Result<Volume> transfer_from_example(const Volume& source, const Image& example,
 // Examples with the same key give the same working example and so the same preparation.
 std::string example_key(const ExampleSpec& e);
 
+// Region buffers (a byte per voxel) the object tasks hand on to one another: filling one costs
+// less than the page faults of a fresh one.
+struct RegionBuffers {
+  std::mutex mutex;
+  std::vector<std::vector<uint8_t>> free;
+  std::vector<uint8_t> take() {
+    const std::lock_guard lock(mutex);
+    if (free.empty()) return {};
+    std::vector<uint8_t> b = std::move(free.back());
+    free.pop_back();
+    return b;
+  }
+  void give(std::vector<uint8_t> b) {
+    const std::lock_guard lock(mutex);
+    free.push_back(std::move(b));
+  }
+};
+
 // Everything loaded once and shared read-only by the object tasks.
 struct Inputs {
   Volume volume;
@@ -77,6 +96,7 @@ struct Inputs {
   std::map<std::string, std::unique_ptr<SharedExample>> shared_examples;  // by example_key (solid objects)
   std::map<std::string, std::array<float, 2>> robust_ranges;  // robust_range of each scalar sample volume, by path
   std::vector<RegionMoments> object_moments;  // per object, the scan's values over its labels (segmented)
+  std::unique_ptr<RegionBuffers> region_buffers = std::make_unique<RegionBuffers>();
   float vmin = 0, vmax = 0;
   std::array<int64_t, 3> level{1, 1, 1};  // the scan and labels downsampled by these factors (--max-dim)
 };
@@ -101,7 +121,9 @@ uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inpu
 // The example image as the bake uses it (cropped or masked, shrunk to at most max_pixels).
 Result<Image> load_example(const ExampleSpec& e, int max_pixels);
 // The region the sample is searched in, on the sample volume's grid (one byte per voxel).
-std::vector<uint8_t> sample_region(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv);
+// Every byte of `region` is written (its old contents do not matter).
+void sample_region(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv,
+                   std::vector<uint8_t>& region);
 // `auto` sample selection of object `index` over its sample volume `sv` (values normalised by
 // [lo, hi]); `example` null = match the object's own region.
 SampleChoice select_sample(const Recipe& recipe, size_t index, const Inputs& in, const Volume& sv, float lo, float hi,
