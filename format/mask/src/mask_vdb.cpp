@@ -3,6 +3,7 @@
 // Int32Grid "labels". Index space = voxel (i,j,k) of SVOL; voxel size = spacing.
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "limner/mask_codec.h"
 #include "mask_internal.h"
@@ -94,18 +96,32 @@ Result<std::vector<std::byte>> encode_object_masks(std::array<int64_t, 3> dims,
   try {
     init_openvdb();
     const std::vector<mask::VoxelBox> boxes = mask::object_boxes(dims, object_of_voxel, objects.size());
-    openvdb::GridPtrVec grids;
+    std::vector<std::string> grid_names(objects.size());
     std::set<std::string> names;
+    for (size_t o = 0; o < objects.size(); ++o)
+      if (!boxes[o].empty()) grid_names[o] = unique_name(objects[o].name, names);
+    // Each object's grid on its own (building a level set is serial), streamed in object order.
+    std::vector<openvdb::FloatGrid::Ptr> built(objects.size());
+    std::vector<std::string> failures(objects.size());
+    tbb::parallel_for(size_t(0), objects.size(), [&](size_t o) {
+      if (boxes[o].empty()) return;
+      try {
+        const mask::ObjectBand band =
+            mask::object_band(dims, object_of_voxel, uint16_t(o + 1), boxes[o], spacing, half_width);
+        openvdb::FloatGrid::Ptr grid = level_set(band, dims, half_width);
+        grid->setName(grid_names[o]);
+        grid->setGridClass(openvdb::GRID_LEVEL_SET);
+        grid->setTransform(voxel_transform(spacing));
+        grid->insertMeta(kLabelMeta, openvdb::Int32Metadata(int32_t(objects[o].label)));
+        built[o] = grid;
+      } catch (const std::exception& e) {
+        failures[o] = e.what();
+      }
+    });
+    openvdb::GridPtrVec grids;
     for (size_t o = 0; o < objects.size(); ++o) {
-      if (boxes[o].empty()) continue;
-      const mask::ObjectBand band =
-          mask::object_band(dims, object_of_voxel, uint16_t(o + 1), boxes[o], spacing, half_width);
-      openvdb::FloatGrid::Ptr grid = level_set(band, dims, half_width);
-      grid->setName(unique_name(objects[o].name, names));
-      grid->setGridClass(openvdb::GRID_LEVEL_SET);
-      grid->setTransform(voxel_transform(spacing));
-      grid->insertMeta(kLabelMeta, openvdb::Int32Metadata(int32_t(objects[o].label)));
-      grids.push_back(grid);
+      if (!failures[o].empty()) throw std::runtime_error(failures[o]);
+      if (built[o]) grids.push_back(built[o]);
     }
     return stream_bytes(grids);
   } catch (const std::exception& e) {
