@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 
 #include "limner/pack.h"
@@ -178,10 +179,13 @@ Status bake_objects(const Recipe& recipe, const BakeOptions& options, const Inpu
 }  // namespace
 
 Result<uint64_t> hash_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) return make_error(Errc::io_error, path + ": cannot read");
-  std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (f.bad()) return make_error(Errc::io_error, path + ": read error");
+  const std::streamoff size = f.tellg();
+  if (size < 0) return make_error(Errc::io_error, path + ": cannot read its size");
+  std::vector<char> bytes(static_cast<size_t>(size));
+  f.seekg(0);
+  if (!f.read(bytes.data(), size)) return make_error(Errc::io_error, path + ": read error");
   return xxhash64(bytes.data(), bytes.size());
 }
 
@@ -199,10 +203,15 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
 
   auto t = SteadyClock::now();
   Inputs in;
-  if (auto s = detail::load_inputs(recipe, in, options.max_dim); !s.ok()) return s.error();
+  // The input files' hashes read the files again: beside the load, which inflates on one core.
+  auto hashing = std::async(std::launch::async, [&] { return detail::hash_inputs(recipe); });
+  const Status loaded = detail::load_inputs(recipe, in, options.max_dim);
+  auto hashes = hashing.get();
+  if (!loaded.ok()) return loaded.error();
+  if (!hashes.ok()) return hashes.error();
+  in.file_hashes = std::move(*hashes);
   report.dims = in.volume.grid.dims;
   report.level = in.level;
-  if (auto s = detail::hash_inputs(recipe, in); !s.ok()) return s.error();
   clock.done("load", t);
   if (is_cancelled()) return cancelled();
 

@@ -216,7 +216,7 @@ Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim) {
   return {};
 }
 
-Status hash_inputs(const Recipe& recipe, Inputs& in) {
+Result<std::map<std::string, uint64_t>> hash_inputs(const Recipe& recipe) {
   std::set<std::string> files{recipe.volume};
   if (!recipe.labels.empty()) files.insert(recipe.labels);
   for (const ObjectSpec& o : recipe.objects) {
@@ -227,12 +227,13 @@ Status hash_inputs(const Recipe& recipe, Inputs& in) {
       if (!o.example->mask.empty()) files.insert(o.example->mask);
     }
   }
+  std::map<std::string, uint64_t> hashes;
   for (const std::string& f : files) {
     auto h = hash_file(f);
     if (!h.ok()) return h.error();
-    in.file_hashes[f] = *h;
+    hashes[f] = *h;
   }
-  return {};
+  return hashes;
 }
 
 // Hash of what determines an object's cubes: its input files, cube settings, shared settings,

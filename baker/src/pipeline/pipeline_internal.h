@@ -115,7 +115,8 @@ std::string object_tag(const Recipe& r, size_t i);
 void minmax(const Volume& v, float& lo, float& hi);
 // Reads the volumes and labels; every recipe label must occur (all missing ones are listed).
 Status load_inputs(const Recipe& recipe, Inputs& in, int max_dim = 0);
-Status hash_inputs(const Recipe& recipe, Inputs& in);
+// xxhash64 of every input file (the scan, labels, sample volumes, examples, texture packs).
+Result<std::map<std::string, uint64_t>> hash_inputs(const Recipe& recipe);
 // Hash of what determines an object's cubes: its input files, cube settings, shared settings.
 uint64_t object_input_hash(const Recipe& recipe, const ObjectSpec& o, const Inputs& in);
 // The example image as the bake uses it (cropped or masked, shrunk to at most max_pixels).
