@@ -288,6 +288,10 @@ void fit_step(Field& f, const std::vector<Occupancy>& occ, float gain) {
               std::exp(-0.5f * float(dx * dx + dy * dy + dz * dz) / (kSigma * kSigma));
     return t;
   }();
+  std::array<ptrdiff_t, (2 * r + 1) * (2 * r + 1) * (2 * r + 1)> offsets{};  // of the box's voxels, as gauss
+  for (int dz = -r, t = 0; dz <= r; ++dz)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx, ++t) offsets[size_t(t)] = (ptrdiff_t(dz) * g.ny + dy) * g.nx + dx;
   std::vector<float> next(f.active.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, f.active.size(), 1024), [&](const tbb::blocked_range<size_t>& range) {
     for (size_t k = range.begin(); k < range.end(); ++k) {
@@ -295,22 +299,28 @@ void fit_step(Field& f, const std::vector<Occupancy>& occ, float gain) {
       const int x = v % g.nx, y = (v / g.nx) % g.ny, z = v / (g.nx * g.ny);
       const uint8_t own = f.objects[size_t(v)];
       float deficit = 0, weight = 0;
-      for (int dz = -r; dz <= r; ++dz)
-        for (int dy = -r; dy <= r; ++dy)
-          for (int dx = -r; dx <= r; ++dx) {
-            const int ux = x + dx, uy = y + dy, uz = z + dz;
-            if (ux < 0 || uy < 0 || uz < 0 || ux >= g.nx || uy >= g.ny || uz >= g.nz) continue;
-            const int32_t s = f.slot[g.at(ux, uy, uz)];
-            if (s < 0) continue;
-            const float w = gauss[size_t(((dz + r) * (2 * r + 1) + dy + r) * (2 * r + 1) + dx + r)];
-            const Occupancy& o = occ[size_t(s)];
-            if (f.objects[g.at(ux, uy, uz)] == own) {
-              deficit += w * float(kPoints3 - o.own);
-              weight += w;
-            } else {
-              deficit -= w * float(o.won_by(own));
+      auto add = [&](size_t u, float w) {
+        const int32_t s = f.slot[u];
+        if (s < 0) return;
+        const Occupancy& o = occ[size_t(s)];
+        if (f.objects[u] == own) {
+          deficit += w * float(kPoints3 - o.own);
+          weight += w;
+        } else {
+          deficit -= w * float(o.won_by(own));
+        }
+      };
+      if (x >= r && y >= r && z >= r && x + r < g.nx && y + r < g.ny && z + r < g.nz) {
+        for (size_t t = 0; t < gauss.size(); ++t) add(size_t(ptrdiff_t(v) + offsets[t]), gauss[t]);
+      } else {
+        for (int dz = -r; dz <= r; ++dz)
+          for (int dy = -r; dy <= r; ++dy)
+            for (int dx = -r; dx <= r; ++dx) {
+              const int ux = x + dx, uy = y + dy, uz = z + dz;
+              if (ux < 0 || uy < 0 || uz < 0 || ux >= g.nx || uy >= g.ny || uz >= g.nz) continue;
+              add(g.at(ux, uy, uz), gauss[size_t(((dz + r) * (2 * r + 1) + dy + r) * (2 * r + 1) + dx + r)]);
             }
-          }
+      }
       next[k] = std::clamp(f.bias[k] + gain * deficit / (weight * kPoints3), -1.0f, 2.0f);
     }
   });

@@ -88,6 +88,8 @@ ObjectTables make_object_tables(const Recipe& recipe, const Inputs& in, std::spa
   t.opacity.resize(size_t(t.entries) * n);
   // Region values for the opacity ramps, gathered in one pass.
   std::vector<std::vector<float>> region_values(n);
+  for (size_t i = 0; i < n && i < in.object_moments.size(); ++i)  // their sizes, known since load
+    region_values[i].reserve(size_t(in.object_moments[i].count));
   for (size_t v = 0; v < in.object_of_voxel.size(); ++v)
     if (const uint16_t o = in.object_of_voxel[v]) region_values[o - 1].push_back(in.volume.data[v]);
   for (size_t i = 0; i < n; ++i) {
