@@ -247,6 +247,7 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
   in.other_labels.clear();
   in.sample_cells.clear();
   in.region_buffers->free.clear();
+  in.shared_examples.clear();  // reused objects never let go of their share
   detail::PackAssembler pack({recipe, in, work, *tiling, tables, *views, &in.volume.data}, report,
                              [&](const char* name, SteadyClock::time_point start) { clock.done(name, start); });
   if (auto s = pack.add_sections(); !s.ok()) return s.error();
