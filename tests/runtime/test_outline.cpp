@@ -107,6 +107,21 @@ TEST(Outline, ThinObjectsKeepTheirSliceArea) {
   }
 }
 
+TEST(Outline, TheFieldReportsEachOfItsPassesAndTheyChangeNothing) {
+  // The bake's progress bar counts the field's passes: exactly steps() of them, and listening
+  // must not change a texel.
+  const std::vector<uint8_t> objects = shapes();
+  const std::array<uint32_t, 3> dims{kN, kN, kN};
+  BoundaryFieldOptions counted;
+  int steps = 0;
+  counted.step_done = [&] { ++steps; };
+  const BoundaryFieldResult with = make_boundary_field(dims, objects, counted);
+  const BoundaryFieldResult without = make_boundary_field(dims, objects);
+  EXPECT_EQ(steps, counted.steps());
+  ASSERT_EQ(with.texels.size(), without.texels.size());
+  EXPECT_EQ(std::memcmp(with.texels.data(), without.texels.data(), with.texels.size() * sizeof(with.texels[0])), 0);
+}
+
 TEST(Outline, OutlinesLeaveTheVoxelGrid) {
   // The sphere's outline: with nearest labels every boundary edge lies on a voxel face line.
   const auto pack = shapes_pack(true);

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -15,6 +16,9 @@ namespace limner {
 struct BoundaryFieldOptions {
   float sigma = 1.0f;      // voxels; the smoothing of the object indicators
   int fit_iterations = 6;  // steps of the local margin fit that keeps each object's volume
+  // Called after each of the field's steps() passes (a progress bar), or empty.
+  std::function<void()> step_done;
+  int steps() const { return 3 + 2 * fit_iterations; }  // smoothing, occupancies, each fit, texels
 };
 
 struct BoundaryFieldResult {

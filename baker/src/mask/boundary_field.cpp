@@ -348,12 +348,19 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
     f.stored[i] = quantise(m);
     if (f.slot[i] >= 0) f.active_margin[size_t(f.slot[i])] = m;
   });
+  auto step_done = [&] {
+    if (options.step_done) options.step_done();
+  };
+  step_done();
   f.bias.assign(f.active.size(), 0.0f);
   std::vector<Occupancy> occ = all_occupancies(f);
+  step_done();
   for (int it = 0; it < options.fit_iterations; ++it) {
     fit_step(f, occ, 0.5f);
     f.store_active();
+    step_done();
     occ = all_occupancies(f);
+    step_done();
   }
   std::vector<double> won(kObjects, 0), voxels(kObjects, 0);
   for (size_t i = 0; i < g.count(); ++i) {
@@ -391,6 +398,7 @@ BoundaryFieldResult make_boundary_field(const std::array<uint32_t, 3>& dims, std
       }
   });
   for (uint64_t c : mixed_count) result.mixed_cells += c;
+  step_done();
   return result;
 }
 

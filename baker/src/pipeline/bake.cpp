@@ -37,6 +37,9 @@ struct StageClock {
   void done(const char* name, SteadyClock::time_point t) const {
     const double s = seconds_since(t);
     report.stage_seconds.emplace_back(name, s);
+    print(name, s);
+  }
+  void print(const char* name, double s) const {
     if (!quiet) std::fprintf(stderr, "bake: %-8s %7.2f s\n", name, s);
   }
 };
@@ -248,14 +251,26 @@ Result<BakeReport> bake(const Recipe& recipe, const BakeOptions& options) {
   in.sample_cells.clear();
   in.region_buffers->free.clear();
   in.shared_examples.clear();  // reused objects never let go of their share
-  detail::PackAssembler pack({recipe, in, work, *tiling, tables, *views, &in.volume.data}, report,
-                             [&](const char* name, SteadyClock::time_point start) { clock.done(name, start); });
-  if (auto s = pack.add_sections(); !s.ok()) return s.error();
-  report.full_texture_bytes = uint64_t(work.size()) * uint64_t(in.volume.grid.voxel_count()) * 4;
-  for (const ObjectWork& w : work) report.objects.push_back(w.report);
-  if (auto s = pack.add_meta(); !s.ok()) return s.error();
-  if (is_cancelled()) return cancelled();
-  if (auto s = pack.write(options.out); !s.ok()) return s.error();
+  // The sub-stages' lines wait for the bar's to end.
+  std::vector<std::pair<const char*, double>> sub_stages;
+  {
+    Progress bar("write", detail::PackAssembler::progress_units(),
+                 options.progress && !options.quiet && isatty(2) != 0);
+    detail::PackAssembler pack(
+        {recipe, in, work, *tiling, tables, *views, &in.volume.data}, report,
+        [&](const char* name, SteadyClock::time_point start) {
+          sub_stages.emplace_back(name, seconds_since(start));
+          report.stage_seconds.push_back(sub_stages.back());
+        },
+        &bar);
+    if (auto s = pack.add_sections(); !s.ok()) return s.error();
+    report.full_texture_bytes = uint64_t(work.size()) * uint64_t(in.volume.grid.voxel_count()) * 4;
+    for (const ObjectWork& w : work) report.objects.push_back(w.report);
+    if (auto s = pack.add_meta(); !s.ok()) return s.error();
+    if (is_cancelled()) return cancelled();
+    if (auto s = pack.write(options.out); !s.ok()) return s.error();
+  }
+  for (const auto& [name, s] : sub_stages) clock.print(name, s);
   report.pack_bytes = uint64_t(fs::file_size(options.out, ec));
   clock.done("write", t);
   report.stage_seconds.emplace_back("total", seconds_since(t_all));

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <ctime>
+#include <iterator>
 #include <limits>
 
 #include "limner/boundary_field.h"
@@ -28,12 +29,23 @@ const PackAssembler::SectionFn PackAssembler::kSections[] = {
     &PackAssembler::add_objects,  &PackAssembler::add_opacity,   &PackAssembler::add_views,
 };
 
-PackAssembler::PackAssembler(const PackParts& parts, BakeReport& report, StageDone stage_done)
-    : parts_(parts), report_(report), stage_done_(std::move(stage_done)) {}
+const int PackAssembler::kSectionUnits[] = {1, 1, 2, 0, 1, 1, 1, 1, 1};
+
+PackAssembler::PackAssembler(const PackParts& parts, BakeReport& report, StageDone stage_done, Progress* progress)
+    : parts_(parts), report_(report), stage_done_(std::move(stage_done)), progress_(progress) {}
+
+int64_t PackAssembler::progress_units() {
+  static_assert(std::size(kSectionUnits) == std::size(kSections));
+  int64_t units = BoundaryFieldOptions{}.steps();
+  for (int u : kSectionUnits) units += u;
+  return units;
+}
 
 Status PackAssembler::add_sections() {
-  for (const SectionFn add_section : kSections)
-    if (Status s = (this->*add_section)(); !s.ok()) return s;
+  for (size_t k = 0; k < std::size(kSections); ++k) {
+    if (Status s = (this->*kSections[k])(); !s.ok()) return s;
+    if (progress_) progress_->advance(kSectionUnits[k]);
+  }
   return {};
 }
 
@@ -94,7 +106,8 @@ Status PackAssembler::add_boundary() {
   const auto t = SteadyClock::now();
   const std::vector<uint8_t> objects(in.object_of_voxel.begin(), in.object_of_voxel.end());
   const auto& d = in.volume.grid.dims;
-  const BoundaryFieldOptions options;
+  BoundaryFieldOptions options;
+  if (progress_) options.step_done = [this] { progress_->advance(1); };
   const BoundaryFieldResult field =
       make_boundary_field({uint32_t(d[0]), uint32_t(d[1]), uint32_t(d[2])}, objects, options);
   SectionShape s = volume_shape(pack::kElemU8, 2);

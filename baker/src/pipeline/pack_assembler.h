@@ -8,6 +8,7 @@
 
 #include "limner/pack.h"
 #include "limner/pack_gpu.h"
+#include "limner/progress.h"
 #include "pipeline_internal.h"
 #include "small_helpers.h"
 
@@ -30,7 +31,9 @@ class PackAssembler {
  public:
   // `stage_done` records the timing of a sub-stage (the outline field) like the bake's stages.
   using StageDone = std::function<void(const char* name, SteadyClock::time_point start)>;
-  PackAssembler(const PackParts& parts, BakeReport& report, StageDone stage_done);
+  // `progress` (may be null) advances by the units of progress_units() as the sections are made.
+  PackAssembler(const PackParts& parts, BakeReport& report, StageDone stage_done, Progress* progress = nullptr);
+  static int64_t progress_units();
 
   // Every section but META, in pack order (the table kSections in pack_assembler.cpp).
   Status add_sections();
@@ -41,6 +44,7 @@ class PackAssembler {
  private:
   using SectionFn = Status (PackAssembler::*)();
   static const SectionFn kSections[];
+  static const int kSectionUnits[];  // progress per section (BNDY's come from its passes)
 
   // One function per section; each adds nothing (ok) when the pack has no such section.
   Status add_volume();     // SVOL: the scalar volume, uploaded in place
@@ -62,6 +66,7 @@ class PackAssembler {
   const PackParts parts_;  // by value: a few references, and callers pass a temporary
   BakeReport& report_;
   StageDone stage_done_;
+  Progress* progress_;
   PackWriter writer_;
   std::vector<std::byte> stored_volume_bytes_;  // SVOL as stored, for add_gpu_ready
   StoredVolume stored_volume_;
