@@ -23,28 +23,26 @@ using nlohmann::json;
 // pack's bytes, and a GPU derives it in one pass (docs/format.md).
 constexpr pack::VolumeGradients kGradients = pack::kGradientsDerived;
 
-const PackAssembler::SectionFn PackAssembler::kSections[] = {
-    &PackAssembler::add_volume,   &PackAssembler::add_gpu_ready, &PackAssembler::add_mask,
-    &PackAssembler::add_boundary, &PackAssembler::add_tiling,    &PackAssembler::add_atlas,
-    &PackAssembler::add_objects,  &PackAssembler::add_opacity,   &PackAssembler::add_views,
+// Each section's function and its share of the write's progress bar (BNDY's come from its passes).
+const PackAssembler::Section PackAssembler::kSections[] = {
+    {&PackAssembler::add_volume, 1},   {&PackAssembler::add_gpu_ready, 1}, {&PackAssembler::add_mask, 2},
+    {&PackAssembler::add_boundary, 0}, {&PackAssembler::add_tiling, 1},    {&PackAssembler::add_atlas, 1},
+    {&PackAssembler::add_objects, 1},  {&PackAssembler::add_opacity, 1},   {&PackAssembler::add_views, 1},
 };
-
-const int PackAssembler::kSectionUnits[] = {1, 1, 2, 0, 1, 1, 1, 1, 1};
 
 PackAssembler::PackAssembler(const PackParts& parts, BakeReport& report, StageDone stage_done, Progress* progress)
     : parts_(parts), report_(report), stage_done_(std::move(stage_done)), progress_(progress) {}
 
 int64_t PackAssembler::progress_units() {
-  static_assert(std::size(kSectionUnits) == std::size(kSections));
   int64_t units = BoundaryFieldOptions{}.steps();
-  for (int u : kSectionUnits) units += u;
+  for (const Section& section : kSections) units += section.progress_units;
   return units;
 }
 
 Status PackAssembler::add_sections() {
-  for (size_t k = 0; k < std::size(kSections); ++k) {
-    if (Status s = (this->*kSections[k])(); !s.ok()) return s;
-    if (progress_) progress_->advance(kSectionUnits[k]);
+  for (const Section& section : kSections) {
+    if (Status s = (this->*section.add)(); !s.ok()) return s;
+    if (progress_) progress_->advance(section.progress_units);
   }
   return {};
 }

@@ -42,9 +42,11 @@ class PackAssembler {
   Status write(const std::string& path) { return writer_.write_file(path); }
 
  private:
-  using SectionFn = Status (PackAssembler::*)();
-  static const SectionFn kSections[];
-  static const int kSectionUnits[];  // progress per section (BNDY's come from its passes)
+  struct Section {
+    Status (PackAssembler::*add)();
+    int progress_units;
+  };
+  static const Section kSections[];
 
   // One function per section; each adds nothing (ok) when the pack has no such section.
   Status add_volume();     // SVOL: the scalar volume, uploaded in place
