@@ -234,13 +234,14 @@ int main(int argc, char** argv) {
     report(e.name, "paper (scan recoloured)", paper_seconds, *paper, working->image, &scan);
 
     SolidReport sr;
+    detail::SharedExample unshared;  // its unguided and guided slots: each solid prepares its own
     t = std::chrono::steady_clock::now();
-    auto solid = detail::example_solid(*working, 64, 5, nullptr, nullptr, sr);
+    auto solid = detail::example_solid(*working, 64, 5, nullptr, unshared, sr);
     if (!solid.ok()) return 1;
     report(e.name, "example", seconds_since(t), *solid, working->image, &scan);
 
     t = std::chrono::steady_clock::now();
-    auto guided = detail::example_solid(*working, 0, 5, &*paper, nullptr, sr);
+    auto guided = detail::example_solid(*working, 0, 5, &*paper, unshared, sr);
     if (!guided.ok()) return 1;
     report(e.name, "guided", seconds_since(t) + paper_seconds, *guided, working->image, &scan);
     if (quick) break;

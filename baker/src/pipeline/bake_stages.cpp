@@ -345,15 +345,9 @@ Result<Image> load_example_full(const ExampleSpec& e) {
 
 Result<Volume> transfer_from_example(const Volume& source, const Image& example, const TransferOptions& options,
                                      SharedExample& shared, TransferReport& report) {
-  tbb::collaborative_call_once(shared.colours_once, [&] {
-    auto colours = fit_example_colours(example, options);
-    if (colours.ok())
-      shared.colours = std::move(*colours);
-    else
-      shared.colours_error = colours.error();
-  });
-  if (!shared.colours) return shared.colours_error;
-  return transfer_colors(source, {}, *shared.colours, options, &report);
+  auto colours = shared.colours.get([&] { return fit_example_colours(example, options); });
+  if (!colours.ok()) return colours.error();
+  return transfer_colors(source, {}, **colours, options, &report);
 }
 
 Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectWork& w) {
@@ -440,7 +434,7 @@ Status bake_object(const Recipe& recipe, size_t index, const Inputs& in, ObjectW
   if (*source != SampleSpec::Source::scan) {
     const uint64_t seed = derive_seed(recipe.settings.seed, xxhash64(o.name.data(), o.name.size()) ^ 0x501D);
     const Status made =
-        make_solid_sample(*source, *working, shared, *example, recipe, o, in.volume.grid, seed, sample, w);
+        make_solid_sample(*source, *working, *shared, *example, recipe, o, in.volume.grid, seed, sample, w);
     if (!made.ok()) return make_error(made.error().code, tag + ": " + made.error().message);
   } else if (example) {
     TransferOptions to;

@@ -46,18 +46,34 @@ struct SampleCells {
 // What the objects with one example share, made by the first object that needs it (objects
 // waiting for it join the work) and let go after the last: the example's colour clusters, and
 // its preparation for solid synthesis, unguided [0] and guided [1].
+// A result made by the first task that asks (with `make`, returning Result<T>), or its error.
+template <class T>
+struct MadeOnce {
+  tbb::collaborative_once_flag once;
+  std::optional<T> value;
+  Error error;
+  template <class Make>
+  Result<const T*> get(Make&& make) {
+    tbb::collaborative_call_once(once, [&] {
+      auto made = make();
+      if (made.ok())
+        value = std::move(*made);
+      else
+        error = made.error();
+    });
+    if (!value) return error;
+    return &*value;
+  }
+};
+
 struct SharedExample {
-  tbb::collaborative_once_flag colours_once;
-  std::optional<ExampleColours> colours;
-  Error colours_error;
-  tbb::collaborative_once_flag once[2];
-  std::shared_ptr<const PreparedExample> prepared[2];
-  Error error[2];
+  MadeOnce<ExampleColours> colours;
+  MadeOnce<std::shared_ptr<const PreparedExample>> prepared[2];
   std::atomic<int> objects_left{0};
   void object_done() {
     if (--objects_left > 0) return;
-    colours.reset();
-    prepared[0].reset(), prepared[1].reset();
+    colours.value.reset();
+    prepared[0].value.reset(), prepared[1].value.reset();
   }
 };
 // transfer_colors(source, {}, example, options) with the example's clusters from `shared`.
@@ -143,9 +159,9 @@ struct WorkingExample {
 Result<WorkingExample> working_example(const Image& full, const ExampleSpec& spec, const VolumeGrid& grid);
 // A periodic RGB solid of side^3 voxels (guided_by null), or guided by a recoloured scan sample
 // (its l channel) on that sample's grid, whose sides must be multiples of 4.
-// `shared` (may be null) keeps the prepared example for the other objects that use it.
+// `shared` keeps the prepared example for the other objects that use it.
 Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t seed, const Volume* guided_by,
-                             SharedExample* shared, SolidReport& report);
+                             SharedExample& shared, SolidReport& report);
 int64_t solid_side(int cube_size);  // 4 cubes, within 32..128
 // The central box of `v` whose sides are multiples of 4, at most max_side.
 Volume crop_for_solid(const Volume& v, int64_t max_side);
@@ -165,7 +181,7 @@ Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volu
                                                  bool has_example, bool has_working_example);
 // Replaces `sample` (the scan's) by the solid: from the example alone, or guided by `sample`
 // recoloured from `example` (Eq. 1-3). Fills the report's solid fields.
-Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, SharedExample* shared,
+Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, SharedExample& shared,
                          const Image& example, const Recipe& recipe, const ObjectSpec& o, const VolumeGrid& pack_grid,
                          uint64_t seed, Volume& sample, ObjectWork& w);
 // Volume voxels per cube edge: the recipe's render_scale, else from example.pixel_mm (a working

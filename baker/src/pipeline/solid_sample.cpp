@@ -1,7 +1,5 @@
 // The 3D sample synthesized from the example (docs/solid.md): the example at the working scale
 // where its features are a few pixels wide, the solid, and the guides of guided synthesis.
-#include <tbb/collaborative_call_once.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -207,7 +205,7 @@ std::string example_key(const ExampleSpec& e) {
 }
 
 Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t seed, const Volume* guided_by,
-                             SharedExample* shared, SolidReport& report) {
+                             SharedExample& shared, SolidReport& report) {
   const auto start = SteadyClock::now();
   SolidOptions o;
   o.levels = kSolidLevels, o.neighbourhood = kNeighbourhood, o.seed = seed;
@@ -217,24 +215,9 @@ Result<Volume> example_solid(const WorkingExample& ex, int64_t side, uint64_t se
     o.example_guide = example_guide(ex.image);
     o.solid_guide = solid_guide(*guided_by);
   }
-  std::shared_ptr<const PreparedExample> prepared;
-  if (shared) {
-    const int g = guided_by ? 1 : 0;
-    tbb::collaborative_call_once(shared->once[g], [&] {
-      auto p = prepare_example(ex.image, o);
-      if (p.ok())
-        shared->prepared[g] = std::move(*p);
-      else
-        shared->error[g] = p.error();
-    });
-    prepared = shared->prepared[g];
-    if (!prepared) return shared->error[g];
-  } else {
-    auto p = prepare_example(ex.image, o);
-    if (!p.ok()) return p.error();
-    prepared = std::move(*p);
-  }
-  auto solid = synthesize_solid(*prepared, o, &report);
+  auto prepared = shared.prepared[guided_by ? 1 : 0].get([&] { return prepare_example(ex.image, o); });
+  if (!prepared.ok()) return prepared.error();
+  auto solid = synthesize_solid(***prepared, o, &report);
   report.seconds = seconds_since(start);  // the preparation, where this object made it, included
   return solid;
 }
@@ -292,7 +275,7 @@ Result<SampleSpec::Source> choose_texture_source(const ObjectSpec& o, const Volu
   return o.sample.source;
 }
 
-Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, SharedExample* shared,
+Status make_solid_sample(SampleSpec::Source source, const WorkingExample& working, SharedExample& shared,
                          const Image& example, const Recipe& recipe, const ObjectSpec& o, const VolumeGrid& pack_grid,
                          uint64_t seed, Volume& sample, ObjectWork& w) {
   SolidReport report;
@@ -303,8 +286,7 @@ Status make_solid_sample(SampleSpec::Source source, const WorkingExample& workin
     to.max_clusters = recipe.settings.max_clusters;
     TransferReport tr;
     const Volume crop = crop_for_solid(sample, solid_side(o.cube_size));
-    auto rgb =
-        shared ? transfer_from_example(crop, example, to, *shared, tr) : transfer_colors(crop, {}, example, to, &tr);
+    auto rgb = transfer_from_example(crop, example, to, shared, tr);
     if (!rgb.ok()) return make_error(rgb.error().code, "colour transfer: " + rgb.error().message);
     w.transfer_clusters = int(tr.example.clusters.size());
     solid = example_solid(working, 0, seed, &*rgb, shared, report);
